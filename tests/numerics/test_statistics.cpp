@@ -86,7 +86,39 @@ TEST_CASE("textbook value: t = 2, df = 10 gives p = 0.0734") {
   CHECK(w.p == doctest::Approx(s.p).epsilon(1e-12));
 }
 
+TEST_CASE("one-sample t-test against a fixed value matches an independent integration") {
+  // Twenty fitnesses of a stochastic method against one deterministic baseline value (the
+  // thesis's COOP-PSO vs PID test, section 5.2.5).
+  const std::vector<double> a = {36.1, 33.9, 38.2, 35.0, 40.3, 36.6, 34.8, 37.9, 32.2, 39.1,
+                                 35.5, 36.9, 41.0, 33.1, 37.2, 36.0, 38.8, 34.2, 35.9, 39.4};
+  const double mu = 40.86;
+  const double n = a.size();
+  const double t = (Mean(a) - mu) / std::sqrt(Var(a) / n);
+  TTest o = OneSampleTTest(a, mu);
+  REQUIRE(o.valid);
+  CHECK(o.t == doctest::Approx(t).epsilon(1e-12));
+  CHECK(o.df == 19);
+  CHECK(o.p == doctest::Approx(IndependentP(t, 19)).epsilon(1e-6));
+  CHECK(o.p < 1e-4);  // the mean lies far below the baseline
+  // Welch's test against a sample of zero spread is the one-sample test (vb = 0 gives the same
+  // standard error and df = n - 1).
+  TTest w = WelchTTest(a, {mu, mu, mu});
+  CHECK(w.t == doctest::Approx(o.t).epsilon(1e-12));
+  CHECK(w.df == doctest::Approx(19).epsilon(1e-12));
+  CHECK(w.p == doctest::Approx(o.p).epsilon(1e-10));
+  // A value at the sample mean gives t = 0, p = 1; symmetric about the mean.
+  CHECK(OneSampleTTest(a, Mean(a)).p == doctest::Approx(1.0));
+  CHECK(OneSampleTTest(a, Mean(a) + 1).p == doctest::Approx(OneSampleTTest(a, Mean(a) - 1).p).epsilon(1e-12));
+  // Textbook: {1, 2, 3, 4, 5} against 1.5: t = 1.5 / sqrt(2.5 / 5) = 2.1213, df = 4.
+  TTest b = OneSampleTTest({1, 2, 3, 4, 5}, 1.5);
+  CHECK(b.t == doctest::Approx(1.5 / std::sqrt(0.5)).epsilon(1e-12));
+  CHECK(b.p == doctest::Approx(IndependentP(1.5 / std::sqrt(0.5), 4)).epsilon(1e-6));
+}
+
 TEST_CASE("degenerate samples give no test") {
   CHECK_FALSE(StudentTTest({1}, {1, 2}).valid);
   CHECK_FALSE(WelchTTest({2, 2, 2}, {2, 2, 2}).valid);
+  CHECK_FALSE(OneSampleTTest({3}, 1).valid);
+  CHECK_FALSE(OneSampleTTest({2, 2, 2}, 1).valid);
+  CHECK_FALSE(OneSampleTTest({1, 2, 3}, NAN).valid);
 }

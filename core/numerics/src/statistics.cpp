@@ -62,4 +62,17 @@ TTest WelchTTest(const std::vector<double>& a, const std::vector<double>& b) {
   return r;
 }
 
+TTest OneSampleTTest(const std::vector<double>& a, double mu) {
+  TTest r;
+  Summary sa = Summarise(a);
+  if (sa.n < 2 || !std::isfinite(mu)) return r;
+  const double se = sa.std / std::sqrt(static_cast<double>(sa.n));
+  if (!(se > 0)) return r;
+  r.t = (sa.mean - mu) / se;
+  r.df = static_cast<double>(sa.n - 1);
+  r.p = TwoSidedP(r.t, r.df);
+  r.valid = true;
+  return r;
+}
+
 }  // namespace cicada::numerics
