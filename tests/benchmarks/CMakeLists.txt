@@ -11,6 +11,13 @@ target_link_libraries(bench_tune_threads PRIVATE cicada::runtime)
 target_compile_definitions(bench_tune_threads PRIVATE CICADA_PLUGIN_DIR="${CICADA_PLUGIN_OUTPUT_DIR}"
   CICADA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The MPC-PID quadrotor flight and a full Table 12 CPSO tuning (docs/performance.md).
+add_executable(bench_mpc_pid_flight bench_mpc_pid_flight.cpp)
+target_link_libraries(bench_mpc_pid_flight PRIVATE cicada::runtime)
+target_compile_definitions(bench_mpc_pid_flight PRIVATE CICADA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bench_mpc_pid_flight cicada_plugin_mpc_pid cicada_plugin_pid_cascade cicada_plugin_quadrotor
+  cicada_plugin_quadrotor_references cicada_plugin_cpso)
+
 add_executable(bench_fuzzy_means bench_fuzzy_means.cpp)
 target_link_libraries(bench_fuzzy_means PRIVATE cicada::numerics)
 
