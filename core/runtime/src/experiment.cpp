@@ -1,9 +1,13 @@
 #include "cicada/runtime/experiment.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
+#include <set>
 #include <thread>
 
 #include <boost/filesystem.hpp>
@@ -19,7 +23,371 @@ namespace cicada::runtime {
 
 namespace {
 
-TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, const PluginRegistry& registry, const RunOptions& ro) {
+// Task keys the compare task reads itself; the graph builder sees the config without them.
+const std::vector<std::string> kCompareOnlyKeys = {"baselines", "also_evaluate"};
+const std::vector<std::string> kMethodKeys = {"name", "optimizer", "components", "tunables"};
+const std::vector<std::string> kOverrideKeys = {"type", "params"};
+const std::vector<std::string> kBaselineKeys = {"name", "config"};
+const std::vector<std::string> kEvaluationKeys = {"name", "components", "baselines"};
+
+// Removes the compare-only keys from root.task and returns them.
+Json StripCompareOnly(Json& root) {
+  Json out = Json::object();
+  if (!root.is_object() || !root.contains("task") || !root["task"].is_object()) return out;
+  for (auto& k : kCompareOnlyKeys)
+    if (root["task"].contains(k)) out[k] = root["task"][k], root["task"].erase(k);
+  return out;
+}
+
+std::string Slug(const std::string& name) {
+  std::string slug;
+  for (char c : name) slug += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
+  return slug;
+}
+
+// Diagnostics about a derived graph, prefixed with whose graph it is; `at`, if given, replaces
+// their location.
+void AppendPrefixed(std::vector<Diagnostic>& out, const std::vector<Diagnostic>& in, const std::string& who,
+                    const Diagnostic* at = nullptr) {
+  for (Diagnostic d : in) {
+    if (at) d.file = at->file, d.line = at->line, d.column = at->column;
+    d.message = who + ": " + d.message;
+    out.push_back(d);
+  }
+}
+
+struct OverrideLayer {
+  std::string ptr;         // where the "components" object is in the document
+  const Json* components;  // component name -> {"type": ..., "params": {...}}
+};
+
+// The base graph of `doc` with component overrides applied layer by layer (a "type" replaces the
+// component's type and keeps only the base parameters the new type declares; "params" merge over
+// the base ones) and, if given, another task.tunables. Every error goes to errs, located where it
+// is written and prefixed with `who`; returns null after errors.
+std::shared_ptr<const Plan> DerivedPlan(const JsonDocument& doc, const PluginRegistry& registry,
+                                        const std::vector<OverrideLayer>& layers, const Json* tunables,
+                                        const std::string& tunables_ptr, const std::string& who,
+                                        std::vector<Diagnostic>& errs) {
+  const size_t before = errs.size();
+  Json root = doc.root();
+  StripCompareOnly(root);
+  Json& comps = root["components"];
+  std::vector<std::string> names;
+  for (auto it = comps.begin(); it != comps.end(); ++it) names.push_back(it.key());
+  std::map<std::string, std::string> touched;  // component -> the last override that changed it
+  for (const OverrideLayer& layer : layers) {
+    if (!layer.components->is_object()) {
+      errs.push_back(doc.At(layer.ptr, who + ": \"components\" must be an object: component name -> "
+                                            "{\"type\": ..., \"params\": {...}}"));
+      continue;
+    }
+    for (auto it = layer.components->begin(); it != layer.components->end(); ++it) {
+      const std::string& name = it.key();
+      const std::string cptr = PointerJoin(layer.ptr, name);
+      const Json& o = it.value();
+      if (!comps.contains(name)) {
+        errs.push_back(doc.At(cptr, who + ": unknown component '" + name +
+                                        "' (an override changes a component of the base graph)" +
+                                        NearestHint(name, names)));
+        continue;
+      }
+      if (!o.is_object()) {
+        errs.push_back(doc.At(cptr, who + ": the override of '" + name + "' must be {\"type\": ..., \"params\": {...}}"));
+        continue;
+      }
+      bool ok = true;
+      for (auto k = o.begin(); k != o.end(); ++k)
+        if (std::find(kOverrideKeys.begin(), kOverrideKeys.end(), k.key()) == kOverrideKeys.end()) {
+          errs.push_back(doc.At(PointerJoin(cptr, k.key()), who + ": unknown key '" + k.key() + "' in the override of '" +
+                                                                name + "'" + NearestHint(k.key(), kOverrideKeys)));
+          ok = false;
+        }
+      if (o.contains("type") && !o["type"].is_string())
+        errs.push_back(doc.At(PointerJoin(cptr, "type"), who + ": \"type\" must be a string")), ok = false;
+      if (o.contains("params") && !o["params"].is_object())
+        errs.push_back(doc.At(PointerJoin(cptr, "params"), who + ": \"params\" must be an object")), ok = false;
+      if (!ok) continue;
+      Json& c = comps[name];
+      if (o.contains("type")) {
+        const std::string type = o["type"].get<std::string>();
+        const BlockFactory* f = registry.FindBlock(type);
+        if (!f) {
+          std::string hint = NearestHint(type, registry.BlockNames());
+          if (registry.FindOptimizer(type)) hint = " ('" + type + "' is an optimizer, not a component)";
+          errs.push_back(doc.At(PointerJoin(cptr, "type"), who + ": unknown component type '" + type + "'" + hint));
+          continue;
+        }
+        if (type != c.value("type", "")) {
+          Json kept = Json::object();
+          if (c.contains("params") && c["params"].is_object())
+            for (auto p = c["params"].begin(); p != c["params"].end(); ++p)
+              if (f->descriptor.ParamIndex(p.key()) >= 0) kept[p.key()] = p.value();
+          c["type"] = type;
+          c["params"] = kept;
+        }
+      }
+      if (o.contains("params")) {
+        if (!c.contains("params") || !c["params"].is_object()) c["params"] = Json::object();
+        for (auto p = o["params"].begin(); p != o["params"].end(); ++p) c["params"][p.key()] = p.value();
+      }
+      touched[name] = cptr;
+    }
+  }
+  if (errs.size() != before) return nullptr;
+  // The changed components' parameters, checked against their (new) types where the override is.
+  for (auto& [name, cptr] : touched) {
+    const Json& c = comps[name];
+    const BlockFactory* f = registry.FindBlock(c.value("type", ""));
+    if (!f) continue;
+    std::vector<Diagnostic> pe;
+    ResolveParameters(doc, PointerJoin(cptr, "params"), f->descriptor, c.value("params", Json()), pe);
+    AppendPrefixed(errs, pe, who);
+  }
+  if (errs.size() != before) return nullptr;
+  if (tunables) root["task"]["tunables"] = *tunables;
+  auto build = [&](const Json& r) {
+    JsonDocument d = doc;  // same file and positions, another root
+    d.root() = r;
+    return GraphBuilder(d, registry).Build();
+  };
+  if (tunables) {
+    // The structure alone first, so that what remains is about the tunables, located in the override.
+    Json structure = root;
+    structure["task"]["kind"] = "simulate";
+    structure["task"].erase("tunables");
+    try {
+      build(structure);
+    } catch (const ConfigError& e) {
+      AppendPrefixed(errs, e.diagnostics(), who);
+      return nullptr;
+    }
+  }
+  try {
+    return std::make_shared<const Plan>(build(root));
+  } catch (const ConfigError& e) {
+    const Diagnostic at = doc.At(tunables_ptr, "");
+    AppendPrefixed(errs, e.diagnostics(), who, tunables ? &at : nullptr);
+    return nullptr;
+  }
+}
+
+// The task's objective and tracking pairs resolved on a flight graph's own plan.
+void ResolveFlight(FlightGraph& fg, const TaskSpec& t, const JsonDocument& doc, const std::string& at,
+                   const std::string& who, std::vector<Diagnostic>& errs) {
+  const Plan& plan = *fg.plan;
+  std::vector<Diagnostic> pe;
+  fg.objective = t.objective;
+  const std::string optr = at.empty() ? "/task/objective" : at;
+  if (t.objective.metric == "signal") {
+    auto it = plan.signals.find(t.objective.signal);
+    if (it == plan.signals.end())
+      pe.push_back(doc.At(at.empty() ? optr + "/signal" : at, "unknown signal '" + t.objective.signal + "'" +
+                                                                 NearestHint(t.objective.signal, plan.signal_names)));
+    else
+      fg.objective.signal_offset = it->second.offset, fg.objective.signal_size = it->second.size;
+  } else {
+    try {
+      fg.objective.pair = ResolveTracking(plan, doc, optr, Json{{"reference", t.objective.pair.reference},
+                                                                {"output", t.objective.pair.output}});
+    } catch (const ConfigError& e) {
+      pe.insert(pe.end(), e.diagnostics().begin(), e.diagnostics().end());
+    }
+  }
+  fg.tracking.clear();
+  for (size_t i = 0; i < t.tracking.size(); ++i) {
+    try {
+      fg.tracking.push_back(ResolveTracking(plan, doc, at.empty() ? "/task/tracking/" + std::to_string(i) : at,
+                                            Json{{"reference", t.tracking[i].reference}, {"output", t.tracking[i].output}}));
+    } catch (const ConfigError& e) {
+      pe.insert(pe.end(), e.diagnostics().begin(), e.diagnostics().end());
+    }
+  }
+  // The objective's pair is often a tracking pair too: say each missing signal once.
+  std::vector<Diagnostic> unique;
+  for (auto& d : pe)
+    if (std::none_of(unique.begin(), unique.end(), [&](const Diagnostic& u) { return u.ToString() == d.ToString(); }))
+      unique.push_back(d);
+  AppendPrefixed(errs, unique, who);
+}
+
+// A baseline entry {"name": ..., "config": "file.json"}: that experiment's graph (its task is not
+// run), checked to fly the same horizon and to have the compare task's signals.
+bool LoadBaseline(const JsonDocument& doc, PluginRegistry& registry, const Plan& base, const TaskSpec& t,
+                  const std::string& ptr, const Json& spec, BaselineSpec& out, std::vector<Diagnostic>& errs) {
+  namespace fs = boost::filesystem;
+  if (!spec.is_object() || !spec.contains("config") || !spec["config"].is_string()) {
+    errs.push_back(doc.At(ptr, "a baseline is {\"name\": ..., \"config\": \"experiment.json\"} (the path relative "
+                               "to this file)"));
+    return false;
+  }
+  bool ok = true;
+  for (auto k = spec.begin(); k != spec.end(); ++k)
+    if (std::find(kBaselineKeys.begin(), kBaselineKeys.end(), k.key()) == kBaselineKeys.end())
+      errs.push_back(doc.At(PointerJoin(ptr, k.key()), "unknown key '" + k.key() + "' in a baseline" +
+                                                          NearestHint(k.key(), kBaselineKeys))), ok = false;
+  if (spec.contains("name") && (!spec["name"].is_string() || spec["name"].get<std::string>().empty()))
+    errs.push_back(doc.At(PointerJoin(ptr, "name"), "a baseline's name must be a non-empty string")), ok = false;
+  if (!ok) return false;
+  out.config = spec["config"].get<std::string>();
+  fs::path path(out.config);
+  if (path.is_relative()) path = fs::path(doc.file()).parent_path() / path;
+  out.name = spec.value("name", path.stem().string());
+  const std::string cptr = PointerJoin(ptr, "config");
+  const std::string who = "baseline '" + out.name + "' (" + out.config + ")";
+  if (!fs::is_regular_file(path)) {
+    errs.push_back(doc.At(cptr, who + ": cannot read '" + path.string() + "'"));
+    return false;
+  }
+  try {
+    JsonDocument bdoc = JsonDocument::Load(path.string());
+    LoadPluginsFor(bdoc, registry);
+    StripCompareOnly(bdoc.root());
+    out.graph.plan = std::make_shared<const Plan>(GraphBuilder(bdoc, registry).Build());
+  } catch (const ConfigError& e) {
+    AppendPrefixed(errs, e.diagnostics(), who);
+    return false;
+  }
+  const Plan& bp = *out.graph.plan;
+  if (bp.t0 != base.t0 || bp.t_end != base.t_end || bp.dt != base.dt) {
+    auto g = [](double v) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%g", v);
+      return std::string(b);
+    };
+    errs.push_back(doc.At(cptr, who + ": simulates [" + g(bp.t0) + ", " + g(bp.t_end) + "] s at dt " + g(bp.dt) +
+                                    " s, this experiment [" + g(base.t0) + ", " + g(base.t_end) + "] s at dt " +
+                                    g(base.dt) + " s: the metrics sum over the steps, so they would not compare"));
+    return false;
+  }
+  const size_t before = errs.size();
+  ResolveFlight(out.graph, t, doc, cptr, who + " needs the signals of the compare task's objective and tracking", errs);
+  return errs.size() == before;
+}
+
+// The graphs a compare task flies beyond the base one: each method's (its component overrides and
+// tunables), the baselines', and those of every also_evaluate entry (per method).
+void ParseCompareGraphs(const JsonDocument& doc, const Plan& plan, PluginRegistry& registry, TaskSpec& t,
+                        std::vector<Diagnostic>& errs) {
+  const Json& task = doc.root()["task"];
+  const int K = static_cast<int>(t.methods.size());
+  bool base_reported = false;  // "nothing to tune" in the base graph, said once
+  auto names_of = [](const Plan& p) {
+    std::vector<std::string> n;
+    for (auto& tu : p.tunables) n.push_back(tu.name);
+    return n;
+  };
+  auto joined = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (auto& x : v) s += (s.empty() ? "" : ", ") + x;
+    return s.empty() ? std::string("none") : s;
+  };
+  for (int k = 0; k < K; ++k) {
+    MethodSpec& m = t.methods[k];
+    const std::string mp = "/task/methods/" + std::to_string(k);
+    const std::string who = "method '" + m.name + "'";
+    if (m.components.empty() && !m.own_tunables) {
+      m.graph.plan = std::make_shared<const Plan>(plan);
+    } else {
+      std::vector<OverrideLayer> layers;
+      if (!m.components.empty() || !m.components.is_object()) layers.push_back({mp + "/components", &m.components});
+      m.graph.plan = DerivedPlan(doc, registry, layers, m.own_tunables ? &task["methods"][k]["tunables"] : nullptr,
+                                 mp + "/tunables", who, errs);
+      if (!m.graph.plan) continue;
+    }
+    const bool own = !m.components.empty() || m.own_tunables;
+    if (m.graph.plan->tunables.empty() && (own || !base_reported)) {
+      errs.push_back(doc.At(m.own_tunables ? mp + "/tunables" : "/task",
+                            (own ? who + ": " : std::string()) +
+                                "nothing to tune: no component declares a tunable parameter (or the tunables spec "
+                                "excluded them all)"));
+      base_reported = base_reported || !own;
+    }
+    ResolveFlight(m.graph, t, doc, "", who, errs);
+  }
+  std::vector<std::string> row_names;
+  for (auto& m : t.methods) row_names.push_back(m.name);
+  auto parse_baselines = [&](const std::string& ptr, const Json& list, std::vector<BaselineSpec>& out) {
+    if (!list.is_array()) {
+      errs.push_back(doc.At(ptr, "baselines must be an array of {\"name\": ..., \"config\": \"experiment.json\"}"));
+      return;
+    }
+    std::vector<std::string> names = row_names;
+    for (size_t i = 0; i < list.size(); ++i) {
+      BaselineSpec b;
+      const std::string bp = ptr + "/" + std::to_string(i);
+      if (!LoadBaseline(doc, registry, plan, t, bp, list[i], b, errs)) continue;
+      if (std::find(names.begin(), names.end(), b.name) != names.end()) {
+        errs.push_back(doc.At(bp, "a method or baseline is already called '" + b.name + "'"));
+        continue;
+      }
+      names.push_back(b.name);
+      out.push_back(std::move(b));
+    }
+  };
+  if (task.contains("baselines")) parse_baselines("/task/baselines", task["baselines"], t.baselines);
+  if (task.contains("also_evaluate")) {
+    const Json& list = task["also_evaluate"];
+    if (!list.is_array()) {
+      errs.push_back(doc.At("/task/also_evaluate", "task.also_evaluate must be an array of {\"name\": ..., "
+                                                   "\"components\": {...}, \"baselines\": [...]}"));
+      return;
+    }
+    for (size_t j = 0; j < list.size(); ++j) {
+      const std::string ep = "/task/also_evaluate/" + std::to_string(j);
+      const Json& entry = list[j];
+      if (!entry.is_object() || !entry.contains("name") || !entry["name"].is_string() ||
+          entry["name"].get<std::string>().empty()) {
+        errs.push_back(doc.At(ep, "an also_evaluate entry is {\"name\": ..., \"components\": {\"<component>\": "
+                                  "{\"type\": ..., \"params\": {...}}}, \"baselines\": [...]}"));
+        continue;
+      }
+      bool ok = true;
+      for (auto k = entry.begin(); k != entry.end(); ++k)
+        if (std::find(kEvaluationKeys.begin(), kEvaluationKeys.end(), k.key()) == kEvaluationKeys.end())
+          errs.push_back(doc.At(PointerJoin(ep, k.key()), "unknown key '" + k.key() + "' in an also_evaluate entry" +
+                                                             NearestHint(k.key(), kEvaluationKeys))), ok = false;
+      EvaluationSpec ev;
+      ev.name = entry["name"].get<std::string>();
+      ev.slug = Slug(ev.name);
+      for (auto& other : t.also_evaluate)
+        if (other.slug == ev.slug)
+          errs.push_back(doc.At(PointerJoin(ep, "name"), "also_evaluate '" + ev.name + "' would write the same "
+                                                         "comparison_" + ev.slug + ".md as '" + other.name + "'")), ok = false;
+      if (entry.contains("components")) ev.components = entry["components"];
+      if (!ok) continue;
+      // The same mistake in the entry shows in every method's graph: report it once.
+      std::set<std::string> seen;
+      for (int k = 0; k < K; ++k) {
+        const MethodSpec& m = t.methods[k];
+        const std::string mp = "/task/methods/" + std::to_string(k);
+        const std::string who = "also_evaluate '" + ev.name + "', method '" + m.name + "'";
+        if (!m.graph.plan) continue;  // reported above
+        std::vector<Diagnostic> le;
+        FlightGraph fg;
+        std::vector<OverrideLayer> layers;
+        if (!m.components.empty() || !m.components.is_object()) layers.push_back({mp + "/components", &m.components});
+        layers.push_back({ep + "/components", &ev.components});
+        fg.plan = DerivedPlan(doc, registry, layers, m.own_tunables ? &task["methods"][k]["tunables"] : nullptr,
+                              mp + "/tunables", who, le);
+        if (fg.plan && names_of(*fg.plan) != names_of(*m.graph.plan))
+          le.push_back(doc.At(ep + "/components", who + ": the graph's tunables (" + joined(names_of(*fg.plan)) +
+                                                    ") are not the ones the method tuned (" +
+                                                    joined(names_of(*m.graph.plan)) + ")"));
+        else if (fg.plan)
+          ResolveFlight(fg, t, doc, "", who, le);
+        for (auto& d : le)
+          if (seen.insert(d.ToString().substr(0, d.ToString().size() - d.message.size()) + d.message.substr(who.size())).second)
+            errs.push_back(d);
+        if (le.empty()) ev.graphs.push_back(std::move(fg));
+      }
+      if (entry.contains("baselines")) parse_baselines(ep + "/baselines", entry["baselines"], ev.baselines);
+      t.also_evaluate.push_back(std::move(ev));
+    }
+  }
+}
+
+TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, PluginRegistry& registry, const RunOptions& ro) {
   std::vector<Diagnostic> errs;
   TaskSpec t;
   const Json& root = doc.root();
@@ -53,6 +421,7 @@ TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, const PluginRegist
   if (ro.threads) t.threads = *ro.threads;
   if (t.threads < 1) t.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
+  const size_t errors_before_signals = errs.size();
   if (task.contains("tracking")) {
     const Json& tr = task["tracking"];
     if (!tr.is_array()) errs.push_back(doc.At("/task/tracking", "task.tracking must be an array of {reference, output}"));
@@ -95,6 +464,8 @@ TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, const PluginRegist
         }
       }
     }
+    // The graphs of a compare task re-resolve the objective and tracking: only once those are valid.
+    const bool signals_ok = errs.size() == errors_before_signals;
     // Optimizer(s).
     auto parse_optimizer = [&](const std::string& ptr, const Json& oj, const OptimizerFactory*& factory, Json& params) {
       if (!oj.is_object() || !oj.contains("type") || !oj["type"].is_string()) {
@@ -133,8 +504,14 @@ TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, const PluginRegist
             errs.push_back(doc.At(mp, "a method is {\"name\": ..., \"optimizer\": {\"type\": ..., \"params\": {...}}}"));
             continue;
           }
+          for (auto k = methods[i].begin(); k != methods[i].end(); ++k)
+            if (std::find(kMethodKeys.begin(), kMethodKeys.end(), k.key()) == kMethodKeys.end())
+              errs.push_back(doc.At(PointerJoin(mp, k.key()), "unknown key '" + k.key() + "' in a method" +
+                                                                 NearestHint(k.key(), kMethodKeys)));
           parse_optimizer(mp + "/optimizer", methods[i]["optimizer"], m.optimizer, m.params);
           m.name = methods[i].value("name", methods[i]["optimizer"].value("type", "method " + std::to_string(i + 1)));
+          if (methods[i].contains("components")) m.components = methods[i]["components"];
+          m.own_tunables = methods[i].contains("tunables");
           for (auto& other : t.methods)
             if (other.name == m.name) errs.push_back(doc.At(mp, "two methods are called '" + m.name + "'"));
           t.methods.push_back(m);
@@ -156,13 +533,20 @@ TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, const PluginRegist
         else t.threshold = task["threshold"].get<double>();
       }
     }
-    if (plan.tunables.empty())
+    if (plan.tunables.empty() && t.kind == "tune")
       errs.push_back(doc.At("/task", "nothing to tune: no component declares a tunable parameter (or task.tunables "
                                      "excluded them all)"));
+    // (Each method's graph is looked up by its index in task.methods: only when every method parsed.)
+    const bool methods_ok = t.kind == "compare" && task.contains("methods") && task["methods"].is_array() &&
+                            t.methods.size() == task["methods"].size();
+    if (signals_ok && methods_ok) ParseCompareGraphs(doc, plan, registry, t, errs);
     if (t.optimizer && t.optimizer->descriptor.sequential_only && t.threads > 1 && !ro.quiet)
       std::fprintf(stderr, "note: optimizer '%s' is sequential: candidates are evaluated one at a time\n",
                    t.optimizer->descriptor.name.c_str());
   }
+  if (t.kind != "compare")
+    for (auto& k : kCompareOnlyKeys)
+      if (task.contains(k)) errs.push_back(doc.At(PointerJoin("/task", k), "task." + k + " belongs to a compare task"));
   if (!errs.empty()) throw ConfigError(errs);
   return t;
 }
@@ -189,7 +573,10 @@ Experiment LoadExperiment(const std::string& path, const RunOptions& ro, PluginR
   }
   LoadPluginsFor(e.doc, registry);
   try {
-    e.plan = GraphBuilder(e.doc, registry).Build();
+    JsonDocument graph_doc = e.doc;  // the graph builder checks every task key but the compare-only ones
+    const Json compare_only = StripCompareOnly(graph_doc.root());
+    e.plan = GraphBuilder(graph_doc, registry).Build();
+    for (auto it = compare_only.begin(); it != compare_only.end(); ++it) e.plan.resolved["task"][it.key()] = it.value();
     e.task = ParseTask(e.doc, e.plan, registry, ro);
   } catch (const nlohmann::json::exception& err) {
     // A value of the wrong JSON type where the checks above expect another.
@@ -210,6 +597,25 @@ Experiment LoadExperiment(const std::string& path, const RunOptions& ro, PluginR
   if (e.task.kind == "compare") {
     task["runs"] = e.task.runs;
     task["reference"] = e.task.reference;
+    task["max_evaluations"] = e.task.max_evaluations;
+    task["divergence_penalty"] = e.task.divergence_penalty;
+    auto tunables_of = [](const Plan& p) {
+      Json tun = Json::array();
+      for (auto& t : p.tunables)
+        tun.push_back({{"name", t.name}, {"group", t.group_name}, {"lower", t.lo}, {"upper", t.hi},
+                       {"integer", t.integer}, {"initial", t.initial}});
+      return tun;
+    };
+    // A method with its own graph gets its own resolved tunables (the top-level list is the base graph's).
+    for (size_t i = 0; i < e.task.methods.size(); ++i) {
+      const MethodSpec& m = e.task.methods[i];
+      if (!m.components.empty() || m.own_tunables) task["methods"][i]["tunables_resolved"] = tunables_of(*m.graph.plan);
+    }
+    auto names = [&](const char* key, const std::vector<BaselineSpec>& bs, Json& at) {
+      for (size_t i = 0; i < bs.size(); ++i) at[key][i]["name"] = bs[i].name;
+    };
+    names("baselines", e.task.baselines, task);
+    for (size_t j = 0; j < e.task.also_evaluate.size(); ++j) names("baselines", e.task.also_evaluate[j].baselines, task["also_evaluate"][j]);
   }
   if (e.task.kind == "tune") {
     task["optimizer"]["params"] = e.task.optimizer_params;

@@ -23,10 +23,41 @@ namespace cicada::runtime {
 
 namespace {
 
+// One flight of fixed parameters: its fitness by the compare objective and its tracking metrics.
+struct Flight {
+  bool flown = false;
+  double fitness = NAN;
+  bool diverged = false;
+  Json outcome, tracking = Json::array();
+  std::vector<double> sae;  // of the first tracking pair
+  double ste = NAN;
+};
+
+// x = nullptr flies the instance's configured parameters (a baseline).
+Flight Fly(const FlightGraph& fg, GraphInstance& g, const double* x, double penalty) {
+  std::vector<std::unique_ptr<TrackingMetrics>> tm;
+  ObserverList obs;
+  for (auto& p : fg.tracking) {
+    tm.push_back(std::make_unique<TrackingMetrics>(p));
+    obs.Add(tm.back().get());
+  }
+  Evaluated ev = EvaluateOn(fg.objective, penalty, g, x, tm.empty() ? nullptr : &obs);
+  Flight f;
+  f.flown = true;
+  f.fitness = ev.candidate.fitness;
+  f.diverged = ev.outcome.reason == Outcome::Diverged;
+  f.outcome = OutcomeJson(ev.outcome);
+  for (auto& m : tm) f.tracking.push_back(m->ToJson());
+  if (!tm.empty()) f.sae = tm.front()->sae(), f.ste = tm.front()->ste();
+  return f;
+}
+
 struct RunRecord {
   uint64_t seed = 0;
   DriverResult result;
   long evals_to_threshold = -1;  // -1: never reached
+  Flight best;                   // the run's best, re-flown on the method's graph
+  std::vector<Flight> also;      // the run's best on each also_evaluate graph
 };
 
 // Best-so-far at an evaluation count, from a run's (evaluations, best) history.
@@ -52,6 +83,139 @@ std::string PValue(const numerics::TTest& t) {
   return b;
 }
 
+Json TestJson(const numerics::TTest& t) { return {{"t", t.t}, {"df", t.df}, {"p", t.valid ? Json(t.p) : Json()}}; }
+
+// One row of a comparison table: a method's R flights (fitness = each run's final best, or its
+// re-evaluation) or a baseline's single flight.
+struct Row {
+  std::string name, optimizer;
+  bool baseline = false;
+  std::vector<double> fitness;
+  std::vector<const Flight*> flights;  // tracking metrics (and divergence) per value
+  long reached = 0;                    // runs that reached the threshold (main table)
+  double mean_evals = NAN;
+};
+
+struct TrackingSummary {
+  long completed = 0;  // flights that completed: the metrics cover the whole horizon
+  std::vector<numerics::Summary> sae;
+  numerics::Summary ste;
+};
+
+TrackingSummary SummariseTracking(const Row& row, int size) {
+  TrackingSummary ts;
+  std::vector<std::vector<double>> sae(size);
+  std::vector<double> ste;
+  for (const Flight* f : row.flights) {
+    if (!f->flown || f->diverged || static_cast<int>(f->sae.size()) != size) continue;
+    ++ts.completed;
+    for (int i = 0; i < size; ++i) sae[i].push_back(f->sae[i]);
+    ste.push_back(f->ste);
+  }
+  for (auto& v : sae) ts.sae.push_back(numerics::Summarise(v));
+  ts.ste = numerics::Summarise(ste);
+  return ts;
+}
+
+struct Table {
+  std::string md, csv;
+  std::vector<Json> rows;  // per row, the statistics for metrics.json
+};
+
+// The comparison table: mean, std, best, worst, p-values against the reference row (two-sample
+// for methods, one-sample for baselines), optionally the threshold columns, and mean +- std of
+// the first tracking pair's SAE per element and STE.
+Table MakeTable(const std::vector<Row>& rows, int ref, const TrackingPair* pair, bool threshold, int R) {
+  Table tb;
+  const int n = pair ? pair->size : 0;
+  long any_diverged = 0;
+  for (auto& row : rows)
+    for (const Flight* f : row.flights) any_diverged += f->flown && f->diverged;
+  tb.csv = "method,optimizer,runs,mean,std,best,worst,median,reached_threshold,mean_evaluations_to_threshold,p_student,"
+           "p_welch,p_one_sample,diverged";
+  for (int i = 0; i < n; ++i) tb.csv += ",sae" + std::to_string(i) + "_mean,sae" + std::to_string(i) + "_std";
+  if (pair) tb.csv += ",ste_mean,ste_std";
+  tb.csv += "\n";
+  tb.md = "| Method | Mean | Std | Best | Worst |" + std::string(threshold ? " Reached | Mean evals to threshold |" : "") +
+          " p (Student) | p (Welch) |";
+  std::string rule = "|---|---|---|---|---|" + std::string(threshold ? "---|---|" : "") + "---|---|";
+  for (int i = 0; i < n; ++i) tb.md += " SAE[" + std::to_string(i) + "] |", rule += "---|";
+  if (pair) tb.md += " STE |", rule += "---|";
+  if (any_diverged) tb.md += " Diverged |", rule += "---|";
+  tb.md += "\n" + rule + "\n";
+  const std::vector<double>& reference = rows[ref].fitness;
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const Row& row = rows[k];
+    const bool is_ref = static_cast<int>(k) == ref;
+    Json j = Json::object();
+    long diverged = 0;
+    for (const Flight* f : row.flights) diverged += f->flown && f->diverged;
+    std::string md = "| " + row.name + " |", csv = row.name + "," + row.optimizer + "," + std::to_string(row.fitness.size()) + ",";
+    if (row.baseline) {
+      const double v = row.fitness.front();
+      const numerics::TTest o = numerics::OneSampleTTest(reference, v);
+      j["fitness"] = v;
+      j["best"] = v;
+      j["one_sample"] = TestJson(o);
+      md += " - | - | " + Num(v) + " | - |" + (threshold ? std::string(" - | - |") : "") + " " + PValue(o) + " (one-sample) | - |";
+      csv += ",," + Num(v) + ",,,,,,," + (o.valid ? Num(o.p) : "");
+    } else {
+      const numerics::Summary s = numerics::Summarise(row.fitness);
+      numerics::TTest st, wt;
+      if (!is_ref) st = numerics::StudentTTest(row.fitness, reference), wt = numerics::WelchTTest(row.fitness, reference);
+      j = {{"mean", s.mean}, {"std", s.std}, {"best", s.best}, {"worst", s.worst}, {"median", s.median}};
+      if (!is_ref) j["student"] = TestJson(st), j["welch"] = TestJson(wt);
+      const std::string ps = is_ref ? "(reference)" : PValue(st), pw = is_ref ? "(reference)" : PValue(wt);
+      md += " " + Num(s.mean) + " | " + Num(s.std) + " | " + Num(s.best) + " | " + Num(s.worst) + " |" +
+            (threshold ? " " + std::to_string(row.reached) + "/" + std::to_string(R) + " | " +
+                             (row.reached ? Num(row.mean_evals) : "-") + " |"
+                       : "") +
+            " " + ps + " | " + pw + " |";
+      csv += Num(s.mean) + "," + Num(s.std) + "," + Num(s.best) + "," + Num(s.worst) + "," + Num(s.median) + "," +
+             (threshold ? std::to_string(row.reached) : "") + "," + (row.reached ? Num(row.mean_evals) : "") + "," +
+             (is_ref || !st.valid ? "" : Num(st.p)) + "," + (is_ref || !wt.valid ? "" : Num(wt.p)) + ",";
+    }
+    j["diverged"] = diverged;
+    csv += "," + std::to_string(diverged);
+    if (pair) {
+      const TrackingSummary ts = SummariseTracking(row, n);
+      auto cell = [&](const numerics::Summary& x) {
+        if (ts.completed == 0) return std::string("-");
+        return row.baseline || ts.completed < 2 ? Num(x.mean) : Num(x.mean) + " ± " + Num(x.std);
+      };
+      auto csv_cells = [&](const numerics::Summary& x) {
+        if (ts.completed == 0) return std::string(",,");
+        return "," + Num(x.mean) + "," + (row.baseline || ts.completed < 2 ? "" : Num(x.std));
+      };
+      Json sm = Json::array(), ss = Json::array();
+      for (int i = 0; i < n; ++i) {
+        md += " " + cell(ts.sae[i]) + " |";
+        csv += csv_cells(ts.sae[i]);
+        sm.push_back(ts.completed ? Json(ts.sae[i].mean) : Json());
+        ss.push_back(ts.completed > 1 ? Json(ts.sae[i].std) : Json());
+      }
+      md += " " + cell(ts.ste) + " |";
+      csv += csv_cells(ts.ste);
+      j["tracking_summary"] = {{"reference", pair->reference}, {"output", pair->output}, {"completed", ts.completed},
+                               {"sae_mean", sm}, {"sae_std", ss},
+                               {"ste_mean", ts.completed ? Json(ts.ste.mean) : Json()},
+                               {"ste_std", ts.completed > 1 ? Json(ts.ste.std) : Json()}};
+    }
+    if (any_diverged) md += " " + std::to_string(diverged) + "/" + std::to_string(row.flights.size()) + " |";
+    tb.md += md + "\n";
+    tb.csv += csv + "\n";
+    tb.rows.push_back(j);
+  }
+  return tb;
+}
+
+Json BaselineJson(const BaselineSpec& b, const Flight& f, const Json& stats) {
+  Json j = {{"name", b.name}, {"config", b.config}, {"fitness", f.fitness}, {"outcome", f.outcome}, {"tracking", f.tracking}};
+  for (auto it = stats.begin(); it != stats.end(); ++it)
+    if (!j.contains(it.key())) j[it.key()] = it.value();
+  return j;
+}
+
 }  // namespace
 
 Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
@@ -59,34 +223,55 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
   const auto start = Clock::now();
   const Plan& plan = e.plan;
   const TaskSpec& t = e.task;
-  const int K = static_cast<int>(t.methods.size()), R = t.runs;
-  const SearchSpace space = MakeSearchSpace(plan);
+  const int K = static_cast<int>(t.methods.size()), R = t.runs, E = static_cast<int>(t.also_evaluate.size());
+  std::vector<SearchSpace> spaces;
+  for (auto& m : t.methods) spaces.push_back(MakeSearchSpace(*m.graph.plan));
 
   WorkerPool pool(t.threads);
-  std::vector<std::unique_ptr<GraphInstance>> graphs;
-  for (int w = 0; w < pool.size(); ++w) graphs.push_back(std::make_unique<GraphInstance>(plan));
+  // Per worker, one instance of each graph it flies, made on first use: graph k < K is method
+  // k's, graph K + j K + k method k's on also_evaluate entry j.
+  std::vector<std::vector<std::unique_ptr<GraphInstance>>> graphs(pool.size());
+  for (auto& g : graphs) g.resize(static_cast<size_t>(K) * (1 + E));
+  auto instance = [&](int worker, int id, const Plan& p) -> GraphInstance& {
+    auto& slot = graphs[worker][id];
+    if (!slot) slot = std::make_unique<GraphInstance>(p);
+    return *slot;
+  };
   std::vector<RunRecord> runs(static_cast<size_t>(K) * R);
   std::mutex progress_mutex;
   int finished = 0;
   auto last_print = start;
 
   pool.Run(K * R, [&](int worker, int j) {
-    const MethodSpec& m = t.methods[j / R];
+    const int k = j / R;
+    const MethodSpec& m = t.methods[k];
     RunRecord& rec = runs[j];
     rec.seed = numerics::DeriveSeed(t.seed, static_cast<uint64_t>(j % R));
     WorkerPool sequential(1);
-    CandidateEvaluator evaluate = [&](int, const double* x) { return EvaluateCandidate(e, *graphs[worker], x); };
+    GraphInstance& g = instance(worker, k, *m.graph.plan);
+    CandidateEvaluator evaluate = [&](int, const double* x) {
+      return EvaluateOn(m.graph.objective, t.divergence_penalty, g, x).candidate;
+    };
     DriverOptions d;
     d.seed = rec.seed;
     d.max_evaluations = t.max_evaluations;
     d.progress = false;
-    rec.result = RunOptimizer(*m.optimizer, m.params, space, sequential, evaluate, d);
+    rec.result = RunOptimizer(*m.optimizer, m.params, spaces[k], sequential, evaluate, d);
     if (t.threshold)
       for (auto& h : rec.result.history)
         if (h.second <= *t.threshold) {
           rec.evals_to_threshold = h.first;
           break;
         }
+    // The best once more, for its tracking metrics, then on every also_evaluate graph.
+    if (rec.result.best_x.size() == m.graph.plan->tunables.size()) {
+      const double* x = rec.result.best_x.data();
+      rec.best = Fly(m.graph, g, x, t.divergence_penalty);
+      for (int q = 0; q < E; ++q) {
+        const FlightGraph& fg = t.also_evaluate[q].graphs[k];
+        rec.also.push_back(Fly(fg, instance(worker, K + q * K + k, *fg.plan), x, t.divergence_penalty));
+      }
+    }
     std::lock_guard<std::mutex> lock(progress_mutex);
     ++finished;
     auto now = Clock::now();
@@ -96,62 +281,98 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
                    std::chrono::duration<double>(now - start).count());
     }
   });
+  for (auto& r : runs)
+    if (r.also.size() != static_cast<size_t>(E)) r.also.resize(E);  // a run with no best flies nothing
 
-  // Statistics per method; t-tests against the reference.
-  std::vector<std::vector<double>> finals(K);
+  // Baselines: each fixed-parameter graph flown once.
+  auto fly_baselines = [&](const std::vector<BaselineSpec>& bs) {
+    std::vector<Flight> out;
+    for (auto& b : bs) {
+      GraphInstance g(*b.graph.plan);
+      out.push_back(Fly(b.graph, g, nullptr, t.divergence_penalty));
+    }
+    return out;
+  };
+  const std::vector<Flight> baseline_flights = fly_baselines(t.baselines);
+
   int ref = 0;
-  for (int k = 0; k < K; ++k) {
+  for (int k = 0; k < K; ++k)
     if (t.methods[k].name == t.reference) ref = k;
-    for (int r = 0; r < R; ++r) finals[k].push_back(runs[k * R + r].result.best_fitness);
+  // The first tracking pair gives the table's SAE / STE columns (its size is the same on every graph).
+  const TrackingPair* pair = t.tracking.empty() ? nullptr : &t.tracking.front();
+
+  // The main table: each run's final best fitness.
+  std::vector<Row> rows;
+  for (int k = 0; k < K; ++k) {
+    Row row;
+    row.name = t.methods[k].name;
+    row.optimizer = t.methods[k].optimizer->descriptor.name;
+    double evals_sum = 0;
+    for (int r = 0; r < R; ++r) {
+      const RunRecord& rec = runs[k * R + r];
+      row.fitness.push_back(rec.result.best_fitness);
+      row.flights.push_back(&rec.best);
+      if (rec.evals_to_threshold >= 0) ++row.reached, evals_sum += rec.evals_to_threshold;
+    }
+    row.mean_evals = row.reached ? evals_sum / row.reached : NAN;
+    rows.push_back(row);
   }
+  for (size_t b = 0; b < t.baselines.size(); ++b) {
+    Row row;
+    row.name = t.baselines[b].name;
+    row.optimizer = "baseline";
+    row.baseline = true;
+    row.fitness = {baseline_flights[b].fitness};
+    row.flights = {&baseline_flights[b]};
+    rows.push_back(row);
+  }
+  const Table main = MakeTable(rows, ref, pair, t.threshold.has_value(), R);
+
   Json methods = Json::array();
-  std::string md, csv = "method,optimizer,runs,mean,std,best,worst,median,reached_threshold,mean_evaluations_to_threshold,p_student,p_welch\n";
-  md += "| Method | Mean | Std | Best | Worst |" + std::string(t.threshold ? " Reached | Mean evals to threshold |" : "") +
-        " p (Student) | p (Welch) |\n|---|---|---|---|---|" + (t.threshold ? "---|---|" : "") + "---|---|\n";
   for (int k = 0; k < K; ++k) {
     const MethodSpec& m = t.methods[k];
-    numerics::Summary s = numerics::Summarise(finals[k]);
-    numerics::TTest st, wt;
-    if (k != ref) st = numerics::StudentTTest(finals[k], finals[ref]), wt = numerics::WelchTTest(finals[k], finals[ref]);
-    long reached = 0;
-    double evals_sum = 0;
     long diverged = 0;
     Json per_run = Json::array();
     for (int r = 0; r < R; ++r) {
       const RunRecord& rec = runs[k * R + r];
-      if (rec.evals_to_threshold >= 0) ++reached, evals_sum += rec.evals_to_threshold;
       diverged += rec.result.diverged;
       Json pr = {{"seed", rec.seed}, {"best_fitness", rec.result.best_fitness},
                  {"evaluations", rec.result.evaluations}, {"diverged", rec.result.diverged},
                  {"wall_time_s", rec.result.wall_seconds}};
       if (t.threshold) pr["evaluations_to_threshold"] = rec.evals_to_threshold >= 0 ? Json(rec.evals_to_threshold) : Json();
       Json best = Json::object();
-      for (size_t i = 0; i < plan.tunables.size(); ++i) best[plan.tunables[i].name] = rec.result.best_x[i];
+      for (size_t i = 0; i < m.graph.plan->tunables.size() && i < rec.result.best_x.size(); ++i)
+        best[m.graph.plan->tunables[i].name] = rec.result.best_x[i];
       pr["best_parameters"] = best;
+      if (rec.best.flown) {
+        pr["best_run"] = rec.best.outcome;
+        pr["best_run"]["fitness"] = rec.best.fitness;
+        pr["tracking"] = rec.best.tracking;
+      }
       per_run.push_back(pr);
     }
-    const double mean_evals = reached ? evals_sum / reached : NAN;
+    const Json& st = main.rows[k];
     Json mj = {{"name", m.name}, {"optimizer", m.optimizer->descriptor.name}, {"params", m.params},
-               {"mean", s.mean}, {"std", s.std}, {"best", s.best}, {"worst", s.worst}, {"median", s.median},
-               {"diverged_evaluations", diverged}, {"runs", per_run}};
+               {"mean", st["mean"]}, {"std", st["std"]}, {"best", st["best"]}, {"worst", st["worst"]},
+               {"median", st["median"]}, {"diverged_evaluations", diverged}, {"best_runs_diverged", st["diverged"]}};
+    if (!m.components.empty()) mj["components"] = m.components;
+    if (!m.components.empty() || m.own_tunables) {
+      Json names = Json::array();
+      for (auto& tu : m.graph.plan->tunables) names.push_back(tu.name);
+      mj["tunables"] = names;
+    }
     if (t.threshold) {
-      mj["reached_threshold"] = reached;
-      mj["mean_evaluations_to_threshold"] = reached ? Json(mean_evals) : Json();
+      mj["reached_threshold"] = rows[k].reached;
+      mj["mean_evaluations_to_threshold"] = rows[k].reached ? Json(rows[k].mean_evals) : Json();
     }
-    if (k != ref) {
-      mj["student"] = {{"t", st.t}, {"df", st.df}, {"p", st.valid ? Json(st.p) : Json()}};
-      mj["welch"] = {{"t", wt.t}, {"df", wt.df}, {"p", wt.valid ? Json(wt.p) : Json()}};
-    }
+    if (k != ref) mj["student"] = st["student"], mj["welch"] = st["welch"];
+    if (st.contains("tracking_summary")) mj["tracking_summary"] = st["tracking_summary"];
+    mj["runs"] = per_run;
     methods.push_back(mj);
-    std::string ps = k == ref ? "(reference)" : PValue(st), pw = k == ref ? "(reference)" : PValue(wt);
-    md += "| " + m.name + " | " + Num(s.mean) + " | " + Num(s.std) + " | " + Num(s.best) + " | " + Num(s.worst) + " |" +
-          (t.threshold ? " " + std::to_string(reached) + "/" + std::to_string(R) + " | " + (reached ? Num(mean_evals) : "-") + " |" : "") +
-          " " + ps + " | " + pw + " |\n";
-    csv += m.name + "," + m.optimizer->descriptor.name + "," + std::to_string(R) + "," + Num(s.mean) + "," + Num(s.std) + "," +
-           Num(s.best) + "," + Num(s.worst) + "," + Num(s.median) + "," + (t.threshold ? std::to_string(reached) : "") + "," +
-           (reached ? Num(mean_evals) : "") + "," + (k == ref || !st.valid ? "" : Num(st.p)) + "," +
-           (k == ref || !wt.valid ? "" : Num(wt.p)) + "\n";
   }
+  Json baselines = Json::array();
+  for (size_t b = 0; b < t.baselines.size(); ++b)
+    baselines.push_back(BaselineJson(t.baselines[b], baseline_flights[b], main.rows[K + b]));
 
   // Mean best-so-far over runs on a common grid of evaluation counts.
   const int G = 100;
@@ -226,15 +447,88 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
   std::string objective = t.objective.metric == "signal" ? "final value of " + t.objective.signal
                                                          : t.objective.metric + " of " + t.objective.pair.reference +
                                                                " - " + t.objective.pair.output;
+  bool any_baseline = !t.baselines.empty();
+  for (auto& ev : t.also_evaluate) any_baseline = any_baseline || !ev.baselines.empty();
+  std::string tests = "p-values: two-sided two-sample t-tests (Student, Welch) of each method's values against " +
+                      t.reference + "'s" +
+                      std::string(any_baseline ? "; for a baseline (a fixed-parameter graph "
+                                                                    "flown once) the one-sample t-test of " +
+                                                                        t.reference + "'s values against its fitness"
+                                                                  : "") +
+                      ".";
+  std::string columns = pair ? " SAE[i] and STE: mean ± std over the runs of the first tracking pair (" + pair->reference +
+                                   " - " + pair->output + ") when each run's best is flown once more, completed flights "
+                                   "only."
+                             : "";
+  std::string stamp = "Produced by `cicada run` on " + std::string(date) + ", host " + host + ", " +
+                      std::to_string(pool.size()) + " thread(s), " + Num(wall) + " s.\n\n";
   std::string header = "# " + plan.name + ": " + std::to_string(K) + " methods x " + std::to_string(R) + " runs\n\n" +
                        "Objective: " + objective + " (minimised). Budget: " + std::to_string(t.max_evaluations) +
                        " evaluations per run for every method. Master seed " + std::to_string(t.seed) +
-                       "; run r uses DeriveSeed(seed, r) for every method. p-values: two-sided two-sample t-tests of "
-                       "each method's final best fitness against " + t.reference + ".\n\n" +
-                       "Produced by `cicada run` on " + date + ", host " + host + ", " + std::to_string(pool.size()) +
-                       " thread(s), " + Num(wall) + " s.\n\n";
-  folder.Write("comparison.md", header + md);
-  folder.Write("comparison.csv", csv);
+                       "; run r uses DeriveSeed(seed, r) for every method. Values: each run's final best fitness. " +
+                       tests + columns + "\n\n" + stamp;
+  folder.Write("comparison.md", header + main.md);
+  folder.Write("comparison.csv", main.csv);
+
+  // Re-evaluation: every run's best flown on each also_evaluate graph, one table per entry.
+  Json also = Json::array();
+  for (int q = 0; q < E; ++q) {
+    const EvaluationSpec& ev = t.also_evaluate[q];
+    const std::vector<Flight> bflights = fly_baselines(ev.baselines);
+    std::vector<Row> erows;
+    for (int k = 0; k < K; ++k) {
+      Row row;
+      row.name = t.methods[k].name;
+      row.optimizer = t.methods[k].optimizer->descriptor.name;
+      for (int r = 0; r < R; ++r) {
+        const Flight& f = runs[k * R + r].also[q];
+        if (f.flown) row.fitness.push_back(f.fitness);
+        row.flights.push_back(&f);
+      }
+      erows.push_back(row);
+    }
+    for (size_t b = 0; b < ev.baselines.size(); ++b) {
+      Row row;
+      row.name = ev.baselines[b].name;
+      row.optimizer = "baseline";
+      row.baseline = true;
+      row.fitness = {bflights[b].fitness};
+      row.flights = {&bflights[b]};
+      erows.push_back(row);
+    }
+    const Table tb = MakeTable(erows, ref, pair, false, R);
+    const std::string file = "comparison_" + ev.slug;
+    std::string eh = "# " + plan.name + ", re-evaluated: " + ev.name + "\n\n" +
+                     "Each run's best parameters (from the main comparison) flown once on the base graph with each "
+                     "method's own overrides, then " + ev.components.dump() + "; fitness: " + objective +
+                     " (minimised), a diverged flight gets the divergence penalty (" + Num(t.divergence_penalty) +
+                     " x (2 - fraction of the horizon flown)) and is counted. " + tests +
+                     (pair ? " SAE[i] and STE: mean ± std over the completed flights of the first tracking pair." : "") +
+                     "\n\n" + stamp;
+    folder.Write(file + ".md", eh + tb.md);
+    folder.Write(file + ".csv", tb.csv);
+    Json ej = {{"name", ev.name}, {"components", ev.components}, {"table", file + ".md"}};
+    Json em = Json::array();
+    for (int k = 0; k < K; ++k) {
+      Json mj = {{"name", t.methods[k].name}, {"optimizer", t.methods[k].optimizer->descriptor.name}};
+      for (auto it = tb.rows[k].begin(); it != tb.rows[k].end(); ++it) mj[it.key()] = it.value();
+      Json per_run = Json::array();
+      for (int r = 0; r < R; ++r) {
+        const RunRecord& rec = runs[k * R + r];
+        const Flight& f = rec.also[q];
+        Json pr = {{"seed", rec.seed}, {"fitness", f.flown ? Json(f.fitness) : Json()}};
+        if (f.flown) pr["outcome"] = f.outcome, pr["tracking"] = f.tracking;
+        per_run.push_back(pr);
+      }
+      mj["runs"] = per_run;
+      em.push_back(mj);
+    }
+    ej["methods"] = em;
+    Json eb = Json::array();
+    for (size_t b = 0; b < ev.baselines.size(); ++b) eb.push_back(BaselineJson(ev.baselines[b], bflights[b], tb.rows[K + b]));
+    ej["baselines"] = eb;
+    also.push_back(ej);
+  }
 
   Json out;
   out["task"] = "compare";
@@ -245,8 +539,10 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
   if (t.threshold) out["threshold"] = *t.threshold;
   out["seed"] = t.seed;
   out["threads"] = pool.size();
-  out["wall_time_s"] = wall;
+  out["wall_time_s"] = std::chrono::duration<double>(Clock::now() - start).count();
   out["methods"] = methods;
+  if (!t.baselines.empty()) out["baselines"] = baselines;
+  if (E) out["also_evaluate"] = also;
   if (!swarm_files.empty()) out["swarm_histories"] = swarm_files;
   return out;
 }

@@ -121,26 +121,37 @@ class FinalValue : public StepObserver {
 };
 }  // namespace
 
-CandidateResult EvaluateCandidate(const Experiment& e, GraphInstance& g, const double* x) {
-  const TaskSpec& t = e.task;
-  g.SetTunables(x);
+Evaluated EvaluateOn(const ObjectiveSpec& objective, double divergence_penalty, GraphInstance& g, const double* x,
+                     StepObserver* extra) {
+  if (x) g.SetTunables(x);
   double fitness;
-  Outcome o;
-  if (t.objective.metric == "signal") {
-    FinalValue fv(t.objective.signal_offset, t.objective.signal_size);
-    o = g.Run(&fv);
+  Evaluated ev;
+  ObserverList both;
+  auto run = [&](StepObserver* own) {
+    if (!extra) return g.Run(own);
+    both.Add(own);
+    both.Add(extra);
+    return g.Run(&both);
+  };
+  if (objective.metric == "signal") {
+    FinalValue fv(objective.signal_offset, objective.signal_size);
+    ev.outcome = run(&fv);
     fitness = fv.value();
   } else {
-    TrackingMetrics m(t.objective.pair);
-    o = g.Run(&m);
-    fitness = m.Scalar(t.objective.metric);
+    TrackingMetrics m(objective.pair);
+    ev.outcome = run(&m);
+    fitness = m.Scalar(objective.metric);
   }
-  if (o.reason == Outcome::Failed) throw RunError(o.message);
-  CandidateResult c;
-  c.fitness = PenalisedFitness(o, fitness, e.plan, t.divergence_penalty);
-  c.status = o.reason == Outcome::Diverged ? CICADA_EVAL_DIVERGED : CICADA_EVAL_COMPLETE;
+  if (ev.outcome.reason == Outcome::Failed) throw RunError(ev.outcome.message);
+  CandidateResult& c = ev.candidate;
+  c.fitness = PenalisedFitness(ev.outcome, fitness, g.plan(), divergence_penalty);
+  c.status = ev.outcome.reason == Outcome::Diverged ? CICADA_EVAL_DIVERGED : CICADA_EVAL_COMPLETE;
   if (!std::isfinite(c.fitness)) c.status = CICADA_EVAL_FAILED;
-  return c;
+  return ev;
+}
+
+CandidateResult EvaluateCandidate(const Experiment& e, GraphInstance& g, const double* x) {
+  return EvaluateOn(e.task.objective, e.task.divergence_penalty, g, x).candidate;
 }
 
 }  // namespace cicada::runtime

@@ -7,12 +7,16 @@
 //             best parameters by group, evaluations, wall time), history.csv, and the best
 //             candidate's timeseries.csv
 //   fit       an RBF network by symmetric fuzzy means from a CSV: model.json, selection.csv
-//   compare   K optimizers x R runs of the tune task at one equal evaluation budget: mean, std,
+//   compare   K methods x R runs of the tune task at one equal evaluation budget: mean, std,
 //             best, evaluations to a threshold, Student and Welch p-values against a reference
-//             method; comparison.md / .csv, convergence.csv / .png
+//             method; a method may change components and tunables of the graph; each run's best
+//             is re-flown for its tracking metrics; fixed-parameter baselines (one-sample
+//             p-values) and re-evaluation of the bests on other graphs (also_evaluate);
+//             comparison.md / .csv, comparison_<name>.md / .csv, convergence.csv / .png
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,10 +36,36 @@ struct ObjectiveSpec {
   int signal_offset = 0, signal_size = 1;
 };
 
+// A graph a compare task flies, with the task's objective and tracking pairs resolved on it
+// (signal offsets differ between graphs that differ in components).
+struct FlightGraph {
+  std::shared_ptr<const Plan> plan;
+  ObjectiveSpec objective;
+  std::vector<TrackingPair> tracking;
+};
+
 struct MethodSpec {  // one contestant of a compare task
   std::string name;
   const OptimizerFactory* optimizer = nullptr;
   Json params;
+  Json components = Json::object();  // per-method component overrides, as given
+  bool own_tunables = false;         // "tunables" given: replaces task.tunables for this method
+  FlightGraph graph;                 // the base graph with this method's overrides
+};
+
+// A fixed-parameter experiment from another config file, flown once (compare baselines).
+struct BaselineSpec {
+  std::string name;
+  std::string config;  // the path as given; relative to the compare config's folder
+  FlightGraph graph;
+};
+
+// Re-evaluation of every run's best on the base graph with further component overrides.
+struct EvaluationSpec {
+  std::string name, slug;               // slug: comparison_<slug>.md
+  Json components = Json::object();
+  std::vector<FlightGraph> graphs;      // one per method: method overrides, then these
+  std::vector<BaselineSpec> baselines;
 };
 
 struct TaskSpec {
@@ -53,6 +83,8 @@ struct TaskSpec {
   int runs = 20;
   std::string reference;            // the method the t-tests compare against
   std::optional<double> threshold;  // report evaluations needed to reach this fitness
+  std::vector<BaselineSpec> baselines;
+  std::vector<EvaluationSpec> also_evaluate;
 };
 
 // The fit task: data and the SFM model-selection options (no graph).
