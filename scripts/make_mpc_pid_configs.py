@@ -83,6 +83,46 @@ def main():
                     "tunables": tunables(), "max_evaluations": BUDGET, "seed": 1, "threads": 2}}
     write(cfg["name"], cfg)
 
+    for traj in ("spiral", "composite"):
+        for reduced in (True, False):
+            compare(traj, reduced)
+
+
+def methods(generations):
+    """CPSO with Table 12; PSO and GA at the same budget (2 x 25 particles = 50 flights per
+    generation). PSO keeps its literature defaults (Clerc's constriction-equivalent w = 0.7298,
+    c1 = c2 = 1.49618) with a 50-particle swarm; the GA its MATLAB-like defaults with P = 50 (its
+    elites are not re-evaluated, so it runs until the budget, not a generation count)."""
+    return [
+        {"name": "COOP-PSO", "optimizer": {"type": "cpso", "params": dict(TABLE12, generations=generations)}},
+        {"name": "GA", "optimizer": {"type": "ga", "params": {"population_size": 50, "generations": 100000}}},
+        {"name": "PSO", "optimizer": {"type": "pso", "params": {"swarm_size": 50, "generations": generations,
+                                                                  "vmax_fraction": 0.2}}},
+    ]
+
+
+def compare(trajectory, reduced):
+    runs, generations = (5, 40) if reduced else (20, 400)
+    budget = 50 * generations
+    suffix = "_reduced" if reduced else ""
+    table = {"spiral": "13 (and 15: robustness on the complex helical)", "composite": "14"}[trajectory]
+    what = (f"Reduced protocol ({runs} runs, {generations} generations = {budget} flights per run), minutes on 2 cores"
+            if reduced else f"Full protocol of the thesis ({runs} runs x {budget} flights per method)")
+    task = {"kind": "compare", "tracking": tracking(), "objective": objective(),
+            "methods": methods(generations), "runs": runs, "reference": "COOP-PSO",
+            "max_evaluations": budget, "tunables": tunables(), "seed": 131, "threads": 2,
+            "baselines": [{"name": "PID", "config": f"quadrotor_pid_cascade_{trajectory}_rk4.json"}]}
+    if trajectory == "spiral":
+        task["also_evaluate"] = [{"name": "complex_helical",
+                                  "components": {"ref": {"type": "complex_helical"},
+                                                 "plant": {"params": {"x0": 0.0, "y0": 0.0, "z0": 0.0}}},
+                                  "baselines": [{"name": "PID", "config": "quadrotor_pid_cascade_complex_helical_rk4.json"}]}]
+    cfg = {"name": f"compare_mpc_pid_{trajectory}{suffix}",
+           "description": f"Thesis Table {table}: the MPC-PID tuned on the 80 s {trajectory} by cooperative PSO (Table 12), GA and PSO at equal budgets, fitness eq. (131), t-tests against COOP-PSO; the hand-tuned PID cascade as the fixed baseline (one-sample t-test). {what}. See docs/mpc-pid.md and docs/results/.",
+           **graph(trajectory, {"type": "mpc_pid", "params": {"dt": 0.01}}), "task": task}
+    cfg["simulation"]["log"] = []  # the compare task reports metrics; flights are re-run for plots on demand
+    write(cfg["name"], cfg)
+
 
 if __name__ == "__main__":
     main()
