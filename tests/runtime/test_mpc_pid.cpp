@@ -3,6 +3,8 @@
 // equilibrium, it tracks the composite trajectory, and an unstable PID discretisation is a
 // diverged candidate rather than an error.
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -124,4 +126,27 @@ TEST_CASE("mpc_pid rejects an unstable PID discretisation as a diverged candidat
   Ran r = Simulate(Flight("spiral", "\"x0\": 0.5, \"z0\": 1", "\"N_phi\": 250", 1.0));
   CHECK(r.outcome.reason == Outcome::Diverged);
   CHECK(r.outcome.message.find("N*dt = 2.5") != std::string::npos);
+}
+
+TEST_CASE("a cooperative tuning of mpc_pid writes each swarm's history by group name and the per-axis error") {
+  // configs/quadrotor_mpc_pid_spiral_tune_cpso.json cut to 2 generations (100 flights of 10 s).
+  const std::string out = TempDir("mpc-tune");
+  CommandResult r = Cli("run '" + std::string(CICADA_SOURCE_DIR) + "/configs/quadrotor_mpc_pid_spiral_tune_cpso.json'"
+                        " --set task.optimizer.params.generations=2 --set task.max_evaluations=100"
+                        " --set simulation.t_end=10 --out '" + out + "/run'");
+  REQUIRE_MESSAGE(r.status == 0, r.output);
+  std::ifstream swarms(out + "/run/swarms.csv");
+  std::string header, row;
+  std::getline(swarms, header);
+  CHECK(header == "generation,swarm0,swarm1");
+  int rows = 0;
+  while (std::getline(swarms, row)) ++rows;
+  CHECK(rows == 2);
+  std::ifstream gp(out + "/run/swarms.gp");
+  const std::string script((std::istreambuf_iterator<char>(gp)), std::istreambuf_iterator<char>());
+  CHECK(script.find("swarm 0 (mpc)") != std::string::npos);
+  CHECK(script.find("swarm 1 (pid)") != std::string::npos);
+  std::ifstream err(out + "/run/error.gp");
+  const std::string error_script((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  CHECK(error_script.find("ref.position[2] - plant.position[2]") != std::string::npos);
 }

@@ -101,3 +101,24 @@ void PlotPath3d(RunFolder& folder, const std::string& csv, const std::vector<int
 }
 
 }  // namespace cicada::runtime
+
+namespace cicada::runtime {
+
+void PlotTrackingError(RunFolder& folder, const std::string& csv, const std::vector<int>& rc,
+                       const std::vector<int>& yc, const std::vector<std::string>& titles, const std::string& png) {
+  const size_t n = rc.size();
+  std::string gp = "set datafile separator ','\nset terminal pngcairo size 900," + std::to_string(220 * n + 60) +
+                   " noenhanced\nset output " + Quote(png) + "\nset grid\nset multiplot layout " +
+                   std::to_string(n) + ",1\nset key top right\n";
+  for (size_t i = 0; i < n; ++i) {
+    gp += std::string(i + 1 == n ? "set xlabel 't [s]'\n" : "unset xlabel\n") + "plot " + Quote(csv) + " using 1:($" +
+          std::to_string(rc[i]) + " - $" + std::to_string(yc[i]) + ") skip 1 with lines lw 2 title " +
+          Quote(titles[i]) + "\n";
+  }
+  gp += "unset multiplot\n";
+  std::string script = png.substr(0, png.rfind('.')) + ".gp";
+  folder.Write(script, gp);
+  RunGnuplot(folder, script);
+}
+
+}  // namespace cicada::runtime

@@ -401,40 +401,11 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
   // per generation, one file and plot per such method (as the thesis's Fig. 28).
   Json swarm_files = Json::array();
   for (int k = 0; k < K; ++k) {
-    const Json& first = runs[k * R].result.report;
-    if (!first.contains("swarms") || !first["swarms"].is_array() || first["swarms"].empty()) continue;
-    const size_t S = first["swarms"].size();
-    size_t G = SIZE_MAX;
-    for (int r = 0; r < R; ++r) {
-      const Json& sw = runs[k * R + r].result.report["swarms"];
-      for (size_t q = 0; q < S && q < sw.size(); ++q) G = std::min(G, sw[q]["history"].size());
-    }
-    if (G == SIZE_MAX || G == 0) continue;
     std::string slug;
     for (char c : t.methods[k].name) slug += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
-    std::string csvs = "generation";
-    std::vector<std::string> names;
-    for (size_t q = 0; q < S; ++q) {
-      std::string label = first["swarms"][q].contains("group") ? first["swarms"][q]["group"].dump() : std::to_string(q);
-      names.push_back("swarm " + std::to_string(q) + " (group " + label + ")");
-      csvs += ",swarm" + std::to_string(q);
-    }
-    csvs += "\n";
-    for (size_t g = 0; g < G; ++g) {
-      csvs += std::to_string(g);
-      for (size_t q = 0; q < S; ++q) {
-        double sum = 0;
-        int n = 0;
-        for (int r = 0; r < R; ++r) {
-          const Json& h = runs[k * R + r].result.report["swarms"][q]["history"][g]["best"];
-          if (h.is_number()) sum += h.get<double>(), ++n;
-        }
-        csvs += "," + (n ? Num(sum / n) : std::string(""));
-      }
-      csvs += "\n";
-    }
-    folder.Write("swarms_" + slug + ".csv", csvs);
-    PlotColumns(folder, "swarms_" + slug + ".csv", names, "generation", "mean best fitness over runs", "swarms_" + slug + ".png");
+    std::vector<const Json*> reports;
+    for (int r = 0; r < R; ++r) reports.push_back(&runs[k * R + r].result.report);
+    if (!WriteSwarmHistories(folder, reports, t.methods[k].graph.plan->group_names, "swarms_" + slug)) continue;
     swarm_files.push_back("swarms_" + slug + ".csv");
   }
 

@@ -1,6 +1,9 @@
 #include "task_support.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 
 #include "cicada/runtime/plots.hpp"
 
@@ -69,8 +72,8 @@ void WriteRecorded(RunFolder& folder, const RecordedRun& r, Json& metrics) {
   for (auto& m : r.metrics) tr.push_back(m->ToJson()), pairs.push_back(m->pair());
   metrics["tracking"] = tr;
   PlotTimeSeries(folder, "timeseries.csv", Headers(*r.series), Panels(*r.series, pairs), "timeseries.png");
-  // A 3-D path for every three-element tracking pair that was logged (a flight against its
-  // reference): flight.png, flight_2.png, ...
+  // A 3-D path and the per-axis error for every three-element tracking pair that was logged (a
+  // flight against its reference): flight.png and error.png, flight_2.png and error_2.png, ...
   int n3 = 0;
   const auto& cols = r.series->columns();
   auto column_of = [&](const std::string& name) {
@@ -83,14 +86,66 @@ void WriteRecorded(RunFolder& folder, const RecordedRun& r, Json& metrics) {
     int rc = column_of(p.reference + "[0]"), yc = column_of(p.output + "[0]");
     if (rc < 0 || yc < 0) continue;
     ++n3;
+    const std::string suffix = n3 == 1 ? "" : "_" + std::to_string(n3);
     PlotPath3d(folder, "timeseries.csv", {rc, rc + 1, rc + 2}, {yc, yc + 1, yc + 2}, p.reference, p.output,
-               n3 == 1 ? "flight.png" : "flight_" + std::to_string(n3) + ".png");
+               "flight" + suffix + ".png");
+    std::vector<std::string> titles;
+    for (int i = 0; i < 3; ++i)
+      titles.push_back(p.reference + "[" + std::to_string(i) + "] - " + p.output + "[" + std::to_string(i) + "]");
+    PlotTrackingError(folder, "timeseries.csv", {rc, rc + 1, rc + 2}, {yc, yc + 1, yc + 2}, titles,
+                      "error" + suffix + ".png");
   }
 }
 
 
 
 
+
+bool WriteSwarmHistories(RunFolder& folder, const std::vector<const Json*>& reports,
+                         const std::vector<std::string>& group_names, const std::string& stem) {
+  if (reports.empty()) return false;
+  const Json& first = *reports[0];
+  if (!first.contains("swarms") || !first["swarms"].is_array() || first["swarms"].empty()) return false;
+  const size_t S = first["swarms"].size();
+  size_t G = SIZE_MAX;
+  for (const Json* r : reports) {
+    const Json& sw = (*r)["swarms"];
+    for (size_t q = 0; q < S && q < sw.size(); ++q) G = std::min(G, sw[q]["history"].size());
+  }
+  if (G == SIZE_MAX || G == 0) return false;
+  std::string csv = "generation";
+  std::vector<std::string> names;
+  for (size_t q = 0; q < S; ++q) {
+    const Json& g = first["swarms"][q].contains("group") ? first["swarms"][q]["group"] : Json();
+    std::string label = std::to_string(q);
+    if (g.is_number_integer() && g.get<long>() >= 0 && g.get<size_t>() < group_names.size())
+      label = group_names[g.get<size_t>()];
+    else if (!g.is_null())
+      label = g.dump();
+    names.push_back("swarm " + std::to_string(q) + " (" + label + ")");
+    csv += ",swarm" + std::to_string(q);
+  }
+  csv += "\n";
+  char buf[32];
+  for (size_t g = 0; g < G; ++g) {
+    csv += std::to_string(g);
+    for (size_t q = 0; q < S; ++q) {
+      double sum = 0;
+      int n = 0;
+      for (const Json* r : reports) {
+        const Json& h = (*r)["swarms"][q]["history"][g]["best"];
+        if (h.is_number()) sum += h.get<double>(), ++n;
+      }
+      std::snprintf(buf, sizeof buf, "%.12g", n ? sum / n : 0.0);
+      csv += "," + (n ? std::string(buf) : std::string(""));
+    }
+    csv += "\n";
+  }
+  folder.Write(stem + ".csv", csv);
+  PlotColumns(folder, stem + ".csv", names, "generation",
+              reports.size() == 1 ? "swarm best fitness" : "mean best fitness over runs", stem + ".png");
+  return true;
+}
 
 SearchSpace MakeSearchSpace(const Plan& plan) {
   SearchSpace space;

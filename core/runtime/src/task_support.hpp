@@ -26,6 +26,13 @@ RecordedRun Record(const Experiment& e, const std::vector<double>* tunables);
 // timeseries.csv, its plot, and metrics["tracking"].
 void WriteRecorded(RunFolder& folder, const RecordedRun& r, Json& metrics);
 
+// A cooperative optimizer's per-swarm histories (report["swarms"][q]["history"][g]["best"]): the
+// mean over `reports` of each swarm's best per generation, written as <stem>.csv and plotted as
+// <stem>.png (the thesis's Fig. 28), each swarm labelled by its group's name. Returns false (and
+// writes nothing) when the reports carry no swarm histories.
+bool WriteSwarmHistories(RunFolder& folder, const std::vector<const Json*>& reports,
+                         const std::vector<std::string>& group_names, const std::string& stem);
+
 // The search space of the plan's tunables.
 SearchSpace MakeSearchSpace(const Plan& plan);
 // Simulates one candidate on a graph and returns its (penalised) fitness; throws RunError when a

@@ -58,6 +58,8 @@ Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
   }
   folder.Write("history.csv", hist);
   PlotConvergence(folder, "history.csv", "convergence.png");
+  // A cooperative optimizer's swarms, each swarm's best per generation (as the thesis's Fig. 28).
+  if (WriteSwarmHistories(folder, {&r.report}, plan.group_names, "swarms")) m["swarms_file"] = "swarms.csv";
 
   // Fly the best candidate once more and record it.
   RecordedRun best = Record(e, &r.best_x);

@@ -32,3 +32,10 @@ void PlotPath3d(RunFolder& folder, const std::string& csv, const std::vector<int
                 const std::vector<int>& output_columns, const std::string& reference_title,
                 const std::string& output_title, const std::string& png);
 }  // namespace cicada::runtime
+
+namespace cicada::runtime {
+// The tracking error per element, reference column minus output column against t, one panel per
+// element (the thesis's per-axis error figures, e.g. Figs. 15 and 17). rc, yc: 1-based columns.
+void PlotTrackingError(RunFolder& folder, const std::string& csv, const std::vector<int>& rc,
+                       const std::vector<int>& yc, const std::vector<std::string>& titles, const std::string& png);
+}  // namespace cicada::runtime
