@@ -11,8 +11,11 @@ ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 MODELS = {f"model_h_{a}": f"configs/models/rbf_backstepping/h_{a}.json"
           for a in ("x", "y", "z", "phi", "theta", "psi")}
 # Table 11 physics with Table 7's drag magnitudes (ERRATA Q13), as configs/quadrotor_backstepping_spiral.json.
-PLANT = {"Kx": 0.096, "Ky": 0.222, "Kz": 0.092, "Kphi": 0.06, "Ktheta": 0.06, "Kpsi": 0.02,
-         "x0": 0.0, "y0": 0.0, "z0": 0.0}
+DRAG = {"Kx": 0.096, "Ky": 0.222, "Kz": 0.092, "Kphi": 0.06, "Ktheta": 0.06, "Kpsi": 0.02}
+# At rest at the reference's initial point, so STE measures tracking rather than a start transient
+# (the thesis prints no initial state; its STE of 7.5-9.9 m leaves no room for the 1.1 m offset
+# of a start at the origin). The complex trajectory starts at the origin.
+START = {"spiral": {"x0": 0.5, "y0": 0.0, "z0": 1.0}, "complex": {"x0": 0.0, "y0": 0.0, "z0": 0.0}}
 CONNECTIONS = [
     "reference.position -> controller.position_ref", "reference.velocity -> controller.velocity_ref",
     "reference.acceleration -> controller.acceleration_ref", "reference.yaw -> controller.yaw_ref",
@@ -34,7 +37,7 @@ def compare(trajectory, reduced):
         "components": {
             "reference": {"type": trajectory},
             "controller": {"type": "backstepping", "params": {"dt": 0.1}},
-            "plant": {"type": "quadrotor", "params": PLANT},
+            "plant": {"type": "quadrotor", "params": dict(DRAG, **START[trajectory])},
         },
         "connections": CONNECTIONS,
         "simulation": {"t_end": 80.0, "dt": 0.01, "log": []},
