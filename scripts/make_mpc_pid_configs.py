@@ -102,7 +102,7 @@ def methods(generations):
 
 
 def compare(trajectory, reduced):
-    runs, generations = (5, 40) if reduced else (20, 400)
+    runs, generations = (20, 40) if reduced else (20, 400)
     budget = 50 * generations
     suffix = "_reduced" if reduced else ""
     table = {"spiral": "13 (and 15: robustness on the complex helical)", "composite": "14"}[trajectory]

@@ -25,7 +25,7 @@ BOUNDS = {f"controller.k{i}": [0.1, 10.0] for i in range(1, 13)}
 
 
 def compare(trajectory, reduced):
-    runs, swarm, generations = (5, 20, 20) if reduced else (20, 40, 50)
+    runs, swarm, generations = (20, 20, 20) if reduced else (20, 40, 50)
     budget = swarm * generations
     pso = {"type": "pso", "params": {"swarm_size": swarm, "generations": generations}}
     table = {"spiral": 9, "complex": 10}[trajectory]
