@@ -2,10 +2,12 @@
 //  (a) SFM with the full model-selection search s = 4..50 (50/25/25 split) on 10,000 two-input
 //      samples, for two data sets: "trajectory" (quadrotor-like (x, xdot) pairs along a flight,
 //      the kind of data of section 5.1.3.2) and "uniform" (samples filling the whole input square,
-//      the worst case: the centre count grows like s^2). 1 and 2 threads.
+//      the worst case: the centre count grows like s^2). 1 and 2 threads (the fit task's default
+//      is 1, task.threads or --threads raise it).
 //  (b) ASFM update time per sample on the NARX system of eq. (176) with the 5 inputs of eq. (178),
 //      Table 16 parameters (N_d = 1000, N_s = 200, lambda = 1) and s = 11 so that about 100
-//      centres are active.
+//      centres are active. Besides the mean over all steps: the median RLS-only step and the mean
+//      step that carries a structural change (and so the window re-solve).
 // Wall and CPU (all threads of the process) times; medians of several runs.
 //   usage: bench_fuzzy_means [runs=5] [asfm_fuzzy_sets=11]
 #include <algorithm>
@@ -112,7 +114,7 @@ void BenchAsfm(int runs, int fuzzy_sets) {
   cn::AsfmOptions o;  // Table 16: N_d = 1000, N_s = 200, lambda = 1
   o.fuzzy_sets = fuzzy_sets;
   const int warm = 10000;
-  std::vector<double> per_sample, rls_only;
+  std::vector<double> per_sample, rls_only, structural;
   int centres = 0;
   long changes = 0;
   for (int r = 0; r < runs; ++r) {
@@ -120,26 +122,30 @@ void BenchAsfm(int runs, int fuzzy_sets) {
     for (int k = 0; k < warm; ++k) a.Update(x.row(k), y.row(k));
     const long changes0 = a.structural_changes();
     std::vector<double> step_us;
+    double structural_us = 0;
     step_us.reserve(x.rows() - warm);
     const auto t0 = Clock::now();
     for (Eigen::Index k = warm; k < x.rows(); ++k) {
       const auto s0 = Clock::now();
       const auto st = a.Update(x.row(k), y.row(k));
-      if (!st.added && !st.removed)
-        step_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - s0).count());
+      const double us = std::chrono::duration<double, std::micro>(Clock::now() - s0).count();
+      if (!st.added && !st.removed) step_us.push_back(us);
+      else structural_us += us;
     }
     per_sample.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count() /
                          static_cast<double>(x.rows() - warm));
     rls_only.push_back(Median(step_us));
+    structural.push_back(structural_us / std::max<long>(1, a.structural_changes() - changes0));
     centres = a.centres();
     changes = a.structural_changes() - changes0;
   }
   std::printf(
       "(b) ASFM 5 inputs, s=%d, N_d=%ld, N_s=%d, lambda=%g: %d centres at the end, %ld structural "
       "changes in %ld timed samples; median over runs of the mean update %.2f us/sample (all "
-      "steps), median RLS-only step %.2f us\n",
+      "steps), median RLS-only step %.2f us, mean step with a structural change (window "
+      "re-solve) %.0f us\n",
       o.fuzzy_sets, static_cast<long>(o.n_d), o.n_s, o.lambda, centres, changes,
-      static_cast<long>(x.rows() - warm), Median(per_sample), Median(rls_only));
+      static_cast<long>(x.rows() - warm), Median(per_sample), Median(rls_only), Median(structural));
 }
 
 }  // namespace
@@ -151,7 +157,8 @@ int main(int argc, char** argv) {
   BenchSfm("trajectory", x, y, 1, runs);
   BenchSfm("trajectory", x, y, 2, runs);
   UniformData(x, y);
-  BenchSfm("uniform", x, y, 2, std::min(runs, 2));
+  BenchSfm("uniform", x, y, 2, std::min(runs, 3));
+  BenchSfm("uniform", x, y, 1, std::min(runs, 2));  // the fit task's default thread count
   BenchAsfm(runs, argc > 2 ? std::atoi(argv[2]) : 11);
   return 0;
 }

@@ -2,6 +2,10 @@
 // squares, drift tracking, and the numerical guards.
 #include <doctest/doctest.h>
 
+#include <Eigen/LU>
+#include <Eigen/QR>
+
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -223,4 +227,54 @@ TEST_CASE("ASFM refuses bad samples and bad options") {
   b.Update(Row({5.0}), Row({1.0}));
   b.Update(Row({6.0}), Row({1.0}));
   CHECK(b.centres() == 1);
+}
+
+TEST_CASE("after every structural change W and P are the ridge least squares of the window (eqs. 150-152)") {
+  // The window's design matrix is kept up to date sample by sample (rows as samples arrive,
+  // columns as centres come and go). Check it against a from-scratch solve over the last N_s
+  // samples, right after each change, for additions and removals alike.
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0, 1);
+  cn::AsfmOptions o;
+  o.fuzzy_sets = 7;
+  o.n_d = 60;  // short, so that centres also go
+  o.n_s = 40;
+  cn::AdaptiveSfm a(Box(2, 0, 1), 1, o);
+  std::vector<Eigen::RowVectorXd> xs, ys;
+  int added = 0, removed = 0, checked = 0;
+  for (int k = 0; k < 1500; ++k) {
+    // A wandering operating point: the visited region drifts, so centres are added and dropped.
+    const double cx = 0.5 + 0.4 * std::sin(0.004 * k), cy = 0.5 + 0.4 * std::cos(0.0031 * k);
+    const Eigen::RowVectorXd x = Row({std::clamp(cx + 0.1 * (u(rng) - 0.5), 0.0, 1.0),
+                                      std::clamp(cy + 0.1 * (u(rng) - 0.5), 0.0, 1.0)});
+    const Eigen::RowVectorXd y = Row({F(x[0], x[1], 0)});
+    xs.push_back(x);
+    ys.push_back(y);
+    const auto st = a.Update(x, y);
+    added += st.added;
+    removed += st.removed;
+    if (!(st.added || st.removed) || k < o.n_s || checked >= 40) continue;
+    ++checked;
+    const auto model = a.Model();
+    Eigen::MatrixXd wx(o.n_s, 2), wy(o.n_s, 1);
+    for (int r = 0; r < o.n_s; ++r) {
+      wx.row(r) = xs[xs.size() - o.n_s + r];
+      wy.row(r) = ys[ys.size() - o.n_s + r];
+    }
+    const Eigen::MatrixXd z = cn::ActivationMatrix(model.scaling().NormaliseRows(wx), model.centres());
+    const double eps = std::max(o.ridge_absolute, o.ridge_relative * z.colwise().squaredNorm().mean());
+    const Eigen::Index l = z.cols();
+    Eigen::MatrixXd za(o.n_s + l, l), ya = Eigen::MatrixXd::Zero(o.n_s + l, 1);
+    za << z, std::sqrt(eps) * Eigen::MatrixXd::Identity(l, l);
+    ya.topRows(o.n_s) = wy;
+    const Eigen::MatrixXd w_ref = za.completeOrthogonalDecomposition().solve(ya);
+    const Eigen::MatrixXd p_ref = (z.transpose() * z + eps * Eigen::MatrixXd::Identity(l, l)).inverse();
+    CAPTURE(k);
+    CHECK((model.weights() - w_ref).norm() <= 1e-9 * w_ref.norm());
+    CHECK((a.p() - p_ref).norm() <= 1e-8 * p_ref.norm());
+  }
+  MESSAGE(added << " additions, " << removed << " removals, " << checked << " re-solves checked");
+  CHECK(added > 5);
+  CHECK(removed > 5);
+  CHECK(checked >= 10);
 }

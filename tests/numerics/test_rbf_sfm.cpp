@@ -2,6 +2,9 @@
 // checked against brute-force references written from the equations.
 #include <doctest/doctest.h>
 
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -217,6 +220,54 @@ TEST_CASE("least squares solvers agree, and rank deficiency is survived") {
   CHECK(w.allFinite());
   CHECK(std::abs(w(7, 0) - w(3, 0)) < 1e-8);
   CHECK((z.transpose() * (z * w - y)).norm() < 1e-9);
+}
+
+TEST_CASE("Auto least squares (refined normal equations) agrees with Householder QR to rounding") {
+  // An SFM design matrix of the ill-conditioned kind the model search meets at large s.
+  Eigen::MatrixXd x, y;
+  UniformData(3000, 2, 31, x, y);
+  const Eigen::MatrixXd xn = cn::InputScaling::FromData(x).NormaliseRows(x);
+  for (int s : {8, 20, 36}) {
+    CAPTURE(s);
+    const Eigen::MatrixXd z = cn::ActivationMatrix(xn, cn::SelectCentres(xn, s));
+    const auto hh = cn::SolveLeastSquares(z, y, cn::LeastSquaresSolver::HouseholderQr);
+    const auto ts = cn::SolveLeastSquares(z, y, cn::LeastSquaresSolver::TallSkinnyQr);
+    const auto au = cn::SolveLeastSquares(z, y, cn::LeastSquaresSolver::Auto);
+    const double qr_spread = (ts - hh).norm() / hh.norm();  // how much two QRs differ
+    MESSAGE("s = " << s << ", L = " << z.cols() << ": |auto - hh| / |hh| = " << (au - hh).norm() / hh.norm()
+                   << ", |tsqr - hh| / |hh| = " << qr_spread);
+    CHECK((au - hh).norm() <= std::max(1e-12, 20 * qr_spread) * hh.norm());
+    CHECK((z * au - y).norm() == doctest::Approx((z * hh - y).norm()).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("Auto least squares falls back to a QR when the normal equations are too ill-conditioned") {
+  // Z = U diag(1 .. 1e-8) V^T with random orthonormal U, V: cond(Z) = 1e8, so cond(Z)^2 u > 1 and
+  // the refinement of the normal equations diverges (a mere column scaling would not do: Cholesky
+  // is blind to it). The answer must be the QR's all the same.
+  std::mt19937_64 rng(12);
+  std::normal_distribution<double> g;
+  Eigen::MatrixXd a(300, 17), b(17, 17), y(300, 1);
+  for (int r = 0; r < 300; ++r) {
+    for (int c = 0; c < 17; ++c) a(r, c) = g(rng);
+    y(r, 0) = g(rng);
+  }
+  for (int r = 0; r < 17; ++r)
+    for (int c = 0; c < 17; ++c) b(r, c) = g(rng);
+  const Eigen::MatrixXd u = Eigen::HouseholderQR<Eigen::MatrixXd>(a).householderQ() * Eigen::MatrixXd::Identity(300, 17);
+  const Eigen::MatrixXd v = Eigen::HouseholderQR<Eigen::MatrixXd>(b).householderQ();
+  Eigen::VectorXd sv(17);
+  for (int c = 0; c < 17; ++c) sv[c] = std::pow(10.0, -0.5 * c);
+  const Eigen::MatrixXd z = u * sv.asDiagonal() * v.transpose();
+  const auto hh = cn::SolveLeastSquares(z, y, cn::LeastSquaresSolver::HouseholderQr);
+  const auto au = cn::SolveLeastSquares(z, y, cn::LeastSquaresSolver::Auto);
+  // Forward error of a backward-stable solution: about cond(Z) u = 1e-8 relative.
+  CHECK((au - hh).norm() <= 1e-6 * hh.norm());
+  // The refined normal equations would be off by O(1) here.
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(17, 17);
+  gram.selfadjointView<Eigen::Lower>().rankUpdate(z.transpose());
+  const Eigen::MatrixXd ne = gram.selfadjointView<Eigen::Lower>().llt().solve(z.transpose() * y);
+  CHECK((ne - hh).norm() > 1e-3 * hh.norm());
 }
 
 TEST_CASE("deterministic train / validation / test split") {

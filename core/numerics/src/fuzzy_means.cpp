@@ -1,6 +1,7 @@
 #include "cicada/numerics/fuzzy_means.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -8,6 +9,7 @@
 #include <string>
 #include <thread>
 
+#include <Eigen/Cholesky>
 #include <Eigen/QR>
 
 namespace cicada::numerics {
@@ -188,20 +190,30 @@ int CentreGrid::FindCovering(const double* xn) const {
 std::pair<int, double> CentreGrid::FindNearest(const double* xn) const {
   if (size() == 0) return {-1, std::numeric_limits<double>::infinity()};
   const int s1 = partition_.s - 1;
-  std::vector<double> u(n_);
+  double u_stack[64];
+  int j_stack[64];
+  std::vector<double> u_heap;
+  std::vector<int> j_heap;
+  double* u = u_stack;
+  int* j = j_stack;
+  if (n_ > 64) {
+    u_heap.resize(n_);
+    j_heap.resize(n_);
+    u = u_heap.data();
+    j = j_heap.data();
+  }
   for (int i = 0; i < n_; ++i) u[i] = xn[i] * s1;
-  std::vector<int> j(n_);
-  NearestCell(xn, j.data());
+  NearestCell(xn, j);
   // The lattice is separable, so the clamped rounding is the nearest lattice point of the box;
   // if it is selected, it is the nearest selected one.
-  int best = Find(j.data());
+  int best = Find(j);
   double best2;
   if (best >= 0) {
-    best2 = Rd2Grid(u.data(), j.data());
+    best2 = Rd2Grid(u, j);
   } else {
     best2 = std::numeric_limits<double>::infinity();
     for (int l = 0; l < size(); ++l) {
-      const double d2 = Rd2Grid(u.data(), &indices_[static_cast<size_t>(l) * n_]);
+      const double d2 = Rd2Grid(u, &indices_[static_cast<size_t>(l) * n_]);
       if (d2 < best2) {
         best2 = d2;
         best = l;
@@ -243,8 +255,8 @@ namespace {
 // Tall-skinny QR (Demmel et al. 2012, flat tree of height one): Householder QR of row blocks of
 // [Z Y] small enough to stay in cache, then Householder QR of the stacked triangular factors.
 // Q is never formed; the last columns carry Q^T Y along. Backward stable like one big Householder
-// QR, and two to three times faster for the K >> L matrices of SFM. Returns false when the
-// triangular factor looks rank deficient (its diagonal spans more than 1e10).
+// QR. Returns false when the triangular factor looks rank deficient (its diagonal spans more than
+// 1e10).
 bool TallSkinnyQrSolve(const Eigen::Ref<const Eigen::MatrixXd>& z,
                        const Eigen::Ref<const Eigen::MatrixXd>& y, Eigen::MatrixXd& w) {
   const Eigen::Index l = z.cols(), m = y.cols(), k = z.rows();
@@ -271,17 +283,74 @@ bool TallSkinnyQrSolve(const Eigen::Ref<const Eigen::MatrixXd>& z,
   return w.allFinite();
 }
 
-}  // namespace
+// Least squares through the normal equations, refined to the accuracy of a QR solution.
+//
+// G = Z^T Z comes from one symmetric rank-K update (K L^2 flops, against 2 K L^2 for Householder
+// QR) and is factorised by Cholesky, G = C C^T. The first solution W = G^-1 Z^T Y carries an error
+// of order cond(Z)^2 u; fixed-precision iterative refinement, W += G^-1 Z^T (Y - Z W), shrinks it
+// by a factor of about cond(Z)^2 u per step until it reaches the rounding floor of the residual
+// computation, which is the accuracy of a backward-stable QR solution (Bjorck, Numerical Methods
+// for Least Squares Problems, 1996, sect. 2.9). The loop stops when a correction is no longer at
+// most half the previous one. The result is accepted only if, at that point, the last correction is
+// below 256 u span ||W|| (span = max/min of diag C, a lower bound of cond(Z); the floor observed on
+// SFM design matrices is 10-20 u span), which rules out a slowly converging refinement. Returns
+// false (the caller then uses a QR) when Cholesky fails, the diagonal spans more than 1e10 (as for
+// the QR), or the refinement does not settle within 30 steps.
+//
+// `gram` is caller-owned scratch of at least L * L doubles.
+bool RefinedNormalEquationsSolve(const Eigen::Ref<const Eigen::MatrixXd>& z,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& y, Eigen::MatrixXd& w,
+                                 Eigen::MatrixXd& gram) {
+  const Eigen::Index k = z.rows(), l = z.cols(), m = y.cols();
+  if (gram.size() < l * l) gram.resize(l * l, 1);
+  Eigen::Map<Eigen::MatrixXd> g(gram.data(), l, l);
+  g.triangularView<Eigen::Lower>().setZero();
+  g.selfadjointView<Eigen::Lower>().rankUpdate(z.transpose());
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(g);  // in place: g's lower triangle becomes C
+  if (llt.info() != Eigen::Success) return false;
+  const Eigen::VectorXd d = g.diagonal();
+  if (!d.allFinite() || !(d.minCoeff() > 1e-10 * d.maxCoeff())) return false;
+  const double u = std::numeric_limits<double>::epsilon() / 2;
+  const double floor = 256 * u * (d.maxCoeff() / d.minCoeff());
+  w.noalias() = z.transpose() * y;
+  llt.solveInPlace(w);
+  // One pass over Z per step: r = Y - Z W and Z^T r block by block, so that a block of rows is read
+  // from memory once and from cache the second time (Z is up to 28 MB here).
+  const Eigen::Index rows_per_block = 128;
+  Eigen::MatrixXd r(std::min(k, rows_per_block), m), step(l, m);
+  double previous = std::numeric_limits<double>::infinity();
+  for (int it = 0; it < 30; ++it) {
+    step.setZero();
+    for (Eigen::Index r0 = 0; r0 < k; r0 += rows_per_block) {
+      const Eigen::Index nr = std::min(rows_per_block, k - r0);
+      const auto zb = z.middleRows(r0, nr);
+      auto rb = r.topRows(nr);
+      rb = y.middleRows(r0, nr);
+      rb.noalias() -= zb * w;
+      step.noalias() += zb.transpose() * rb;
+    }
+    llt.solveInPlace(step);
+    w += step;
+    const double sn = step.norm(), wn = w.norm();
+    if (!std::isfinite(sn) || !std::isfinite(wn)) return false;
+    if (sn <= u * wn) return true;
+    if (sn > 0.5 * previous) return sn <= floor * wn;  // no longer contracting: at the rounding floor
+    previous = sn;
+  }
+  return false;
+}
 
-Eigen::MatrixXd SolveLeastSquares(const Eigen::Ref<const Eigen::MatrixXd>& z,
-                                  const Eigen::Ref<const Eigen::MatrixXd>& y,
-                                  LeastSquaresSolver solver) {
+Eigen::MatrixXd SolveLeastSquaresWith(const Eigen::Ref<const Eigen::MatrixXd>& z,
+                                      const Eigen::Ref<const Eigen::MatrixXd>& y, LeastSquaresSolver solver,
+                                      Eigen::MatrixXd& gram) {
   if (z.rows() != y.rows()) throw std::invalid_argument("SolveLeastSquares: row count mismatch");
   if (z.cols() == 0) return Eigen::MatrixXd(0, y.cols());
   switch (solver) {
-    case LeastSquaresSolver::Auto: {
+    case LeastSquaresSolver::Auto:
+    case LeastSquaresSolver::TallSkinnyQr: {
       if (z.rows() >= z.cols()) {
         Eigen::MatrixXd w;
+        if (solver == LeastSquaresSolver::Auto && RefinedNormalEquationsSolve(z, y, w, gram)) return w;
         if (TallSkinnyQrSolve(z, y, w)) return w;
       }
       return z.completeOrthogonalDecomposition().solve(y);
@@ -294,6 +363,15 @@ Eigen::MatrixXd SolveLeastSquares(const Eigen::Ref<const Eigen::MatrixXd>& z,
       return z.householderQr().solve(y);
   }
   throw std::invalid_argument("SolveLeastSquares: unknown solver");
+}
+
+}  // namespace
+
+Eigen::MatrixXd SolveLeastSquares(const Eigen::Ref<const Eigen::MatrixXd>& z,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& y,
+                                  LeastSquaresSolver solver) {
+  Eigen::MatrixXd gram;
+  return SolveLeastSquaresWith(z, y, solver, gram);
 }
 
 namespace {
@@ -314,11 +392,25 @@ Eigen::MatrixXd Rows(const Eigen::Ref<const Eigen::MatrixXd>& m, const std::vect
   return out;
 }
 
+// Scratch memory of one training thread, reused from one candidate s to the next: the design
+// matrix (then the validation activations) and the Gram matrix. Allocating them afresh for every s
+// made the kernel fault in about 0.5 GB of new pages per search (perf: some 10 % of the time in the
+// page-fault path on the 2-core VM).
+struct Scratch {
+  Eigen::MatrixXd z, gram;
+  Eigen::Map<Eigen::MatrixXd> Matrix(Eigen::Index rows, Eigen::Index cols) {
+    if (z.size() < rows * cols) z.resize(rows * cols, 1);
+    return Eigen::Map<Eigen::MatrixXd>(z.data(), rows, cols);
+  }
+};
+
 RbfNetwork TrainNormalised(const Eigen::MatrixXd& xn, const Eigen::Ref<const Eigen::MatrixXd>& y,
-                           const InputScaling& scaling, int s, LeastSquaresSolver solver) {
+                           const InputScaling& scaling, int s, LeastSquaresSolver solver,
+                           Scratch& scratch) {
   RbfNetwork::Matrix centres = SelectCentres(xn, s);
-  const Eigen::MatrixXd z = ActivationMatrix(xn, centres);
-  Eigen::MatrixXd w = SolveLeastSquares(z, y, solver);
+  Eigen::Map<Eigen::MatrixXd> z = scratch.Matrix(xn.rows(), centres.rows());
+  ActivationMatrixInto(xn, centres, z);
+  Eigen::MatrixXd w = SolveLeastSquaresWith(z, y, solver, scratch.gram);
   return RbfNetwork(scaling, std::move(centres), std::move(w), s);
 }
 
@@ -329,7 +421,8 @@ RbfNetwork TrainSfm(const Eigen::Ref<const Eigen::MatrixXd>& x,
                     const SfmOptions& options) {
   CheckData(x, y, "TrainSfm");
   if (options.fuzzy_sets < 2) throw std::invalid_argument("TrainSfm: need s >= 2");
-  return TrainNormalised(scaling.NormaliseRows(x), y, scaling, options.fuzzy_sets, options.solver);
+  Scratch scratch;
+  return TrainNormalised(scaling.NormaliseRows(x), y, scaling, options.fuzzy_sets, options.solver, scratch);
 }
 
 RbfNetwork TrainSfm(const Eigen::Ref<const Eigen::MatrixXd>& x,
@@ -424,13 +517,15 @@ SelectionResult SelectSfmModel(const Eigen::Ref<const Eigen::MatrixXd>& x,
   const int count = options.s_max - options.s_min + 1;
   result.curve.resize(count);
   std::vector<RbfNetwork> models(count);
-  auto evaluate = [&](int idx) {
+  auto evaluate = [&](int idx, Scratch& scratch) {
     SelectionPoint& p = result.curve[idx];
     p.s = options.s_min + idx;
     try {
-      models[idx] = TrainNormalised(xn_train, y_train, scaling, p.s, options.solver);
+      models[idx] = TrainNormalised(xn_train, y_train, scaling, p.s, options.solver, scratch);
       p.centres = models[idx].centres_count();
-      const Eigen::MatrixXd pred = ActivationMatrix(xn_val, models[idx].centres()) * models[idx].weights();
+      Eigen::Map<Eigen::MatrixXd> zv = scratch.Matrix(xn_val.rows(), p.centres);
+      ActivationMatrixInto(xn_val, models[idx].centres(), zv);
+      const Eigen::MatrixXd pred = zv * models[idx].weights();
       const ErrorStats e = ComputeErrors(pred, y_val);
       p.validation_rmse = e.rmse;
       p.validation_mae = e.mae;
@@ -441,16 +536,20 @@ SelectionResult SelectSfmModel(const Eigen::Ref<const Eigen::MatrixXd>& x,
       p.criterion = std::numeric_limits<double>::infinity();
     }
   };
+  // Largest s first (they cost the most: the work grows like K L^2), handed out one at a time, so
+  // that the threads finish together; each result is placed by s, so the outcome does not depend on
+  // the thread count or on which thread took which s.
   const int threads = std::max(1, std::min(options.threads, count));
+  std::atomic<int> next{count - 1};
+  auto work = [&] {
+    Scratch scratch;
+    for (int i = next--; i >= 0; i = next--) evaluate(i, scratch);
+  };
   if (threads == 1) {
-    for (int i = 0; i < count; ++i) evaluate(i);
+    work();
   } else {
-    // Interleaved so that the expensive large-s candidates are shared out evenly.
     std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t)
-      pool.emplace_back([&, t] {
-        for (int i = count - 1 - t; i >= 0; i -= threads) evaluate(i);
-      });
+    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
     for (auto& th : pool) th.join();
   }
 

@@ -65,11 +65,11 @@ void RbfNetwork::set_weights(Eigen::MatrixXd w) {
   weights_ = std::move(w);
 }
 
-Eigen::MatrixXd ActivationMatrix(const Eigen::Ref<const Eigen::MatrixXd>& xn,
-                                 const RbfNetwork::Matrix& centres) {
+void ActivationMatrixInto(const Eigen::Ref<const Eigen::MatrixXd>& xn, const RbfNetwork::Matrix& centres,
+                          Eigen::Ref<Eigen::MatrixXd> z) {
   const Eigen::Index k = xn.rows(), l = centres.rows(), n = centres.cols();
   if (l > 0 && xn.cols() != n) throw std::invalid_argument("ActivationMatrix: width mismatch");
-  Eigen::MatrixXd z(k, l);
+  if (z.rows() != k || z.cols() != l) throw std::invalid_argument("ActivationMatrix: output of the wrong shape");
   Eigen::ArrayXd d2(k);
   for (Eigen::Index c = 0; c < l; ++c) {
     // Squared distance summed input by input (the order of ThinPlateActivations below).
@@ -77,6 +77,12 @@ Eigen::MatrixXd ActivationMatrix(const Eigen::Ref<const Eigen::MatrixXd>& xn,
     for (Eigen::Index i = 0; i < n; ++i) d2 += (xn.col(i).array() - centres(c, i)).square();
     z.col(c) = ThinPlateFromSquared(d2);
   }
+}
+
+Eigen::MatrixXd ActivationMatrix(const Eigen::Ref<const Eigen::MatrixXd>& xn,
+                                 const RbfNetwork::Matrix& centres) {
+  Eigen::MatrixXd z(xn.rows(), centres.rows());
+  ActivationMatrixInto(xn, centres, z);
   return z;
 }
 

@@ -13,6 +13,9 @@
 //     (eqs. 150-151) and P = (R^T R + eps I)^{-1} (eq. 152), both from one Householder QR of
 //     [R Y; sqrt(eps) I 0] (a tiny ridge eps, see AsfmOptions; never an explicit (R^T R)^-1);
 //     otherwise RLS with forgetting factor lambda (eqs. 153-155), one P shared by all outputs.
+//     The window's design matrix R is kept up to date sample by sample (a sample's row is the z it
+//     was predicted with; a new centre gets its column from the stored window inputs, a removed one
+//     loses its column), so a re-solve evaluates no activation; its work space is kept.
 //
 // Numerical guards: P is stored and updated as a symmetric matrix (lower triangle, symmetric rank-1
 // update: symmetric by construction); its trace is bounded by p_trace_max (scaled down when
@@ -89,28 +92,35 @@ class AdaptiveSfm {
 
  private:
   void Resolve(bool keep_weights);  // LS over the window (eqs. 150-152)
-  void ActivationsNormalised(const Eigen::RowVectorXd& xn, Eigen::VectorXd& z) const;
-  void Push(const Eigen::RowVectorXd& xn, const Eigen::RowVectorXd& y, const Eigen::RowVectorXd& e);
-  Eigen::MatrixXd WindowInputs() const;
-  Eigen::MatrixXd WindowOutputs() const;
+  void ActivationsNormalised(const Eigen::RowVectorXd& xn, Eigen::VectorXd& z, Eigen::ArrayXd& d2) const;
+  // Stores a sample in the window; z = its activations against the current centres.
+  void Push(const Eigen::RowVectorXd& xn, const Eigen::RowVectorXd& y, const Eigen::RowVectorXd& e,
+            const Eigen::VectorXd& z);
+  void AddWindowColumn();        // column of the newest centre, from the stored window inputs
+  void RemoveWindowColumn(int l);
   void BoundP();
 
   InputScaling scaling_;
   AsfmOptions options_;
   CentreGrid grid_;
   bool lattice_centres_ = true;  // every centre is a lattice point of the partition
-  RbfNetwork::Matrix centres_;   // L x N, normalised
+  Eigen::MatrixXd centres_;      // L x N, normalised; column-major: one input's coordinates contiguous
   Eigen::MatrixXd w_;            // L x M
   Eigen::MatrixXd p_;            // L x L, lower triangle authoritative
   std::vector<int64_t> h_;
   int64_t k_ = 0;
-  // Ring buffer of the last N_s samples: normalised inputs, outputs, a-priori errors.
-  Eigen::MatrixXd win_x_, win_y_, win_e_;
+  // Ring buffer of the last N_s samples: normalised inputs, outputs, a-priori errors, and the
+  // window's design matrix R (N_s x capacity; the first centres() columns are current).
+  Eigen::MatrixXd win_x_, win_y_, win_e_, win_z_;
   int win_count_ = 0, win_next_ = 0;
+  Eigen::MatrixXd qr_work_, rinv_work_;  // work space of Resolve, kept between calls
+  Eigen::VectorXd hcoeffs_, qr_temp_;
   Eigen::VectorXd sq_error_sum_;  // since the start
   int64_t structural_changes_ = 0, p_resets_ = 0;
   // Work space of Update.
+  Eigen::RowVectorXd xn_;
   Eigen::VectorXd z_, pz_;
+  Eigen::ArrayXd d2_;
 };
 
 }  // namespace cicada::numerics

@@ -95,11 +95,19 @@ class CentreGrid {
 RbfNetwork::Matrix SelectCentres(const Eigen::Ref<const Eigen::MatrixXd>& xn, int s);
 
 enum class LeastSquaresSolver {
-  // Tall-skinny Householder QR (row blocks of max(512, 4L) rows, then the stacked factors; fast
-  // and backward stable), accepted when Z has at least as many rows as columns and the triangular
-  // factor's diagonal spans less than 1e10 (min |r_ii| > 1e-10 max |r_ii|); otherwise the
-  // complete orthogonal decomposition. The default.
+  // The default. When Z has at least as many rows as columns: the normal equations by Cholesky
+  // (Z^T Z from one symmetric rank-K update, half the flops of a QR), followed by iterative
+  // refinement r = Y - Z W, W += (Z^T Z)^-1 Z^T r until the corrections stop shrinking. Accepted
+  // when the Cholesky factor's diagonal spans less than 1e10 (as for TallSkinnyQr) and the
+  // refinement contracted down to the rounding floor of a QR solution (a last correction below
+  // 256 u span ||W||, u the unit round-off); the weights then agree with a Householder QR's to
+  // rounding (the QR variants differ from each other by as much). Otherwise TallSkinnyQr.
   Auto,
+  // Tall-skinny Householder QR (row blocks of max(512, 4L) rows, then the stacked factors;
+  // backward stable), accepted when Z has at least as many rows as columns and the triangular
+  // factor's diagonal spans less than 1e10 (min |r_ii| > 1e-10 max |r_ii|); otherwise the
+  // complete orthogonal decomposition. The default before 2026-12-16.
+  TallSkinnyQr,
   ColPivHouseholderQr,          // rank-revealing QR (Eigen::ColPivHouseholderQR): basic solution
   CompleteOrthogonalDecomposition,  // minimum-norm solution when Z is rank deficient
   HouseholderQr,                // blocked QR without pivoting: fastest, assumes full column rank

@@ -84,5 +84,10 @@ class RbfNetwork {
 // Z (K x L): activations of K already-normalised inputs (rows of xn) against the centres.
 Eigen::MatrixXd ActivationMatrix(const Eigen::Ref<const Eigen::MatrixXd>& xn,
                                  const RbfNetwork::Matrix& centres);
+// The same into caller-owned storage of K x L (no allocation of Z; bit-identical values), so that
+// a caller building many design matrices can reuse one buffer. Throws std::invalid_argument on a
+// shape mismatch.
+void ActivationMatrixInto(const Eigen::Ref<const Eigen::MatrixXd>& xn, const RbfNetwork::Matrix& centres,
+                          Eigen::Ref<Eigen::MatrixXd> z);
 
 }  // namespace cicada::numerics
