@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include "cicada/numerics/pid_velocity.hpp"
@@ -54,7 +55,8 @@ double Median(std::vector<double> v) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 7;
   PluginRegistry registry;
   registry.LoadFolder(CICADA_PLUGIN_DIR);
   Json cfg = {
@@ -75,7 +77,7 @@ int main() {
 
   std::vector<double> t_plugin, t_inline;
   double sae_plugin = 0, sae_inline = 0;
-  for (int rep = 0; rep < 7; ++rep) {
+  for (int rep = 0; rep < reps; ++rep) {
     TrackingMetrics m(pair);
     auto a = Clock::now();
     Outcome o = g.Run(&m);
@@ -92,7 +94,7 @@ int main() {
     t_inline.push_back(std::chrono::duration<double>(b - a).count());
   }
   const double tp = Median(t_plugin), ti = Median(t_inline);
-  std::printf("closed loop, %ld steps (sine -> PID -> NARX, SAE every step), median of 7:\n", kSteps);
+  std::printf("closed loop, %ld steps (sine -> PID -> NARX, SAE every step), median of %d:\n", kSteps, reps);
   std::printf("  through plugins : %8.2f ms  (%6.1f ns/step)  SAE %.12g\n", tp * 1e3, tp / kSteps * 1e9, sae_plugin);
   std::printf("  inline C++      : %8.2f ms  (%6.1f ns/step)  SAE %.12g\n", ti * 1e3, ti / kSteps * 1e9, sae_inline);
   std::printf("  ratio plugins/inline: %.3f (target <= 1.5)\n", tp / ti);

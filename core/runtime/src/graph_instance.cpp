@@ -1,10 +1,37 @@
 #include "cicada/runtime/graph_instance.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "cicada/runtime/diagnostics.hpp"
 
 namespace cicada::runtime {
+
+namespace {
+enum { kNoObserver, kFusedObserver, kVirtualObserver };
+
+// Signals are stored padded with zeros to a multiple of 4 and at least kSumWidth, so that the
+// divergence test below reads whole blocks of them.
+constexpr int kSumWidth = 8;
+int PaddedSignals(int n) { return std::max(kSumWidth, (n + 3) & ~3); }
+
+// True when all n values are finite. A sum is finite when all its terms are, whatever the order of
+// the additions (an overflow of finite terms is a false alarm, which CheckSignals rescans), so it
+// is taken as a tree over the padded vector: no loop and short dependency chains for the small
+// graphs whose per-step cost this matters for, four independent partial sums beyond.
+inline bool AllFinite(const double* v, int n) {
+  double sum;
+  if (__builtin_expect(n <= kSumWidth, 1)) {
+    sum = ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
+  } else {
+    double a = 0, b = 0, c = 0, d = 0;
+    for (const double* end = v + ((n + 3) & ~3); v != end; v += 4) a += v[0], b += v[1], c += v[2], d += v[3];
+    sum = (a + b) + (c + d);
+  }
+  return sum - sum == 0.0;
+}
+}  // namespace
 
 struct GraphInstance::Live {
   const cicada_block_api* api = nullptr;
@@ -16,7 +43,7 @@ GraphInstance::GraphInstance(const Plan& plan) : plan_(plan) {
   live_.resize(plan.blocks.size());
   int u_total = 0;
   for (auto& b : plan.blocks) u_offset_.push_back(u_total), u_total += b.nu;
-  signals_.assign(plan.n_signals, 0.0);
+  signals_.assign(PaddedSignals(plan.n_signals), 0.0);  // the padding stays 0
   states_.assign(plan.n_states, 0.0);
   inputs_.assign(u_total, 0.0);
   try {
@@ -52,11 +79,11 @@ GraphInstance::GraphInstance(const Plan& plan) : plan_(plan) {
     batch->slot.push_back((int)t);
     batch->values.push_back(tu.initial);
   }
-  BuildSlots();
+  BuildProgram();
   for (size_t i = 0; i < plan.blocks.size(); ++i)
     for (const SafeRangeCheck& r : plan.blocks[i].ranges) {
       ranges_.push_back(RangeSlot{(int)i, &r});
-      for (int j = 0; j < r.len; ++j) range_elements_.push_back(RangeElement{r.offset + j, r.lo, r.hi});
+      for (int j = 0; j < r.len; ++j) range_elements_.push_back(RangeElement{signals_.data() + r.offset + j, r.lo, r.hi});
     }
   if (plan.n_states > 0) {
     IntegratorOptions o;
@@ -72,36 +99,77 @@ GraphInstance::~GraphInstance() {
     if (l.handle) l.api->destroy(l.handle);
 }
 
-void GraphInstance::BuildSlots() {
+void GraphInstance::BuildProgram() {
+  // Copies first (the vector must not move once ops point into it), as index ranges.
+  struct Pending {
+    Op op;
+    int out_begin, out_end, upd_begin, upd_end;
+  };
+  std::vector<Pending> pending;
+  std::vector<std::pair<int, int>> copies;  // (u_all index, signal index)
   for (int i : plan_.order) {
     const PlannedBlock& b = plan_.blocks[i];
     const Live& l = live_[i];
-    Slot s;
-    s.block = i;
-    s.output = l.api->output;
-    s.update = l.api->update;
-    s.handle = l.handle;
-    s.x = states_.data() + b.x_offset;
-    s.u = inputs_.data() + u_offset_[i];
-    s.y = signals_.data() + b.y_offset;
-    s.nx = b.nx;
-    s.nu = b.nu;
-    s.ny = b.ny;
-    s.out_begin = static_cast<int>(gather_.size());
-    for (const InputCopy& c : b.inputs)
-      if (c.feedthrough)
-        for (int j = 0; j < c.len; ++j) gather_.push_back(Pair{u_offset_[i] + c.dst + j, c.src + j});
-    s.out_end = s.upd_begin = static_cast<int>(gather_.size());
-    for (const InputCopy& c : b.inputs)
-      if (!c.feedthrough)
-        for (int j = 0; j < c.len; ++j) gather_.push_back(Pair{u_offset_[i] + c.dst + j, c.src + j});
-    s.upd_end = static_cast<int>(gather_.size());
+    Pending p{};
+    Op& o = p.op;
+    o.block = i;
+    o.handle = l.handle;
+    o.output = l.api->output;
+    o.update = l.api->update;
+    o.x = states_.data() + b.x_offset;
+    o.y = signals_.data() + b.y_offset;
+    o.nx = b.nx;
+    o.nu = b.nu;
+    o.ny = b.ny;
+    o.discrete = !b.continuous;
+    o.period = b.continuous ? 1 : b.period_steps;
+    // Every input element driven, from one run of signals in port order, none of them the
+    // block's own outputs? Then the block reads its inputs in place.
+    int connected = 0;
+    bool in_place = b.nu > 0;
+    const int base = b.inputs.empty() ? 0 : b.inputs.front().src - b.inputs.front().dst;
+    for (const InputCopy& c : b.inputs) {
+      connected += c.len;
+      in_place = in_place && c.src - c.dst == base;
+    }
+    in_place = in_place && connected == b.nu && base >= 0 && base + b.nu <= plan_.n_signals &&
+               (base + b.nu <= b.y_offset || base >= b.y_offset + b.ny);
+    o.u = in_place ? signals_.data() + base : inputs_.data() + u_offset_[i];
+    p.out_begin = static_cast<int>(copies.size());
+    if (!in_place)
+      for (const InputCopy& c : b.inputs)
+        if (c.feedthrough)
+          for (int j = 0; j < c.len; ++j) copies.emplace_back(u_offset_[i] + c.dst + j, c.src + j);
+    p.out_end = p.upd_begin = static_cast<int>(copies.size());
+    bool all_feedthrough = true;
+    for (const InputCopy& c : b.inputs) all_feedthrough = all_feedthrough && c.feedthrough;
+    if (!in_place)
+      for (const InputCopy& c : b.inputs)
+        if (!c.feedthrough)
+          for (int j = 0; j < c.len; ++j) copies.emplace_back(u_offset_[i] + c.dst + j, c.src + j);
+    p.upd_end = static_cast<int>(copies.size());
     const bool has_step = l.api->struct_size >= offsetof(cicada_block_api, step) + sizeof(l.api->step) && l.api->step;
-    s.step = (has_step && !b.continuous && s.upd_begin == s.upd_end && b.nu > 0) ? l.api->step : nullptr;
-    s.continuous = b.continuous;
-    s.period = b.period_steps;
-    s.next_hit = 0;
-    slots_.push_back(s);
+    o.step = (has_step && !b.continuous && all_feedthrough && b.nu > 0) ? l.api->step : nullptr;
+    o.s_handle = o.handle;
+    o.s_u = o.u;
+    o.s_y = o.y;
+    o.s_nu = o.nu;
+    o.s_ny = o.ny;
+    pending.push_back(p);
+  }
+  copies_.reserve(copies.size());
+  for (auto [dst, src] : copies) copies_.push_back(Copy{inputs_.data() + dst, signals_.data() + src});
+  const Copy* c0 = copies_.data();
+  for (const Pending& p : pending) {
+    Op o = p.op;
+    o.copy_begin = c0 + p.out_begin;
+    o.copy_end = c0 + p.out_end;
+    out_ops_.push_back(o);
+    if (o.discrete && !o.step) {
+      o.copy_begin = c0 + p.upd_begin;
+      o.copy_end = c0 + p.upd_end;
+      upd_ops_.push_back(o);
+    }
   }
 }
 
@@ -198,8 +266,7 @@ Outcome GraphInstance::Integrate(long k, double t, bool restart) {
 }
 
 Outcome GraphInstance::Run(StepObserver* observer, InputProvider* external) {
-  const double t0 = plan_.t0, dt = plan_.dt;
-  const long steps = plan_.steps;
+  const double t0 = plan_.t0;
   const int nblocks = static_cast<int>(live_.size());
 
   // Back to CONFIGURED, tunables in, then init (writes x0).
@@ -226,81 +293,132 @@ Outcome GraphInstance::Run(StepObserver* observer, InputProvider* external) {
     if (!std::isfinite(states_[i])) return Fail(Outcome::Diverged, t0, -1, "non-finite initial state");
   if (integrator_) integrator_->Start(t0, states_.data());
 
-  for (Slot& s : slots_) s.next_hit = 0;
-  // The hot loop: plain pointers, failures leave through one cold exit.
-  const double* sig = signals_.data();
-  double* u_all = inputs_.data();
-  const Pair* gather = gather_.data();
+  StepObserver::ScalarTracking fused;
+  bool every = true;  // every op fires at every major step: no sample-hit bookkeeping
+  for (const Op& o : out_ops_) every = every && o.period == 1;
+  if (!observer) return every ? Loop<kNoObserver, true>(nullptr, external, fused) : Loop<kNoObserver, false>(nullptr, external, fused);
+  if (observer->FusedScalarTracking(&fused))
+    return every ? Loop<kFusedObserver, true>(observer, external, fused) : Loop<kFusedObserver, false>(observer, external, fused);
+  return every ? Loop<kVirtualObserver, true>(observer, external, fused) : Loop<kVirtualObserver, false>(observer, external, fused);
+}
+
+// The hot loop: the program's ops through plain pointers, failures leave through one cold exit.
+// Step k: outputs in evaluation order (ops that fire at k), divergence check, observer, and for
+// k < K the updates and the integration to t_{k+1}; the sequence of docs/experiments.md. The
+// step is instantiated twice, for k < K and for k = K (no step() calls, nothing after the
+// observer), and kEvery drops the sample-hit bookkeeping when every op fires at every step.
+template <int kObserver, bool kEvery>
+Outcome GraphInstance::Loop(StepObserver* observer, InputProvider* external,
+                            const StepObserver::ScalarTracking& fused) {
+  const double t0 = plan_.t0, dt = plan_.dt;
+  const long steps = plan_.steps;
+  const int nblocks = static_cast<int>(live_.size());
+  for (Op& o : out_ops_) o.next_hit = 0;
+  for (Op& o : upd_ops_) o.next_hit = 0;
+  const double* const sig = signals_.data();
   const int n_signals = plan_.n_signals;
-  Slot* const first = slots_.data();
-  Slot* const last = first + slots_.size();
+  Op* const out_first = out_ops_.data();
+  Op* const out_last = out_first + out_ops_.size();
+  Op* const upd_first = upd_ops_.data();
+  Op* const upd_last = upd_first + upd_ops_.size();
   const RangeElement* const r_first = range_elements_.data();
   const RangeElement* const r_last = r_first + range_elements_.size();
-  const Slot* failed = nullptr;
+  Integrator* const integrator = integrator_.get();
+  const bool any_discrete = !upd_ops_.empty() || std::any_of(out_ops_.begin(), out_ops_.end(), [](const Op& o) { return o.discrete; });
+  // The fused observer's sums live here during the run and go back on every way out.
+  const double* const f_ref = sig + fused.ref;
+  const double* const f_out = sig + fused.out;
+  double sae = 0, ise = 0;
+  long n = 0;
+  if (kObserver == kFusedObserver) sae = *fused.sae, ise = *fused.ise, n = *fused.n;
+
+  const Op* failed = nullptr;
   cicada_status failed_status = CICADA_OK;
+  Outcome result;
   double t = t0;
-  for (long k = 0;; ++k) {
+  // One major step; false when the run ends here (failed, diverged, integration failed).
+  auto step = [&](auto last_tag, long k) __attribute__((always_inline)) -> bool {
+    constexpr bool kLast = decltype(last_tag)::value;
     t = t0 + k * dt;
     // Did a held input change (a discrete block sampled, or the external table moved on)?
     // Then the integrator restarts from here.
-    bool hit = external != nullptr;
+    bool hit = external != nullptr || (kEvery && any_discrete);
     if (__builtin_expect(external != nullptr, 0))
       for (int i = 0; i < nblocks; ++i)
         if (plan_.blocks[i].nu > 0) external->Inputs(k, t, i, inputs_.data() + u_offset_[i], plan_.blocks[i].nu);
     // Output pass in feedthrough order; discrete outputs are held between hits.
-    for (Slot* s = first; s != last; ++s) {
-      if (!s->continuous && k != s->next_hit) continue;
-      for (const Pair *p = gather + s->out_begin, *pe = gather + s->out_end; p != pe; ++p) u_all[p->dst] = sig[p->src];
-      cicada_status st;
-      if (s->step && k < steps) {  // output and this sample's update at once
-        st = s->step(s->handle, t, s->u, s->nu, s->y, s->ny);
-        s->next_hit += s->period;
-        hit = true;
+    for (Op* o = out_first; o != out_last; ++o) {
+      if (!kEvery) {
+        if (o->next_hit != k) continue;
+        o->next_hit += o->period;
+        hit |= o->discrete;
+      }
+      for (const Copy* c = o->copy_begin; c != o->copy_end; ++c) *c->dst = *c->src;
+      if (!kLast && o->step) {  // with this sample's update
+        const cicada_status st = o->step(o->s_handle, t, o->s_u, o->s_nu, o->s_y, o->s_ny);
+        if (__builtin_expect(st < 0, 0)) {
+          failed = o, failed_status = st;
+          return false;
+        }
       } else {
-        st = s->output(s->handle, t, s->x, s->nx, s->u, s->nu, s->y, s->ny);
-      }
-      if (__builtin_expect(st < 0, 0)) {
-        failed = s, failed_status = st;
-        break;
+        const cicada_status st = o->output(o->handle, t, o->x, o->nx, o->u, o->nu, o->y, o->ny);
+        if (__builtin_expect(st < 0, 0)) {
+          failed = o, failed_status = st;
+          return false;
+        }
       }
     }
-    if (failed) break;
     // Divergence. A sum of the signals is finite when they all are (an overflow is rescanned).
-    double sum = 0;
-    for (int i = 0; i < n_signals; ++i) sum += sig[i];
-    bool out_of_range = !(sum - sum == 0.0);
-    for (const RangeElement* e = r_first; e != r_last; ++e) out_of_range |= sig[e->offset] < e->lo || sig[e->offset] > e->hi;
+    bool out_of_range = !AllFinite(sig, n_signals);
+    for (const RangeElement* e = r_first; e != r_last; ++e) out_of_range |= (*e->v < e->lo) | (*e->v > e->hi);
     if (__builtin_expect(out_of_range, 0)) {
-      Outcome o = CheckSignals(t);
-      if (o.reason != Outcome::Completed) return o;
+      result = CheckSignals(t);
+      if (result.reason != Outcome::Completed) return false;
     }
-    if (observer) observer->OnStep(k, t, sig);
-    if (k == steps) break;
+    if (kObserver == kFusedObserver) {
+      if (k != 0) {
+        const double e = *f_ref - *f_out;
+        sae += std::fabs(e);
+        ise += e * e;
+        ++n;
+      }
+    } else if (kObserver == kVirtualObserver) {
+      observer->OnStep(k, t, sig);
+    }
+    if (kLast) return true;
 
     // Discrete updates at sample hits, with this step's inputs.
-    for (Slot* s = first; s != last; ++s) {
-      if (s->continuous || s->step || k != s->next_hit) continue;
-      hit = true;
-      s->next_hit += s->period;
-      for (const Pair *p = gather + s->upd_begin, *pe = gather + s->upd_end; p != pe; ++p) u_all[p->dst] = sig[p->src];
-      cicada_status st = s->update(s->handle, t, s->u, s->nu);
+    for (Op* o = upd_first; o != upd_last; ++o) {
+      if (!kEvery) {
+        if (o->next_hit != k) continue;
+        o->next_hit += o->period;
+        hit = true;
+      }
+      for (const Copy* c = o->copy_begin; c != o->copy_end; ++c) *c->dst = *c->src;
+      const cicada_status st = o->update(o->s_handle, t, o->s_u, o->s_nu);
       if (__builtin_expect(st < 0, 0)) {
-        failed = s, failed_status = st;
-        break;
+        failed = o, failed_status = st;
+        return false;
       }
     }
-    if (failed) break;
     // Continuous states to t_{k+1}; a discrete hit changed the held inputs, so restart there.
-    if (integrator_) {
-      Outcome o = Integrate(k, t, hit);
-      if (o.reason != Outcome::Completed) return o;
+    if (integrator) {
+      result = Integrate(k, t, hit);
+      if (result.reason != Outcome::Completed) return false;
     }
-  }
+    return true;
+  };
+  bool ok = true;
+  for (long k = 0; k < steps && ok; ++k) ok = step(std::false_type{}, k);
+  if (ok) step(std::true_type{}, steps);
+
+  if (kObserver == kFusedObserver) *fused.sae = sae, *fused.ise = ise, *fused.n = n;
   if (failed) {
     const Live& l = live_[failed->block];
     return Fail(failed_status == CICADA_DISCARD ? Outcome::Diverged : Outcome::Failed, t, failed->block,
                 l.api->last_error(l.handle));
   }
+  if (result.reason != Outcome::Completed) return result;
   Outcome done;
   done.t_reached = t0 + steps * dt;
   return done;

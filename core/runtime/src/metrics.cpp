@@ -58,6 +58,16 @@ void TrackingMetrics::OnStep(long k, double, const double* s) {
   ++n_;
 }
 
+bool TrackingMetrics::FusedScalarTracking(ScalarTracking* fused) {
+  if (pair_.size != 1) return false;
+  fused->ref = pair_.ref_offset;
+  fused->out = pair_.out_offset;
+  fused->sae = &sae1_;
+  fused->ise = &ise1_;
+  fused->n = &n_;
+  return true;
+}
+
 std::vector<double> TrackingMetrics::sae() const { return pair_.size == 1 ? std::vector<double>{sae1_} : sae_; }
 std::vector<double> TrackingMetrics::ise() const { return pair_.size == 1 ? std::vector<double>{ise1_} : ise_; }
 double TrackingMetrics::ste() const { return pair_.size == 1 ? sae1_ : ste_; }

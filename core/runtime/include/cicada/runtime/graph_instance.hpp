@@ -33,6 +33,19 @@ class StepObserver {
  public:
   virtual ~StepObserver() = default;
   virtual void OnStep(long k, double t, const double* signals) = 0;
+
+  // Optional fast path. An observer whose OnStep only does, for k >= 1,
+  //   e = signals[ref] - signals[out]; *sae += |e|; *ise += e * e; ++*n;
+  // may describe that here and return true. The runtime then does exactly this arithmetic (same
+  // operations, same order) inside its loop instead of calling OnStep, and leaves the sums in
+  // the observer's members whenever Run returns. Used only when it is the run's one observer.
+  struct ScalarTracking {
+    int ref = 0, out = 0;
+    double* sae = nullptr;
+    double* ise = nullptr;
+    long* n = nullptr;
+  };
+  virtual bool FusedScalarTracking(ScalarTracking* /*fused*/) { return false; }
 };
 
 // Feeds inputs that no connection drives (simulate-plant), once per major step.
@@ -66,6 +79,9 @@ class GraphInstance {
   [[gnu::cold, gnu::noinline]] Outcome Fail(Outcome::Reason r, double t, int block, const std::string& what);
   [[gnu::cold, gnu::noinline]] Outcome CheckSignals(double t);  // names what diverged, if anything
   Outcome Integrate(long k, double t, bool restart);
+  // The major-step loop, one instantiation per observer kind (none, fused, virtual).
+  template <int kObserver, bool kEvery>
+  Outcome Loop(StepObserver* observer, InputProvider* external, const StepObserver::ScalarTracking& fused);
 
   const Plan& plan_;
   std::vector<Live> live_;
@@ -78,42 +94,57 @@ class GraphInstance {
   int rhs_block_ = -1;
   int rhs_status_ = 0;
   std::string rhs_message_;
-  // The hot loop's view of one block, in evaluation order: plain pointers, no lookups.
-  struct Slot {
-    int block;
-    cicada_status (*output)(cicada_block, double, const double*, int32_t, const double*, int32_t, double*, int32_t);
-    cicada_status (*update)(cicada_block, double, const double*, int32_t);
-    // Discrete blocks whose inputs are all feedthrough: output and update in one call (ABI 1.1).
-    cicada_status (*step)(cicada_block, double, const double*, int32_t, double*, int32_t);
+
+  // The hot loop's program, built once: plain pointers, no lookups, no strings.
+  // One input element copied before a call: *dst = *src.
+  struct Copy {
+    double* dst;
+    const double* src;
+  };
+  // One call per firing: output() (or step(), output and update at once, ABI 1.1) in the output
+  // pass, update() in the update pass. A block whose connected inputs are one contiguous run of
+  // the signal vector, in port order, reads them there (u points into the signals, no copies);
+  // the others get their elements copied into their input buffer first (feedthrough inputs
+  // before output(), the others before update(); the feedthrough ones are still current then,
+  // their sources come earlier in the order).
+  struct Op {
+    // output(handle, t, x, nx, u, nu, y, ny)
     cicada_block handle;
+    cicada_status (*output)(cicada_block, double, const double*, int32_t, const double*, int32_t, double*, int32_t);
     double* x;
-    double* u;
+    const double* u;
     double* y;
     int32_t nx, nu, ny;
-    // Ranges in gather_: feedthrough inputs before output(), the others before update() (the
-    // feedthrough ones are still current then: their sources come earlier in the order).
-    int out_begin, out_end, upd_begin, upd_end;
-    bool continuous;
-    long period;    // discrete: major steps between hits
-    long next_hit;  // discrete: the next major step with a hit
+    // step(handle, t, u, nu, y, ny): discrete blocks whose inputs are all feedthrough, output
+    // and update in one call (ABI 1.1); update(handle, t, u, nu) for the others. The arguments
+    // are repeated so that each call site loads its own (no shuffling between call paths).
+    cicada_status (*step)(cicada_block, double, const double*, int32_t, double*, int32_t);
+    cicada_status (*update)(cicada_block, double, const double*, int32_t);
+    cicada_block s_handle;
+    const double* s_u;
+    double* s_y;
+    int32_t s_nu, s_ny;
+    const Copy* copy_begin;
+    const Copy* copy_end;
+    long period;    // major steps between firings (1 for continuous blocks)
+    long next_hit;  // the next major step at which it fires
+    int block;
+    bool discrete;  // a discrete hit changes held inputs: the integrator restarts there
   };
-  std::vector<Slot> slots_;
-  // Input gathering flattened to element pairs: u_all[dst] = signals[src].
-  struct Pair {
-    int dst, src;
-  };
-  std::vector<Pair> gather_;
+  std::vector<Op> out_ops_;  // evaluation order, every block
+  std::vector<Op> upd_ops_;  // evaluation order, discrete blocks without step
+  std::vector<Copy> copies_;
   struct RangeSlot {
     int block;
     const SafeRangeCheck* check;
   };
   std::vector<RangeSlot> ranges_;
   struct RangeElement {  // one signal element with its safe range
-    int offset;
+    const double* v;
     double lo, hi;
   };
   std::vector<RangeElement> range_elements_;
-  void BuildSlots();
+  void BuildProgram();
   // Tunables grouped by block, so SetTunables makes one call per block.
   struct TunableBatch {
     int block;

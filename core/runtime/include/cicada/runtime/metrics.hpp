@@ -24,6 +24,8 @@ class TrackingMetrics : public StepObserver {
  public:
   explicit TrackingMetrics(TrackingPair pair);
   void OnStep(long k, double t, const double* s) override;
+  // The scalar case lets the runtime accumulate inside its loop (the same arithmetic as OnStep).
+  bool FusedScalarTracking(ScalarTracking* fused) override;
   void Clear();
 
   long samples() const { return n_; }
