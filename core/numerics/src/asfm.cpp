@@ -106,7 +106,8 @@ void AdaptiveSfm::ActivationsNormalised(const Eigen::RowVectorXd& xn, Eigen::Vec
                                         Eigen::ArrayXd& d2) const {
   d2.setZero(centres_.rows());
   for (Eigen::Index i = 0; i < centres_.cols(); ++i) d2 += (centres_.col(i).array() - xn[i]).square();
-  z = ThinPlateFromSquared(d2).matrix();
+  z.resize(d2.size());
+  ThinPlateFromSquaredInto(d2, z.array());
 }
 
 void AdaptiveSfm::Push(const Eigen::RowVectorXd& xn, const Eigen::RowVectorXd& y,

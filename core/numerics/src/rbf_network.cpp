@@ -12,11 +12,17 @@ namespace cicada::numerics {
 
 double ThinPlateActivation(double mu) { return mu * mu * std::log1p(mu); }
 
-Eigen::ArrayXd ThinPlateFromSquared(const Eigen::Ref<const Eigen::ArrayXd>& d2) {
+void ThinPlateFromSquaredInto(const Eigen::Ref<const Eigen::ArrayXd>& d2, Eigen::Ref<Eigen::ArrayXd> out) {
   // Vectorised: mu^2 log(1 + mu) with Eigen's packet log. For mu below ~1e-8, log(1 + mu) loses
   // relative accuracy, but phi is then below 1e-24 and the absolute error is below 1e-40.
-  const Eigen::ArrayXd mu = d2.sqrt();
-  return d2 * (mu + 1.0).log();
+  if (out.size() != d2.size()) throw std::invalid_argument("ThinPlateFromSquared: size mismatch");
+  out = d2 * (d2.sqrt() + 1.0).log();
+}
+
+Eigen::ArrayXd ThinPlateFromSquared(const Eigen::Ref<const Eigen::ArrayXd>& d2) {
+  Eigen::ArrayXd out(d2.size());
+  ThinPlateFromSquaredInto(d2, out);
+  return out;
 }
 
 InputScaling InputScaling::FromData(const Eigen::Ref<const Eigen::MatrixXd>& x) {
@@ -70,12 +76,15 @@ void ActivationMatrixInto(const Eigen::Ref<const Eigen::MatrixXd>& xn, const Rbf
   const Eigen::Index k = xn.rows(), l = centres.rows(), n = centres.cols();
   if (l > 0 && xn.cols() != n) throw std::invalid_argument("ActivationMatrix: width mismatch");
   if (z.rows() != k || z.cols() != l) throw std::invalid_argument("ActivationMatrix: output of the wrong shape");
-  Eigen::ArrayXd d2(k);
+  // Through an aligned buffer, so that every column is evaluated exactly as ThinPlateFromSquared
+  // would (Eigen's packet/scalar split follows the destination's alignment), without allocating.
+  Eigen::ArrayXd d2(k), phi(k);
   for (Eigen::Index c = 0; c < l; ++c) {
     // Squared distance summed input by input (the order of ThinPlateActivations below).
     d2.setZero();
     for (Eigen::Index i = 0; i < n; ++i) d2 += (xn.col(i).array() - centres(c, i)).square();
-    z.col(c) = ThinPlateFromSquared(d2);
+    ThinPlateFromSquaredInto(d2, phi);
+    z.col(c) = phi.matrix();
   }
 }
 

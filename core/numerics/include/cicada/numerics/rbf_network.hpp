@@ -25,6 +25,9 @@ double ThinPlateActivation(double mu);
 // The same on a vector of squared distances mu^2 (vectorised; equal to ThinPlateActivation up to
 // rounding in the last bits). Every activation of RbfNetwork, ASFM and SFM goes through it.
 Eigen::ArrayXd ThinPlateFromSquared(const Eigen::Ref<const Eigen::ArrayXd>& d2);
+// The same into caller-owned storage of d2's size, without temporaries. For an output that starts
+// on a 16-byte boundary (any Eigen-allocated vector) the values are bit-identical to the above.
+void ThinPlateFromSquaredInto(const Eigen::Ref<const Eigen::ArrayXd>& d2, Eigen::Ref<Eigen::ArrayXd> out);
 
 // Min/max scaling of each input to [0, 1] (the universe of discourse of eq. 6). An input whose
 // range is empty (max == min) maps to 0 for every value equal to min (scale 1).
