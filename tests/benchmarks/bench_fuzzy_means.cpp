@@ -9,7 +9,7 @@
 //      centres are active. Besides the mean over all steps: the median RLS-only step and the mean
 //      step that carries a structural change (and so the window re-solve).
 // Wall and CPU (all threads of the process) times; medians of several runs.
-//   usage: bench_fuzzy_means [runs=5] [asfm_fuzzy_sets=11]
+//   usage: bench_fuzzy_means [runs=5] [asfm_fuzzy_sets=11] [all|sfm|asfm]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "cicada/numerics/asfm.hpp"
@@ -114,7 +115,7 @@ void BenchAsfm(int runs, int fuzzy_sets) {
   cn::AsfmOptions o;  // Table 16: N_d = 1000, N_s = 200, lambda = 1
   o.fuzzy_sets = fuzzy_sets;
   const int warm = 10000;
-  std::vector<double> per_sample, rls_only, structural;
+  std::vector<double> per_sample, per_sample_cpu, rls_only, structural;
   int centres = 0;
   long changes = 0;
   for (int r = 0; r < runs; ++r) {
@@ -124,6 +125,7 @@ void BenchAsfm(int runs, int fuzzy_sets) {
     std::vector<double> step_us;
     double structural_us = 0;
     step_us.reserve(x.rows() - warm);
+    const double c0 = CpuSeconds();
     const auto t0 = Clock::now();
     for (Eigen::Index k = warm; k < x.rows(); ++k) {
       const auto s0 = Clock::now();
@@ -134,6 +136,7 @@ void BenchAsfm(int runs, int fuzzy_sets) {
     }
     per_sample.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count() /
                          static_cast<double>(x.rows() - warm));
+    per_sample_cpu.push_back(1e6 * (CpuSeconds() - c0) / static_cast<double>(x.rows() - warm));
     rls_only.push_back(Median(step_us));
     structural.push_back(structural_us / std::max<long>(1, a.structural_changes() - changes0));
     centres = a.centres();
@@ -142,23 +145,27 @@ void BenchAsfm(int runs, int fuzzy_sets) {
   std::printf(
       "(b) ASFM 5 inputs, s=%d, N_d=%ld, N_s=%d, lambda=%g: %d centres at the end, %ld structural "
       "changes in %ld timed samples; median over runs of the mean update %.2f us/sample (all "
-      "steps), median RLS-only step %.2f us, mean step with a structural change (window "
-      "re-solve) %.0f us\n",
+      "steps; CPU %.2f us), median RLS-only step %.2f us, mean step with a structural change "
+      "(window re-solve) %.0f us\n",
       o.fuzzy_sets, static_cast<long>(o.n_d), o.n_s, o.lambda, centres, changes,
-      static_cast<long>(x.rows() - warm), Median(per_sample), Median(rls_only), Median(structural));
+      static_cast<long>(x.rows() - warm), Median(per_sample), Median(per_sample_cpu), Median(rls_only),
+      Median(structural));
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
-  Eigen::MatrixXd x, y;
-  TrajectoryData(x, y);
-  BenchSfm("trajectory", x, y, 1, runs);
-  BenchSfm("trajectory", x, y, 2, runs);
-  UniformData(x, y);
-  BenchSfm("uniform", x, y, 2, std::min(runs, 3));
-  BenchSfm("uniform", x, y, 1, std::min(runs, 2));  // the fit task's default thread count
-  BenchAsfm(runs, argc > 2 ? std::atoi(argv[2]) : 11);
+  const std::string parts = argc > 3 ? argv[3] : "all";
+  if (parts == "all" || parts == "sfm") {
+    Eigen::MatrixXd x, y;
+    TrajectoryData(x, y);
+    BenchSfm("trajectory", x, y, 1, runs);
+    BenchSfm("trajectory", x, y, 2, runs);
+    UniformData(x, y);
+    BenchSfm("uniform", x, y, 2, std::min(runs, 3));
+    BenchSfm("uniform", x, y, 1, std::min(runs, 2));  // the fit task's default thread count
+  }
+  if (parts == "all" || parts == "asfm") BenchAsfm(runs, argc > 2 ? std::atoi(argv[2]) : 11);
   return 0;
 }
