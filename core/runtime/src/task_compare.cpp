@@ -96,6 +96,17 @@ struct Row {
   double mean_evals = NAN;
 };
 
+// A fixed-parameter baseline's row: its one flight, compared by a one-sample test.
+Row BaselineRow(const std::string& name, const Flight& flight) {
+  Row row;
+  row.name = name;
+  row.optimizer = "baseline";
+  row.baseline = true;
+  row.fitness = {flight.fitness};
+  row.flights = {&flight};
+  return row;
+}
+
 struct TrackingSummary {
   long completed = 0;  // flights that completed: the metrics cover the whole horizon
   std::vector<numerics::Summary> sae;
@@ -317,15 +328,7 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
     row.mean_evals = row.reached ? evals_sum / row.reached : NAN;
     rows.push_back(row);
   }
-  for (size_t b = 0; b < t.baselines.size(); ++b) {
-    Row row;
-    row.name = t.baselines[b].name;
-    row.optimizer = "baseline";
-    row.baseline = true;
-    row.fitness = {baseline_flights[b].fitness};
-    row.flights = {&baseline_flights[b]};
-    rows.push_back(row);
-  }
+  for (size_t b = 0; b < t.baselines.size(); ++b) rows.push_back(BaselineRow(t.baselines[b].name, baseline_flights[b]));
   const Table main = MakeTable(rows, ref, pair, t.threshold.has_value(), R);
 
   Json methods = Json::array();
@@ -458,15 +461,7 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
       }
       erows.push_back(row);
     }
-    for (size_t b = 0; b < ev.baselines.size(); ++b) {
-      Row row;
-      row.name = ev.baselines[b].name;
-      row.optimizer = "baseline";
-      row.baseline = true;
-      row.fitness = {bflights[b].fitness};
-      row.flights = {&bflights[b]};
-      erows.push_back(row);
-    }
+    for (size_t b = 0; b < ev.baselines.size(); ++b) erows.push_back(BaselineRow(ev.baselines[b].name, bflights[b]));
     const Table tb = MakeTable(erows, ref, pair, false, R);
     const std::string file = "comparison_" + ev.slug;
     std::string eh = "# " + plan.name + ", re-evaluated: " + ev.name + "\n\n" +
