@@ -14,13 +14,25 @@
 //    cicada: the tune loop (ask, per-candidate graph reset/set/init/run, tell), as measured by the
 //    driver (metrics wall_time_s); pagmo: population construction + pso_gen::evolve.
 //
+// 3. Optional (4th argument blocks = B > 1): the whole 20-run comparison of part 1 repeated over B
+//    independent seed blocks (block 0 = the seeds of part 1; block b: pagmo seeds 1000 + 17 (r + 20 b),
+//    cicada master seed 11 + b), then per function: in how many blocks cicada's 20-run mean was <=
+//    pagmo's (and a two-sided sign test on that count), pooled mean +- std, medians, median of
+//    log10(best) and Welch p over all 20 B runs. If the two are the same algorithm (they differ only
+//    in their random number generators and the tie rule of the best updates, docs/performance.md),
+//    the block verdicts split about evenly and the pooled figures agree.
+//
 // Prints honest verdicts: where cicada is worse on the mean, or slower than 1.2x pagmo, it says so.
+// Exit code: 0 when cicada is not worse on the mean (block 0 when B = 1, the pooled mean when B > 1)
+// on any function and the time ratio is within 1.2; 1 otherwise.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <string>
 #include <utility>
 #include <vector>
@@ -119,12 +131,60 @@ double Median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+double MedianLog10(const std::vector<double>& v) {
+  std::vector<double> l;
+  for (double x : v) l.push_back(std::log10(x));  // -inf for an exact 0
+  return Median(l);
+}
+
+// Two-sided sign test: P(a split at least as uneven as k of n under p = 1/2).
+double SignTestP(int k, int n) {
+  auto tail = [&](int lo, int hi) {
+    double s = 0;
+    for (int i = lo; i <= hi; ++i) s += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) -
+                                                 n * std::log(2.0));
+    return s;
+  };
+  return std::min(1.0, 2 * std::min(tail(0, k), tail(k, n)));
+}
+
+// One 20-run comparison on one function: pagmo's and cicada's best fitness per run.
+struct Block {
+  std::vector<double> cicada, pagmo;
+  unsigned long long budget = 0;
+  long max_evals_used = 0;
+};
+
+Block RunBlock(const Function& fn, int block, const std::string& tmp, const RunOptions& ro, PluginRegistry& registry) {
+  Block bk;
+  for (int r = 0; r < kRuns; ++r) {
+    PagmoRun p = RunPagmo(fn, kPagmoGenerations, 1000u + 17u * static_cast<unsigned>(r + kRuns * block));
+    bk.pagmo.push_back(p.best);
+    if (r == 0) bk.budget = p.fevals;
+    else if (p.fevals != bk.budget) std::printf("  note: pagmo run %d used %llu fevals\n", r, p.fevals);
+  }
+  // cicada: generations include the initial one, so swarm * generations >= budget; the budget caps it.
+  const int gens = static_cast<int>((bk.budget + kSwarm - 1) / kSwarm);
+  const std::string tag = std::string(fn.name) + (block ? "_b" + std::to_string(block) : std::string());
+  const std::string path = WriteTemp(tmp, "compare_" + tag,
+                                     Config(fn.name, "compare", static_cast<long>(bk.budget), gens, kRuns,
+                                            11ul + static_cast<unsigned long>(block)));
+  Experiment e = LoadExperiment(path, ro, registry);
+  Json m = RunExperiment(e, tmp + "/out_compare_" + tag, ro);
+  for (auto& pr : m["methods"][0]["runs"]) {
+    bk.cicada.push_back(pr["best_fitness"].get<double>());
+    bk.max_evals_used = std::max(bk.max_evals_used, pr["evaluations"].get<long>());
+  }
+  return bk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string tmp = argc > 1 ? argv[1] : "/tmp/cicada-bench-pagmo";
   const long timing_evals = argc > 2 ? std::stol(argv[2]) : 200000;
   const int reps = argc > 3 ? std::stoi(argv[3]) : 5;
+  const int blocks = argc > 4 ? std::max(1, std::stoi(argv[4])) : 1;
   std::system(("mkdir -p " + tmp).c_str());
   PluginRegistry registry;
   RunOptions ro;
@@ -137,27 +197,13 @@ int main(int argc, char** argv) {
   std::printf("%-11s %-25s %-25s %8s %9s  %s\n", "function", "cicada mean +- std", "pagmo mean +- std", "budget",
               "p(Welch)", "verdict");
   int worse = 0;
+  std::vector<Block> first;  // block 0 per function, reused by part 3
   for (const Function& fn : kFunctions) {
-    std::vector<double> pg;
-    unsigned long long budget = 0;
-    for (int r = 0; r < kRuns; ++r) {
-      PagmoRun p = RunPagmo(fn, kPagmoGenerations, 1000u + 17u * static_cast<unsigned>(r));
-      pg.push_back(p.best);
-      if (r == 0) budget = p.fevals;
-      else if (p.fevals != budget) std::printf("  note: pagmo run %d used %llu fevals\n", r, p.fevals);
-    }
-    // cicada: generations include the initial one, so swarm * generations >= budget; the budget caps it.
-    const int gens = static_cast<int>((budget + kSwarm - 1) / kSwarm);
-    const std::string path = WriteTemp(tmp, std::string("compare_") + fn.name,
-                                       Config(fn.name, "compare", static_cast<long>(budget), gens, kRuns, 11));
-    Experiment e = LoadExperiment(path, ro, registry);
-    Json m = RunExperiment(e, tmp + "/out_compare_" + fn.name, ro);
-    std::vector<double> cc;
-    long max_evals_used = 0;
-    for (auto& pr : m["methods"][0]["runs"]) {
-      cc.push_back(pr["best_fitness"].get<double>());
-      max_evals_used = std::max(max_evals_used, pr["evaluations"].get<long>());
-    }
+    first.push_back(RunBlock(fn, 0, tmp, ro, registry));
+    const Block& bk = first.back();
+    const std::vector<double>& cc = bk.cicada;
+    const std::vector<double>& pg = bk.pagmo;
+    const unsigned long long budget = bk.budget;
     const num::Summary sc = num::Summarise(cc), sp = num::Summarise(pg);
     const num::TTest t = num::WelchTTest(cc, pg);
     const bool not_worse = sc.mean <= sp.mean;
@@ -168,8 +214,8 @@ int main(int argc, char** argv) {
     std::printf("%-11s %-25s %-25s %8llu %9.3g  %s%s\n", fn.name, a, b, budget, t.valid ? t.p : 1.0,
                 not_worse ? "cicada not worse" : "CICADA WORSE",
                 !not_worse ? (t.valid && t.p < 0.05 ? " (significant)" : " (not significant at 5%)") : "");
-    if (max_evals_used != static_cast<long>(budget))
-      std::printf("  note: cicada used %ld evaluations per run, budget %llu\n", max_evals_used, budget);
+    if (bk.max_evals_used != static_cast<long>(budget))
+      std::printf("  note: cicada used %ld evaluations per run, budget %llu\n", bk.max_evals_used, budget);
     std::fflush(stdout);
   }
 
@@ -199,7 +245,62 @@ int main(int argc, char** argv) {
   const double ratio = c / p;
   std::printf("  ratio cicada/pagmo      %8.3f (target <= 1.2): %s\n", ratio,
               ratio <= 1.2 ? "within target" : "CICADA SLOWER THAN TARGET");
+  std::fflush(stdout);
+
+  // ---- 3. (optional) the same comparison over independent seed blocks ----
+  int worse_pooled = 0;
+  if (blocks > 1) {
+    std::printf("\n%d seed blocks of %d runs each (block 0 = the first table), %d runs per method and function:\n",
+                blocks, kRuns, kRuns * blocks);
+    std::printf("%-11s %-9s %-7s %-25s %-25s %-21s %-15s %9s  %s\n", "function", "blocks", "sign p",
+                "cicada pooled mean +- std", "pagmo pooled mean +- std", "median cicada/pagmo",
+                "med log10 c/p", "p(Welch)", "pooled verdict");
+    for (size_t k = 0; k < std::size(kFunctions); ++k) {
+      const Function& fn = kFunctions[k];
+      std::vector<double> cc = first[k].cicada, pg = first[k].pagmo;
+      int not_worse_blocks = 0;
+      std::string ratios;
+      auto count = [&](const Block& bk) {
+        const double mc = num::Summarise(bk.cicada).mean, mp = num::Summarise(bk.pagmo).mean;
+        not_worse_blocks += mc <= mp;
+        char r[32];
+        std::snprintf(r, sizeof r, " %.3g", mc / mp);
+        ratios += r;
+      };
+      count(first[k]);
+      for (int b = 1; b < blocks; ++b) {
+        const Block bk = RunBlock(fn, b, tmp, ro, registry);
+        if (bk.max_evals_used != static_cast<long>(bk.budget))
+          std::printf("  note: block %d: cicada used %ld evaluations per run, budget %llu\n", b, bk.max_evals_used,
+                      bk.budget);
+        cc.insert(cc.end(), bk.cicada.begin(), bk.cicada.end());
+        pg.insert(pg.end(), bk.pagmo.begin(), bk.pagmo.end());
+        count(bk);
+      }
+      const num::Summary sc = num::Summarise(cc), sp = num::Summarise(pg);
+      const num::TTest t = num::WelchTTest(cc, pg);
+      const bool not_worse = sc.mean <= sp.mean;
+      if (!not_worse) ++worse_pooled;
+      char nb[16], a[64], b[64], md[64], ml[64];
+      std::snprintf(nb, sizeof nb, "%d/%d", not_worse_blocks, blocks);
+      std::snprintf(a, sizeof a, "%.3e +- %.2e", sc.mean, sc.std);
+      std::snprintf(b, sizeof b, "%.3e +- %.2e", sp.mean, sp.std);
+      std::snprintf(md, sizeof md, "%.3e %.3e", Median(cc), Median(pg));
+      std::snprintf(ml, sizeof ml, "%.2f %.2f", MedianLog10(cc), MedianLog10(pg));
+      std::printf("%-11s %-9s %-7.3g %-25s %-25s %-21s %-15s %9.3g  %s%s\n", fn.name, nb,
+                  SignTestP(not_worse_blocks, blocks), a, b, md, ml, t.valid ? t.p : 1.0,
+                  not_worse ? "cicada not worse" : "CICADA WORSE",
+                  !not_worse ? (t.valid && t.p < 0.05 ? " (significant)" : " (not significant at 5%)") : "");
+      std::printf("            20-run means cicada/pagmo per block:%s\n", ratios.c_str());
+      std::fflush(stdout);
+    }
+  }
+
   std::printf("\nquality: %s; time: %s\n", worse ? "cicada worse on the mean for some functions" : "cicada not worse on any function",
               ratio <= 1.2 ? "within 1.2x" : "NOT within 1.2x");
-  return (worse == 0 && ratio <= 1.2) ? 0 : 1;
+  if (blocks > 1)
+    std::printf("quality over %d seed blocks (pooled means, %d runs): %s\n", blocks, kRuns * blocks,
+                worse_pooled ? "cicada worse on the pooled mean for some functions"
+                             : "cicada not worse on any function");
+  return ((blocks > 1 ? worse_pooled : worse) == 0 && ratio <= 1.2) ? 0 : 1;
 }
