@@ -1,7 +1,8 @@
 // The simulator's fast paths give the numbers of the general ones, bit for bit: the tracking
 // objective accumulated inside the loop (GraphInstance with a lone TrackingMetrics) against
 // TrackingMetrics::OnStep, and a block reading its inputs in place in the signal vector against
-// the same block with its inputs copied.
+// the same block with its inputs copied; and a block advanced in one call (ABI 1.2) against the
+// same block through update and output (its table cut back to 1.1).
 #include <cstring>
 
 #include <doctest/doctest.h>
@@ -106,4 +107,87 @@ TEST_CASE("fast path: a block reading its inputs in place computes what it compu
   for (size_t k = 0; k < u1.size(); ++k) same = same && SameBits(u1[k], u2[k]) && SameBits(y1[k], y2[k]);
   CHECK(same);
   CHECK(u1.back() != 0.0);
+}
+
+namespace {
+
+// Every logged signal of a run, bit for bit, and the outcome.
+void CheckSameRun(const std::string& advanced, const std::string& stepped) {
+  Ran a = Simulate(advanced), b = Simulate(stepped);
+  CHECK(a.outcome.reason == b.outcome.reason);
+  CHECK(SameBits(a.outcome.t_reached, b.outcome.t_reached));
+  CHECK(a.outcome.message == b.outcome.message);
+  REQUIRE(a.c.plan.signal_names.size() == b.c.plan.signal_names.size());
+  bool same = true;
+  size_t rows = 0;
+  for (const std::string& name : a.c.plan.signal_names) {
+    const auto x = a.ts->Column(name), y = b.ts->Column(name);
+    same = same && x.size() == y.size();
+    for (size_t k = 0; same && k < x.size(); ++k) same = SameBits(x[k], y[k]);
+    rows = x.size();
+  }
+  CHECK(same);
+  CHECK(rows > 1);
+}
+
+// The lag as test_lag (advanced: ABI 1.2) or test_lag_v11 (output + update: a 1.1 table).
+std::string LagLoop(bool v11, const std::string& lag_params, const std::string& extra_components,
+                    const std::string& extra_connections, const std::string& simulation) {
+  const std::string lag = v11 ? "test_lag_v11" : "test_lag";
+  return "{\"components\": {\"ref\": {\"type\": \"sine\", \"params\": {\"period\": 30}},"
+         " \"pid\": {\"type\": \"pid\", \"params\": {\"kp\": 0.4, \"ki\": 0.1, \"kd\": 0.05, \"n\": 1, \"dt\": 1, \"u_min\": -5, \"u_max\": 5}},"
+         " \"plant\": {\"type\": \"" + lag + "\", \"params\": {" + lag_params + "}}" + extra_components + "},"
+         " \"connections\": [\"ref.r -> pid.r\", \"plant.y -> pid.y\", \"pid.u -> plant.u\"" + extra_connections + "],"
+         " \"simulation\": " + simulation + "}";
+}
+
+}  // namespace
+
+TEST_CASE("advance (ABI 1.2): a plant updated and read out in one call gives the numbers of update + output") {
+  const std::string sim = "{\"t_end\": 200, \"dt\": 1}";
+  SUBCASE("every step") {
+    CheckSameRun(LagLoop(false, "\"a\": 0.8", "", "", sim), LagLoop(true, "\"a\": 0.8", "", "", sim));
+  }
+  SUBCASE("lags reading another lag's output are not advanced before they have read it") {
+    // One named to come before the plant in the evaluation order, one after.
+    auto followers = [](const char* type) {
+      return std::string(", \"a_follower\": {\"type\": \"") + type + "\", \"params\": {\"a\": 0.3}}" +
+             ", \"z_follower\": {\"type\": \"" + type + "\", \"params\": {\"a\": 0.6}}";
+    };
+    const std::string wires = ", \"plant.y -> a_follower.u\", \"plant.y -> z_follower.u\"";
+    CheckSameRun(LagLoop(false, "\"a\": 0.8", followers("test_lag"), wires, sim),
+                 LagLoop(true, "\"a\": 0.8", followers("test_lag_v11"), wires, sim));
+  }
+  SUBCASE("two lags driving each other: whichever advances second must not see the other's next output") {
+    auto ring = [](const char* type) {
+      return std::string(", \"x\": {\"type\": \"") + type + "\", \"params\": {\"a\": 0.5, \"y0\": 1}}" +
+             ", \"w\": {\"type\": \"" + type + "\", \"params\": {\"a\": 0.4, \"b\": 0.7}}";
+    };
+    const std::string wires = ", \"x.y -> w.u\", \"w.y -> x.u\"";
+    CheckSameRun(LagLoop(false, "\"a\": 0.8", ring("test_lag"), wires, sim),
+                 LagLoop(true, "\"a\": 0.8", ring("test_lag_v11"), wires, sim));
+  }
+  SUBCASE("a continuous plant integrates the lag's output held over the step, not the next one") {
+    const std::string cont = ", \"filter\": {\"type\": \"lag1\", \"params\": {\"tau\": 3}}";
+    const std::string rk4 = "{\"t_end\": 100, \"dt\": 1, \"integrator\": \"rk4\"}";
+    CheckSameRun(LagLoop(false, "\"a\": 0.8", cont, ", \"plant.y -> filter.u\"", rk4),
+                 LagLoop(true, "\"a\": 0.8", cont, ", \"plant.y -> filter.u\"", rk4));
+  }
+  SUBCASE("multi-rate: a lag slower than the major step keeps update + output") {
+    const std::string fast = "{\"t_end\": 200, \"dt\": 0.5}";
+    CheckSameRun(LagLoop(false, "\"a\": 0.8, \"dt\": 1", "", "", fast), LagLoop(true, "\"a\": 0.8, \"dt\": 1", "", "", fast));
+  }
+  SUBCASE("a lag that leaves its safe range diverges at the same step, named the same way") {
+    Ran r = Simulate(LagLoop(false, "\"a\": 3, \"y0\": 1", "", "", sim));
+    CHECK(r.outcome.reason == Outcome::Diverged);
+    CHECK(r.outcome.component == "plant");
+    CheckSameRun(LagLoop(false, "\"a\": 3, \"y0\": 1", "", "", sim), LagLoop(true, "\"a\": 3, \"y0\": 1", "", "", sim));
+  }
+  SUBCASE("an update that fails fails at the same time with the same message") {
+    Ran r = Simulate(LagLoop(false, "\"a\": 0.8, \"fail_at\": 17", "", "", sim));
+    CHECK(r.outcome.reason == Outcome::Failed);
+    CHECK(r.outcome.message.find("lag refuses to update") != std::string::npos);
+    CheckSameRun(LagLoop(false, "\"a\": 0.8, \"fail_at\": 17", "", "", sim),
+                 LagLoop(true, "\"a\": 0.8, \"fail_at\": 17", "", "", sim));
+  }
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <type_traits>
 
 #include "cicada/runtime/diagnostics.hpp"
@@ -18,11 +19,14 @@ int PaddedSignals(int n) { return std::max(kSumWidth, (n + 3) & ~3); }
 
 // True when all n values are finite. A sum is finite when all its terms are, whatever the order of
 // the additions (an overflow of finite terms is a false alarm, which CheckSignals rescans), so it
-// is taken as a tree over the padded vector: no loop and short dependency chains for the small
-// graphs whose per-step cost this matters for, four independent partial sums beyond.
+// is taken as a tree over the zero-padded vector: no loop and short dependency chains for the
+// small graphs whose per-step cost this matters for (every instruction counts there), four
+// independent partial sums beyond.
 inline bool AllFinite(const double* v, int n) {
   double sum;
-  if (__builtin_expect(n <= kSumWidth, 1)) {
+  if (__builtin_expect(n <= 4, 1)) {
+    sum = (v[0] + v[1]) + (v[2] + v[3]);
+  } else if (__builtin_expect(n <= kSumWidth, 1)) {
     sum = ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
   } else {
     double a = 0, b = 0, c = 0, d = 0;
@@ -85,6 +89,14 @@ GraphInstance::GraphInstance(const Plan& plan) : plan_(plan) {
       ranges_.push_back(RangeSlot{(int)i, &r});
       for (int j = 0; j < r.len; ++j) range_elements_.push_back(RangeElement{signals_.data() + r.offset + j, r.lo, r.hi});
     }
+  // The finiteness test can stop after the last signal that no finite safe range covers: the
+  // range test below fails for NaN and for infinities too.
+  std::vector<bool> covered(plan.n_signals, false);
+  for (const RangeElement& e : range_elements_)
+    if (std::isfinite(e.lo) && std::isfinite(e.hi)) covered[e.v - signals_.data()] = true;
+  n_finite_ = 0;
+  for (int i = 0; i < plan.n_signals; ++i)
+    if (!covered[i]) n_finite_ = i + 1;
   if (plan.n_states > 0) {
     IntegratorOptions o;
     o.rtol = plan.rtol;
@@ -150,6 +162,12 @@ void GraphInstance::BuildProgram() {
     p.upd_end = static_cast<int>(copies.size());
     const bool has_step = l.api->struct_size >= offsetof(cicada_block_api, step) + sizeof(l.api->step) && l.api->step;
     o.step = (has_step && !b.continuous && all_feedthrough && b.nu > 0) ? l.api->step : nullptr;
+    bool none_feedthrough = true;
+    for (const InputCopy& c : b.inputs) none_feedthrough = none_feedthrough && !c.feedthrough;
+    const bool has_advance =
+        l.api->struct_size >= offsetof(cicada_block_api, advance) + sizeof(l.api->advance) && l.api->advance;
+    o.advance = (has_advance && !b.continuous && b.period_steps == 1 && none_feedthrough && !o.step) ? l.api->advance
+                                                                                                   : nullptr;
     o.s_handle = o.handle;
     o.s_u = o.u;
     o.s_y = o.y;
@@ -157,11 +175,28 @@ void GraphInstance::BuildProgram() {
     o.s_ny = o.ny;
     pending.push_back(p);
   }
+  // An advancing block writes its next output while others may still read signals of this step
+  // in their own advance: one that reads another's (or its own) output keeps update + output.
+  for (Pending& p : pending) {
+    if (!p.op.advance) continue;
+    for (const Pending& q : pending) {
+      if (!q.op.advance) continue;
+      const PlannedBlock& src = plan_.blocks[q.op.block];
+      for (const InputCopy& c : plan_.blocks[p.op.block].inputs)
+        if (c.src < src.y_offset + src.ny && c.src + c.len > src.y_offset) p.op.advance = nullptr;
+    }
+  }
   copies_.reserve(copies.size());
   for (auto [dst, src] : copies) copies_.push_back(Copy{inputs_.data() + dst, signals_.data() + src});
   const Copy* c0 = copies_.data();
   for (const Pending& p : pending) {
     Op o = p.op;
+    if (o.advance) {  // update copies before the call; nothing to copy for its output
+      o.copy_begin = c0 + p.upd_begin;
+      o.copy_end = c0 + p.upd_end;
+      adv_ops_.push_back(o);
+      continue;
+    }
     o.copy_begin = c0 + p.out_begin;
     o.copy_end = c0 + p.out_end;
     out_ops_.push_back(o);
@@ -315,16 +350,26 @@ Outcome GraphInstance::Loop(StepObserver* observer, InputProvider* external,
   const int nblocks = static_cast<int>(live_.size());
   for (Op& o : out_ops_) o.next_hit = 0;
   for (Op& o : upd_ops_) o.next_hit = 0;
+  // Advancing blocks: their first output here (it reads no input); later ones come from advance.
+  for (const Op& o : adv_ops_) {
+    const cicada_status st = o.output(o.handle, t0, o.x, o.nx, o.u, o.nu, o.y, o.ny);
+    if (st < 0) {
+      const Live& l = live_[o.block];
+      return Fail(st == CICADA_DISCARD ? Outcome::Diverged : Outcome::Failed, t0, o.block, l.api->last_error(l.handle));
+    }
+  }
   const double* const sig = signals_.data();
-  const int n_signals = plan_.n_signals;
+  const int n_finite = n_finite_;
   Op* const out_first = out_ops_.data();
   Op* const out_last = out_first + out_ops_.size();
   Op* const upd_first = upd_ops_.data();
   Op* const upd_last = upd_first + upd_ops_.size();
+  Op* const adv_first = adv_ops_.data();
+  Op* const adv_last = adv_first + adv_ops_.size();
   const RangeElement* const r_first = range_elements_.data();
   const RangeElement* const r_last = r_first + range_elements_.size();
   Integrator* const integrator = integrator_.get();
-  const bool any_discrete = !upd_ops_.empty() || std::any_of(out_ops_.begin(), out_ops_.end(), [](const Op& o) { return o.discrete; });
+  const bool any_discrete = !upd_ops_.empty() || !adv_ops_.empty() || std::any_of(out_ops_.begin(), out_ops_.end(), [](const Op& o) { return o.discrete; });
   // The fused observer's sums live here during the run and go back on every way out.
   const double* const f_ref = sig + fused.ref;
   const double* const f_out = sig + fused.out;
@@ -342,7 +387,7 @@ Outcome GraphInstance::Loop(StepObserver* observer, InputProvider* external,
     t = t0 + k * dt;
     // Did a held input change (a discrete block sampled, or the external table moved on)?
     // Then the integrator restarts from here.
-    bool hit = external != nullptr || (kEvery && any_discrete);
+    bool hit = external != nullptr || (kEvery && any_discrete) || adv_first != adv_last;
     if (__builtin_expect(external != nullptr, 0))
       for (int i = 0; i < nblocks; ++i)
         if (plan_.blocks[i].nu > 0) external->Inputs(k, t, i, inputs_.data() + u_offset_[i], plan_.blocks[i].nu);
@@ -368,9 +413,10 @@ Outcome GraphInstance::Loop(StepObserver* observer, InputProvider* external,
         }
       }
     }
-    // Divergence. A sum of the signals is finite when they all are (an overflow is rescanned).
-    bool out_of_range = !AllFinite(sig, n_signals);
-    for (const RangeElement* e = r_first; e != r_last; ++e) out_of_range |= (*e->v < e->lo) | (*e->v > e->hi);
+    // Divergence. A sum of the signals that no finite safe range covers is finite when they all
+    // are (an overflow is rescanned); the range test also fails for NaN and infinities.
+    bool out_of_range = !AllFinite(sig, n_finite);
+    for (const RangeElement* e = r_first; e != r_last; ++e) out_of_range |= !((*e->v >= e->lo) & (*e->v <= e->hi));
     if (__builtin_expect(out_of_range, 0)) {
       result = CheckSignals(t);
       if (result.reason != Outcome::Completed) return false;
@@ -405,6 +451,15 @@ Outcome GraphInstance::Loop(StepObserver* observer, InputProvider* external,
     if (integrator) {
       result = Integrate(k, t, hit);
       if (result.reason != Outcome::Completed) return false;
+    }
+    // Last, nothing reads this step's signals any more: update + the output at t_{k+1}.
+    for (Op* o = adv_first; o != adv_last; ++o) {
+      for (const Copy* c = o->copy_begin; c != o->copy_end; ++c) *c->dst = *c->src;
+      const cicada_status st = o->advance(o->s_handle, t, o->s_u, o->s_nu, t0 + (k + 1) * dt, o->s_y, o->s_ny);
+      if (__builtin_expect(st < 0, 0)) {
+        failed = o, failed_status = st;
+        return false;
+      }
     }
     return true;
   };

@@ -4,6 +4,7 @@
  *   1.0  first stable table.
  *   1.1  appended `step` (output and update in one call) and `tunable_groups`, both optional.
  *        set_parameters indexes tunable slots (a vector parameter has one per element).
+ *   1.2  appended `advance` (update, then the output of the next sample hit), optional.
  *
  * A block has input ports, output ports, an optional continuous state (integrated by the host),
  * optional discrete state (kept inside the instance) and parameters. Its JSON descriptor (see
@@ -90,6 +91,18 @@ typedef struct cicada_block_api {
    * {"param": ["group", ...one per element]}, or NULL to keep the descriptor's groups. The host
    * asks once per experiment, on an instance it creates for the purpose. */
   const char* (*tunable_groups)(cicada_block b);
+
+  /* ---- 1.2: optional; check struct_size before use, may be NULL ---- */
+
+  /* RUNNING, discrete blocks: update() at t with u, then output() at the next sample hit t_next
+   * into y, in one call. The host uses it for blocks that fire at every major step and none of
+   * whose inputs is feedthrough (so the output at t_next depends only on the state this update
+   * leaves), once every block has read this step's signals; the value is what output() at t_next
+   * would give, and the zero-order hold and the order of a step are unchanged. Saves a call per
+   * sample for plants such as a discrete NARX. Must behave exactly as the pair. A failure is
+ * reported at t (the host cannot tell which half failed). */
+  cicada_status (*advance)(cicada_block b, double t, const double* u, int32_t nu, double t_next,
+                           double* y, int32_t ny);
 } cicada_block_api;
 /* [block-api] */
 

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <new>
+#include <type_traits>
 
 #include "cicada/block.h"
 #include "cicada/component.hpp"
@@ -39,6 +40,11 @@ class Block : public Component {
   }
   // Discrete blocks, at each sample hit after DoOutput: advance the discrete state.
   virtual void DoUpdate(double t, const double* u) { (void)t; (void)u; }
+  // Optional, discrete blocks whose inputs are all feedthrough: DoOutput then DoUpdate in one
+  // pass, for a block whose update would otherwise recompute what its output just computed (a
+  // controller law). Declare it in the class (not virtual) to use it; it must write the same y
+  // and leave the same state as the pair, which the host still calls where step does not apply.
+  void DoStep(double t, const double* u, double* y) { (void)t; (void)u; (void)y; }
   // Forget the run (discrete state, histories); parameters stay. DoInit follows before reuse.
   virtual void DoReset() {}
   // Optional, after configure: groups of tunable elements that depend on the configuration, as
@@ -92,6 +98,9 @@ struct BlockTable {
     return d.c_str();
   }
   static Inst* Get(cicada_block b) { return reinterpret_cast<Inst*>(b); }
+  // Does the class define its own DoStep? (If not, the name finds Block's.)
+  static constexpr bool kOwnStep =
+      !std::is_same_v<decltype(&T::DoStep), void (Block::*)(double, const double*, double*)>;
 
   static cicada_status Create(const cicada_host_info* host, void* log_ctx, cicada_block* out) {
     if (!out) return CICADA_ERROR;
@@ -186,8 +195,23 @@ struct BlockTable {
     if (!in || in->state != State::Running) return in ? in->CallOrder("step") : CICADA_ERROR;
     if (nu != in->nu || ny != in->ny) return LengthError(in, "step");
     return in->Guard([&] {
-      in->obj.T::DoOutput(t, nullptr, u, y);
+      if constexpr (kOwnStep) {
+        in->obj.T::DoStep(t, u, y);
+      } else {
+        in->obj.T::DoOutput(t, nullptr, u, y);
+        in->obj.T::DoUpdate(t, u);
+      }
+    });
+  }
+
+  static cicada_status Advance(cicada_block b, double t, const double* u, int32_t nu, double t_next, double* y,
+                               int32_t ny) {
+    Inst* in = Get(b);
+    if (!in || in->state != State::Running) return in ? in->CallOrder("advance") : CICADA_ERROR;
+    if (nu != in->nu || ny != in->ny) return LengthError(in, "advance");
+    return in->Guard([&] {
       in->obj.T::DoUpdate(t, u);
+      in->obj.T::DoOutput(t_next, nullptr, u, y);
     });
   }
 
@@ -220,7 +244,7 @@ struct BlockTable {
     static const cicada_block_api api = {
         sizeof(cicada_block_api), CICADA_ABI_VERSION, T::kName, T::kKind, 0,
         &Describe, &Create, &Destroy, &LastError, &Configure, &SetParameters, &Init,
-        &Output, &Derivatives, &Update, &Reset, &Step, &TunableGroups};
+        &Output, &Derivatives, &Update, &Reset, &Step, &TunableGroups, &Advance};
     return &api;
   }
 };

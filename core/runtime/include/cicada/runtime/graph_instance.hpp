@@ -120,6 +120,9 @@ class GraphInstance {
     // are repeated so that each call site loads its own (no shuffling between call paths).
     cicada_status (*step)(cicada_block, double, const double*, int32_t, double*, int32_t);
     cicada_status (*update)(cicada_block, double, const double*, int32_t);
+    // advance(handle, t, u, nu, t_next, y, ny): update, then the output for the next step (ABI
+    // 1.2), for discrete blocks that fire every step with no feedthrough input; in adv_ops_.
+    cicada_status (*advance)(cicada_block, double, const double*, int32_t, double, double*, int32_t);
     cicada_block s_handle;
     const double* s_u;
     double* s_y;
@@ -132,7 +135,11 @@ class GraphInstance {
     bool discrete;  // a discrete hit changes held inputs: the integrator restarts there
   };
   std::vector<Op> out_ops_;  // evaluation order, every block
-  std::vector<Op> upd_ops_;  // evaluation order, discrete blocks without step
+  std::vector<Op> upd_ops_;  // evaluation order, discrete blocks without step or advance
+  // Blocks that advance: their update and next output in one call at the very end of a step,
+  // after every other block has read this step's signals (and the integrator has used them). Their
+  // output at t0 is written before the first step; the output pass skips them.
+  std::vector<Op> adv_ops_;
   std::vector<Copy> copies_;
   struct RangeSlot {
     int block;
@@ -144,6 +151,7 @@ class GraphInstance {
     double lo, hi;
   };
   std::vector<RangeElement> range_elements_;
+  int n_finite_ = 0;  // signals [0, n_finite_) get the finiteness test; the rest have finite ranges
   void BuildProgram();
   // Tunables grouped by block, so SetTunables makes one call per block.
   struct TunableBatch {
