@@ -121,6 +121,20 @@ int main(int argc, char** argv) {
       std::printf("%s: ok — %zu components, %zu tunables in %zu group(s), task %s, integrator %s\n", config.c_str(),
                   e.plan.blocks.size(), e.plan.tunables.size(), e.plan.group_names.size(), e.task.kind.c_str(),
                   e.plan.integrator.c_str());
+      // A compare task flies other graphs too: say what each method tunes, and what else is flown.
+      for (const MethodSpec& m : e.task.methods) {
+        const Plan& p = m.graph.plan ? *m.graph.plan : e.plan;
+        std::string swapped;
+        for (auto& [name, c] : m.components.items())
+          if (c.is_object() && c.contains("type") && c["type"].is_string())
+            swapped += (swapped.empty() ? ", " : " ") + name + " = " + c["type"].get<std::string>();
+        std::printf("  method %s: %s, %zu tunables in %zu group(s)%s\n", m.name.c_str(),
+                    m.optimizer ? m.optimizer->descriptor.name.c_str() : "?", p.tunables.size(), p.group_names.size(),
+                    swapped.c_str());
+      }
+      for (const BaselineSpec& b : e.task.baselines) std::printf("  baseline %s: %s\n", b.name.c_str(), b.config.c_str());
+      for (const EvaluationSpec& v : e.task.also_evaluate)
+        std::printf("  also evaluated on %s (%zu baseline(s))\n", v.name.c_str(), v.baselines.size());
       return 0;
     }
     registry.LoadDefault();

@@ -74,6 +74,18 @@ TEST_CASE("cli: validate prints file:line:col and exits 2; nothing is written") 
   CHECK_FALSE(Exists(dir + "/out"));
 }
 
+TEST_CASE("cli: validate of a compare task says what each method tunes and what else is flown") {
+  CommandResult r = Cli("validate '" + std::string(CICADA_SOURCE_DIR) + "/configs/compare_mpc_pid_spiral_reduced.json'");
+  CHECK(r.status == 0);
+  CHECK(r.output.find("method COOP-PSO: cpso, 28 tunables in 2 group(s)") != std::string::npos);
+  CHECK(r.output.find("method GA: ga, 28 tunables") != std::string::npos);
+  CHECK(r.output.find("baseline PID: quadrotor_pid_cascade_spiral_rk4.json") != std::string::npos);
+  CHECK(r.output.find("also evaluated on complex_helical (1 baseline(s))") != std::string::npos);
+  r = Cli("validate '" + std::string(CICADA_SOURCE_DIR) + "/configs/compare_rbf_backstepping_spiral_reduced.json'");
+  CHECK(r.output.find("method RBF-backstepping: pso, 12 tunables in 1 group(s), controller = rbf_backstepping") !=
+        std::string::npos);
+}
+
 TEST_CASE("cli: malformed JSON gives line and column") {
   std::string dir = TempDir("malformed");
   WriteFile(dir + "/m.json", "{\n  \"components\": {\n    \"p\": {\"type\": \"narx\"\n  }\n");
