@@ -7,7 +7,6 @@
 #pragma once
 
 #include <algorithm>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -16,11 +15,19 @@
 
 #include "cicada/numerics/backstepping_law.hpp"
 #include "cicada/numerics/quadrotor_model.hpp"
+#include "common/quadrotor_controller.hpp"
 
 namespace cicada_backstepping {
 
 namespace q = cicada::numerics::quadrotor;
 namespace law = cicada::numerics::backstepping;
+namespace qc = cicada_quadrotor;
+
+// The law reads its input vector in the layout of the ports DeclareLaw declares.
+static_assert(law::kPosRef == qc::kPosRef && law::kVelRef == qc::kVelRef && law::kAccRef == qc::kAccRef &&
+                  law::kYawRef == qc::kYawRef && law::kPos == qc::kPos && law::kAtt == qc::kAtt &&
+                  law::kVel == qc::kVel && law::kRates == qc::kRates && law::kNumInputs == qc::kNumInputs,
+              "backstepping_law.hpp InputIndex and common/quadrotor_controller.hpp disagree");
 
 class BacksteppingBlock : public cicada::Controller {
  public:
@@ -30,17 +37,9 @@ class BacksteppingBlock : public cicada::Controller {
   template <class T>
   static void DeclareLaw(cicada::Spec<T>& s) {
     const q::Params p;  // Table 11 defaults, shared with the quadrotor plant
-    s.Input("position_ref", 3, "m").Doc("reference position [x_d, y_d, z_d]");
-    s.Input("velocity_ref", 3, "m/s").Doc("its time derivative (feedforward)");
-    s.Input("acceleration_ref", 3, "m/s^2").Doc("its second time derivative (feedforward)");
-    s.Input("yaw_ref", 1, "rad").Doc("heading reference psi_d");
-    s.Input("position", 3, "m").Doc("measured [x, y, z], inertial frame, z up");
-    s.Input("attitude", 3, "rad").Doc("measured Euler angles Z-Y-X [phi, theta, psi]");
-    s.Input("velocity", 3, "m/s").Doc("measured [xd, yd, zd], inertial frame");
-    s.Input("rates", 3, "rad/s").Doc("measured Euler-angle rates [phid, thetad, psid]");
-    s.Output("U", 4, "N; N m")
-        .DependsOn({"position_ref", "velocity_ref", "acceleration_ref", "yaw_ref", "position",
-                    "attitude", "velocity", "rates"})
+    qc::DeclareInputs(s, "read by the attitude laws (z_b = v - eta', eqs. 86-96) and the "
+                         "model term f (eq. 74)");
+    qc::ReadsAllInputs(s.Output("U", 4, "N; N m"))
         .Doc("[U1 thrust N, U2 roll torque N m, U3 pitch torque N m, U4 yaw torque N m], each "
              "clamped to its limits; for the quadrotor plant's input_mode = \"torques\"");
 
@@ -103,7 +102,7 @@ class BacksteppingBlock : public cicada::Controller {
 
   void DoInit(double, double*) override {
     if (!(u1_min_ <= u1_max_))
-      throw std::invalid_argument("u1_min = " + Num(u1_min_) + " exceeds u1_max = " + Num(u1_max_));
+      throw std::invalid_argument("u1_min = " + qc::Num(u1_min_) + " exceeds u1_max = " + qc::Num(u1_max_));
     law::Settings& s = settings_;
     s.model = q::Params{};
     s.model.m = m_; s.model.g = g_; s.model.l = l_; s.model.Ix = Ix_; s.model.Iy = Iy_;
@@ -124,36 +123,40 @@ class BacksteppingBlock : public cicada::Controller {
   void DoReset() override { mem_ = law::Memory{}; }
 
   void DoOutput(double, const double*, const double* in, double* out) override {
-    q::Vector6 h;
-    Estimate(in, &h);
     law::Memory next;
-    law::Law(settings_, in, h, mem_, out, &next);
+    Evaluate(in, out, &next);
   }
 
-  void DoUpdate(double, const double* in) override {
-    q::Vector6 h;
-    Estimate(in, &h);
-    law::Memory next;
+  // At the sample hit, after DoOutput: commit the desired-angle history and Omega_r.
+  void DoUpdate(double t, const double* in) override {
     double U[4];
-    law::Law(settings_, in, h, mem_, U, &next);
+    DoStep(t, in, U);
+  }
+
+  // DoOutput then DoUpdate with one evaluation of the law (the host's step, every sample hit).
+  void DoStep(double, const double* in, double* out) {
+    law::Memory next;
+    Evaluate(in, out, &next);
     mem_ = next;
   }
 
  protected:
   // The uncertainty estimate h = [h_x h_y h_z h_phi h_theta h_psi] (accelerations, m/s^2 and
-  // rad/s^2) at this sample's inputs (law::InputIndex layout). Standard backstepping: zero.
-  virtual void Estimate(const double* in, q::Vector6* h) {
+  // rad/s^2) at this sample's inputs (qc::kPos, ... layout); changes nothing. Standard
+  // backstepping: zero.
+  virtual void Estimate(const double* in, q::Vector6* h) const {
     (void)in;
     h->setZero();
   }
 
-  static std::string Num(double x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", x);
-    return buf;
+ private:
+  // U and the state after this sample from this sample's inputs and the committed state.
+  void Evaluate(const double* in, double* U, law::Memory* next) const {
+    q::Vector6 h;
+    Estimate(in, &h);
+    law::Law(settings_, in, h, mem_, U, next);
   }
 
- private:
   double k1_, k2_, k3_, k4_, k5_, k6_, k7_, k8_, k9_, k10_, k11_, k12_;
   double dt_;
   std::string deriv_mode_;

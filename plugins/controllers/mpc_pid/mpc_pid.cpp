@@ -18,27 +18,19 @@
 // The MPC arithmetic is cicada::numerics::ErrorMpc; every choice is in docs/mpc-pid.md.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include <cicada/numerics/error_mpc.hpp>
 #include <cicada/numerics/pid_velocity.hpp>
 #include <cicada/plugin.hpp>
 
+#include "common/quadrotor_controller.hpp"
+
 namespace num = cicada::numerics;
 
-namespace {
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-double Clamp(double v, double lo, double hi) { return std::min(std::max(v, lo), hi); }
-double Wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
-
-// Input layout: ports concatenated in declaration order.
-constexpr int kPosRef = 0, kVelRef = 3, kAccRef = 6, kYawRef = 9, kPos = 10, kAtt = 13, kVel = 16;
-}  // namespace
+// The input ports and their layout (kPosRef, ..., kVel; the rates at kRates are not read), Num,
+// Clamp, Wrap.
+using namespace cicada_quadrotor;
 
 class MpcPid : public cicada::Controller {
  public:
@@ -51,23 +43,11 @@ class MpcPid : public cicada::Controller {
         "(125, ERRATA P1/P2) -> U2..U4 = I u (126); eight saturation limits. Tunables in the two "
         "groups of eqs. (127)-(128): mpc and pid");
     s.Version("1.0.0");
-    s.Input("position_ref", 3, "m").Doc("[x_ref, y_ref, z_ref], inertial frame, z up");
-    s.Input("velocity_ref", 3, "m/s").Doc("d/dt of position_ref (the velocity part of the error state)");
-    s.Input("acceleration_ref", 3, "m/s^2").Doc("d2/dt2 of position_ref (the feedforward u_ref)");
-    s.Input("yaw_ref", 1, "rad").Doc("psi_ref (0 for the thesis's trajectories)");
-    s.Input("position", 3, "m").Doc("measured [x, y, z]");
-    s.Input("attitude", 3, "rad").Doc("measured Euler angles Z-Y-X [phi, theta, psi]");
-    s.Input("velocity", 3, "m/s").Doc("measured [xd, yd, zd], inertial frame");
-    s.Input("rates", 3, "rad/s")
-        .Doc("measured Euler-angle rates; accepted for a uniform wiring, not read (the attitude "
-             "PIDs differentiate the error, eq. 125)");
-    s.Output("U", 4, "N, N m")
-        .DependsOn({"position_ref", "velocity_ref", "acceleration_ref", "yaw_ref", "position",
-                    "attitude", "velocity", "rates"})
+    DeclareInputs(s, "accepted for a uniform wiring, not read (the attitude PIDs differentiate the "
+                     "error, eq. 125)");
+    ReadsAllInputs(s.Output("U", 4, "N, N m"))
         .Doc("[U1 thrust N, U2 roll torque N m, U3 pitch torque N m, U4 yaw torque N m], saturated");
-    s.Output("attitude_ref", 3, "rad")
-        .DependsOn({"position_ref", "velocity_ref", "acceleration_ref", "yaw_ref", "position",
-                    "attitude", "velocity", "rates"})
+    ReadsAllInputs(s.Output("attitude_ref", 3, "rad"))
         .Doc("[phi_ref, theta_ref, psi_ref] handed from the position MPC to the attitude PIDs");
 
     // Swarm 1 (eq. 127): the position MPC.
@@ -132,18 +112,25 @@ class MpcPid : public cicada::Controller {
 
   void DoReset() override { Reset(); }
 
-  void DoOutput(double, const double*, const double* in, double* out) override {
-    double e_att[3];
-    Compute(in, out, out + 4, e_att);
-  }
+  void DoOutput(double, const double*, const double* in, double* out) override { Write(Compute(in), out); }
 
-  void DoUpdate(double, const double* in) override {
-    double U[4], ref[3], e_att[3];
-    Compute(in, U, ref, e_att);
-    for (int j = 0; j < 3; ++j) pid_[j].Step(e_att[j]);
+  // At the sample hit, after DoOutput: commit the attitude PID histories.
+  void DoUpdate(double, const double* in) override { Commit(Compute(in)); }
+
+  // DoOutput then DoUpdate with one evaluation of the law (the host's step, every sample hit).
+  void DoStep(double, const double* in, double* out) {
+    const Law l = Compute(in);
+    Write(l, out);
+    Commit(l);
   }
 
  private:
+  struct Law {
+    double U[4];        // saturated
+    double att_ref[3];  // phi_ref, theta_ref, psi_ref
+    double e_att[3];    // att_ref - eta (yaw wrapped)
+  };
+
   static void DeclareAngle(cicada::Spec<MpcPid>& s, const std::string& angle, double MpcPid::*kp,
                            double MpcPid::*ki, double MpcPid::*kd, double MpcPid::*n) {
     const bool yaw = angle == "psi";
@@ -161,8 +148,19 @@ class MpcPid : public cicada::Controller {
     for (auto& p : pid_) p.Reset(0.0);
   }
 
+  // Outputs in port order: U, then attitude_ref.
+  static void Write(const Law& l, double* out) {
+    for (int i = 0; i < 4; ++i) out[i] = l.U[i];
+    for (int j = 0; j < 3; ++j) out[4 + j] = l.att_ref[j];
+  }
+
+  void Commit(const Law& l) {
+    for (int j = 0; j < 3; ++j) pid_[j].Step(l.e_att[j]);
+  }
+
   // The whole law from this sample's inputs and the committed PID histories; changes nothing.
-  void Compute(const double* in, double* U, double* att_ref, double* e_att) const {
+  Law Compute(const double* in) const {
+    Law l;
     const double phi = in[kAtt], theta = in[kAtt + 1], psi = in[kAtt + 2];
 
     // Altitude: zdd = -g + cos(theta) cos(phi) U1 / m.
@@ -170,10 +168,10 @@ class MpcPid : public cicada::Controller {
     const double U1_ref = m_ * (g_ + in[kAccRef + 2]) / tilt;
     const double du_z = mpc_z_.FirstMove(in[kPos + 2] - in[kPosRef + 2],
                                          in[kVel + 2] - in[kVelRef + 2], dt_ * tilt / m_);
-    U[0] = Clamp(U1_ref + du_z, 0.0, bound_[0]);
+    l.U[0] = Clamp(U1_ref + du_z, 0.0, bound_[0]);
 
     // x-y plane: xdd = u_x U1 / m, ydd = u_y U1 / m, with this sample's (saturated) U1.
-    const double U1 = std::max(U[0], 1e-6);
+    const double U1 = std::max(l.U[0], 1e-6);
     const double b_xy = dt_ * U1 / m_;
     const double ux = m_ * in[kAccRef] / U1 + mpc_xy_.FirstMove(in[kPos] - in[kPosRef], in[kVel] - in[kVelRef], b_xy);
     const double uy = m_ * in[kAccRef + 1] / U1 +
@@ -185,14 +183,15 @@ class MpcPid : public cicada::Controller {
     const double phi_ref = Clamp(std::asin(Clamp(ux * sp - uy * cp, -1.0, 1.0)), -max_tilt_, max_tilt_);
     const double theta_ref =
         Clamp(std::asin(Clamp((ux * cp + uy * sp) / std::cos(phi_ref), -1.0, 1.0)), -max_tilt_, max_tilt_);
-    att_ref[0] = phi_ref, att_ref[1] = theta_ref, att_ref[2] = psi_ref;
+    l.att_ref[0] = phi_ref, l.att_ref[1] = theta_ref, l.att_ref[2] = psi_ref;
 
     // Attitude: eq. (125) with e = r - eta (ERRATA P2), then eq. (126) and the torque limits.
-    e_att[0] = phi_ref - phi;
-    e_att[1] = theta_ref - theta;
-    e_att[2] = Wrap(psi_ref - psi);
+    l.e_att[0] = phi_ref - phi;
+    l.e_att[1] = theta_ref - theta;
+    l.e_att[2] = Wrap(psi_ref - psi);
     for (int j = 0; j < 3; ++j)
-      U[j + 1] = Clamp(I_[j] * pid_[j].Evaluate(e_att[j]).saturated, -bound_[j + 1], bound_[j + 1]);
+      l.U[j + 1] = Clamp(I_[j] * pid_[j].Evaluate(l.e_att[j]).saturated, -bound_[j + 1], bound_[j + 1]);
+    return l;
   }
 
   // Parameters, bound one by one (the SDK binds scalar members).

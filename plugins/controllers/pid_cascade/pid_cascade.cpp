@@ -16,27 +16,17 @@
 // Every choice and the hand-tuned defaults are in docs/pid-cascade.md.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 #include <cicada/numerics/pid_velocity.hpp>
 #include <cicada/plugin.hpp>
 
-namespace {
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-double Clamp(double v, double lo, double hi) { return std::min(std::max(v, lo), hi); }
-// Angle wrapped to (-pi, pi], so a yaw error never takes the long way round.
-double Wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
+#include "common/quadrotor_controller.hpp"
 
-// Input layout: ports concatenated in declaration order.
-constexpr int kPosRef = 0, kVelRef = 3, kAccRef = 6, kYawRef = 9, kPos = 10, kAtt = 13,
-              kVel = 16;  // rates at 19 are not read: the attitude PIDs differentiate the error
-}  // namespace
+// The input ports and their layout (kPosRef, ..., kVel; the rates at kRates are not read: the
+// attitude PIDs differentiate the error), Num, Clamp, Wrap.
+using namespace cicada_quadrotor;
 
 class PidCascade : public cicada::Controller {
  public:
@@ -47,19 +37,9 @@ class PidCascade : public cicada::Controller {
         "Quadrotor PID cascade (thesis 4.5, Fig. 13): position PIDs with acceleration feedforward -> "
         "thrust U1 and desired roll/pitch (eq. 122/83); attitude PIDs in velocity form (eq. 125, "
         "ERRATA P1/P2) -> U2..U4 = I u (eq. 126); eight saturation bounds");
-    s.Input("position_ref", 3, "m").Doc("[x_ref, y_ref, z_ref], inertial frame, z up");
-    s.Input("velocity_ref", 3, "m/s").Doc("d/dt of position_ref (derivative term)");
-    s.Input("acceleration_ref", 3, "m/s^2").Doc("d2/dt2 of position_ref (feedforward)");
-    s.Input("yaw_ref", 1, "rad").Doc("psi_ref");
-    s.Input("position", 3, "m").Doc("measured [x, y, z]");
-    s.Input("attitude", 3, "rad").Doc("measured Euler angles Z-Y-X [phi, theta, psi]");
-    s.Input("velocity", 3, "m/s").Doc("measured [xd, yd, zd], inertial frame");
-    s.Input("rates", 3, "rad/s")
-        .Doc("measured Euler-angle rates [phid, thetad, psid]; accepted for a uniform wiring, not read "
-             "(the attitude PIDs use a filtered derivative of the error, eq. 125)");
-    s.Output("U", 4, "N, N m")
-        .DependsOn({"position_ref", "velocity_ref", "acceleration_ref", "yaw_ref", "position",
-                    "attitude", "velocity", "rates"})
+    DeclareInputs(s, "accepted for a uniform wiring, not read (the attitude PIDs use a filtered "
+                     "derivative of the error, eq. 125)");
+    ReadsAllInputs(s.Output("U", 4, "N, N m"))
         .Doc("[U1 thrust N, U2 roll torque N m, U3 pitch torque N m, U4 yaw torque N m], each "
              "clamped to its [U*_min, U*_max]");
 
@@ -138,22 +118,16 @@ class PidCascade : public cicada::Controller {
 
   void DoReset() override { Reset(); }
 
-  void DoOutput(double, const double*, const double* in, double* out) override {
-    Law l = Compute(in);
-    for (int i = 0; i < 4; ++i) out[i] = l.U[i];
-  }
+  void DoOutput(double, const double*, const double* in, double* out) override { Write(Compute(in), out); }
 
   // At the sample hit, after DoOutput: commit the position integrals and the attitude histories.
-  void DoUpdate(double, const double* in) override {
-    Law l = Compute(in);
-    for (int i = 0; i < 3; ++i) {
-      integral_[i] += l.e_pos[i] * dt_;
-      if (ki_[i] > 0) {
-        const double lim = i_max_ / ki_[i];
-        integral_[i] = Clamp(integral_[i], -lim, lim);
-      }
-    }
-    for (int j = 0; j < 3; ++j) pid_[j].Step(l.e_att[j]);
+  void DoUpdate(double, const double* in) override { Commit(Compute(in)); }
+
+  // DoOutput then DoUpdate with one evaluation of the law (the host's step, every sample hit).
+  void DoStep(double, const double* in, double* out) {
+    const Law l = Compute(in);
+    Write(l, out);
+    Commit(l);
   }
 
  private:
@@ -176,6 +150,21 @@ class PidCascade : public cicada::Controller {
   void Reset() {
     for (int i = 0; i < 3; ++i) integral_[i] = 0.0;
     for (int j = 0; j < 3; ++j) pid_[j].Reset(0.0);
+  }
+
+  static void Write(const Law& l, double* out) {
+    for (int i = 0; i < 4; ++i) out[i] = l.U[i];
+  }
+
+  void Commit(const Law& l) {
+    for (int i = 0; i < 3; ++i) {
+      integral_[i] += l.e_pos[i] * dt_;
+      if (ki_[i] > 0) {
+        const double lim = i_max_ / ki_[i];
+        integral_[i] = Clamp(integral_[i], -lim, lim);
+      }
+    }
+    for (int j = 0; j < 3; ++j) pid_[j].Step(l.e_att[j]);
   }
 
   // The whole control law from this sample's inputs and the committed state; changes nothing.

@@ -7,10 +7,8 @@
 //   h_phi = RBF_phi(phi, phid),  h_theta = RBF_theta(theta, thetad),  h_psi = RBF_psi(psi, psid)
 // (the inputs of configs/rbf_backstepping_fit_h*.json: axis_states[2i], [2i+1] of crm_residuals).
 // docs/rbf-backstepping.md.
-#include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -20,8 +18,8 @@
 #include "backstepping_block.hpp"
 #include "cicada/numerics/rbf_network.hpp"
 
-namespace law = cicada::numerics::backstepping;
 namespace q = cicada::numerics::quadrotor;
+namespace qc = cicada_quadrotor;
 
 class RbfBackstepping : public cicada_backstepping::BacksteppingBlock {
  public:
@@ -59,36 +57,29 @@ class RbfBackstepping : public cicada_backstepping::BacksteppingBlock {
         hi_[2 * i + j] = outside_ == "clamp" ? sc.max[j] : HUGE_VAL;
       }
     }
-    cached_ = false;
   }
 
  protected:
-  void Estimate(const double* in, q::Vector6* h) override {
+  // The six networks at this sample's inputs. The host's step evaluates them once per sample
+  // for the output and the update together (BacksteppingBlock::DoStep), so nothing is cached.
+  void Estimate(const double* in, q::Vector6* h) const override {
     // The networks' inputs: position/angle and rate of each axis.
     double x[12];
     for (int i = 0; i < 3; ++i) {
-      x[2 * i] = in[law::kPos + i];
-      x[2 * i + 1] = in[law::kVel + i];
-      x[6 + 2 * i] = in[law::kAtt + i];
-      x[7 + 2 * i] = in[law::kRates + i];
-    }
-    // DoOutput and DoUpdate of one sample see the same inputs: evaluate the networks once.
-    if (cached_ && std::memcmp(x, cache_x_, sizeof x) == 0) {
-      *h = cache_h_;
-      return;
+      x[2 * i] = in[qc::kPos + i];
+      x[2 * i + 1] = in[qc::kVel + i];
+      x[6 + 2 * i] = in[qc::kAtt + i];
+      x[7 + 2 * i] = in[qc::kRates + i];
     }
     for (int i = 0; i < 6; ++i) {
       if (!use_[i]) {
         (*h)[i] = 0.0;
         continue;
       }
-      const Eigen::RowVector2d xi(std::min(std::max(x[2 * i], lo_[2 * i]), hi_[2 * i]),
-                                  std::min(std::max(x[2 * i + 1], lo_[2 * i + 1]), hi_[2 * i + 1]));
+      const Eigen::RowVector2d xi(qc::Clamp(x[2 * i], lo_[2 * i], hi_[2 * i]),
+                                  qc::Clamp(x[2 * i + 1], lo_[2 * i + 1], hi_[2 * i + 1]));
       (*h)[i] = nets_[i].Predict(xi)[0];
     }
-    std::memcpy(cache_x_, x, sizeof x);
-    cache_h_ = *h;
-    cached_ = true;
   }
 
  private:
@@ -136,9 +127,6 @@ class RbfBackstepping : public cicada_backstepping::BacksteppingBlock {
   std::array<cicada::numerics::RbfNetwork, 6> nets_;
   bool use_[6] = {};        // false: "none", h_i = 0
   double lo_[12], hi_[12];  // per network input: the clamp range (infinite for "extrapolate")
-  bool cached_ = false;
-  double cache_x_[12] = {};
-  q::Vector6 cache_h_ = q::Vector6::Zero();
 };
 
 CICADA_PLUGIN("rbf_backstepping", RbfBackstepping)
