@@ -130,10 +130,12 @@ void CheckSameRun(const std::string& advanced, const std::string& stepped) {
   CHECK(rows > 1);
 }
 
-// The lag as test_lag (advanced: ABI 1.2) or test_lag_v11 (output + update: a 1.1 table).
-std::string LagLoop(bool v11, const std::string& lag_params, const std::string& extra_components,
+// The quick-start loop with a lag as the plant, plus extra components and wires. Every "LAG" in
+// the extra components' text is the lag's type too: test_lag (advanced, ABI 1.2) or test_lag_v11
+// (output + update, a 1.1 table).
+std::string LagLoop(const std::string& lag, const std::string& lag_params, std::string extra_components,
                     const std::string& extra_connections, const std::string& simulation) {
-  const std::string lag = v11 ? "test_lag_v11" : "test_lag";
+  for (size_t at; (at = extra_components.find("LAG")) != std::string::npos;) extra_components.replace(at, 3, lag);
   return "{\"components\": {\"ref\": {\"type\": \"sine\", \"params\": {\"period\": 30}},"
          " \"pid\": {\"type\": \"pid\", \"params\": {\"kp\": 0.4, \"ki\": 0.1, \"kd\": 0.05, \"n\": 1, \"dt\": 1, \"u_min\": -5, \"u_max\": 5}},"
          " \"plant\": {\"type\": \"" + lag + "\", \"params\": {" + lag_params + "}}" + extra_components + "},"
@@ -141,53 +143,48 @@ std::string LagLoop(bool v11, const std::string& lag_params, const std::string& 
          " \"simulation\": " + simulation + "}";
 }
 
+// The same loop with the 1.2 lags and with their 1.1 twins: every signal and the outcome agree.
+void CheckAdvanceMatchesV11(const std::string& lag_params, const std::string& extra_components = "",
+                            const std::string& extra_connections = "",
+                            const std::string& simulation = "{\"t_end\": 200, \"dt\": 1}") {
+  CheckSameRun(LagLoop("test_lag", lag_params, extra_components, extra_connections, simulation),
+               LagLoop("test_lag_v11", lag_params, extra_components, extra_connections, simulation));
+}
+
 }  // namespace
 
 TEST_CASE("advance (ABI 1.2): a plant updated and read out in one call gives the numbers of update + output") {
-  const std::string sim = "{\"t_end\": 200, \"dt\": 1}";
-  SUBCASE("every step") {
-    CheckSameRun(LagLoop(false, "\"a\": 0.8", "", "", sim), LagLoop(true, "\"a\": 0.8", "", "", sim));
-  }
+  SUBCASE("every step") { CheckAdvanceMatchesV11("\"a\": 0.8"); }
   SUBCASE("lags reading another lag's output are not advanced before they have read it") {
     // One named to come before the plant in the evaluation order, one after.
-    auto followers = [](const char* type) {
-      return std::string(", \"a_follower\": {\"type\": \"") + type + "\", \"params\": {\"a\": 0.3}}" +
-             ", \"z_follower\": {\"type\": \"" + type + "\", \"params\": {\"a\": 0.6}}";
-    };
-    const std::string wires = ", \"plant.y -> a_follower.u\", \"plant.y -> z_follower.u\"";
-    CheckSameRun(LagLoop(false, "\"a\": 0.8", followers("test_lag"), wires, sim),
-                 LagLoop(true, "\"a\": 0.8", followers("test_lag_v11"), wires, sim));
+    CheckAdvanceMatchesV11("\"a\": 0.8",
+                           ", \"a_follower\": {\"type\": \"LAG\", \"params\": {\"a\": 0.3}}"
+                           ", \"z_follower\": {\"type\": \"LAG\", \"params\": {\"a\": 0.6}}",
+                           ", \"plant.y -> a_follower.u\", \"plant.y -> z_follower.u\"");
   }
   SUBCASE("two lags driving each other: whichever advances second must not see the other's next output") {
-    auto ring = [](const char* type) {
-      return std::string(", \"x\": {\"type\": \"") + type + "\", \"params\": {\"a\": 0.5, \"y0\": 1}}" +
-             ", \"w\": {\"type\": \"" + type + "\", \"params\": {\"a\": 0.4, \"b\": 0.7}}";
-    };
-    const std::string wires = ", \"x.y -> w.u\", \"w.y -> x.u\"";
-    CheckSameRun(LagLoop(false, "\"a\": 0.8", ring("test_lag"), wires, sim),
-                 LagLoop(true, "\"a\": 0.8", ring("test_lag_v11"), wires, sim));
+    CheckAdvanceMatchesV11("\"a\": 0.8",
+                           ", \"x\": {\"type\": \"LAG\", \"params\": {\"a\": 0.5, \"y0\": 1}}"
+                           ", \"w\": {\"type\": \"LAG\", \"params\": {\"a\": 0.4, \"b\": 0.7}}",
+                           ", \"x.y -> w.u\", \"w.y -> x.u\"");
   }
   SUBCASE("a continuous plant integrates the lag's output held over the step, not the next one") {
-    const std::string cont = ", \"filter\": {\"type\": \"lag1\", \"params\": {\"tau\": 3}}";
-    const std::string rk4 = "{\"t_end\": 100, \"dt\": 1, \"integrator\": \"rk4\"}";
-    CheckSameRun(LagLoop(false, "\"a\": 0.8", cont, ", \"plant.y -> filter.u\"", rk4),
-                 LagLoop(true, "\"a\": 0.8", cont, ", \"plant.y -> filter.u\"", rk4));
+    CheckAdvanceMatchesV11("\"a\": 0.8", ", \"filter\": {\"type\": \"lag1\", \"params\": {\"tau\": 3}}",
+                           ", \"plant.y -> filter.u\"", "{\"t_end\": 100, \"dt\": 1, \"integrator\": \"rk4\"}");
   }
   SUBCASE("multi-rate: a lag slower than the major step keeps update + output") {
-    const std::string fast = "{\"t_end\": 200, \"dt\": 0.5}";
-    CheckSameRun(LagLoop(false, "\"a\": 0.8, \"dt\": 1", "", "", fast), LagLoop(true, "\"a\": 0.8, \"dt\": 1", "", "", fast));
+    CheckAdvanceMatchesV11("\"a\": 0.8, \"dt\": 1", "", "", "{\"t_end\": 200, \"dt\": 0.5}");
   }
   SUBCASE("a lag that leaves its safe range diverges at the same step, named the same way") {
-    Ran r = Simulate(LagLoop(false, "\"a\": 3, \"y0\": 1", "", "", sim));
+    Ran r = Simulate(LagLoop("test_lag", "\"a\": 3, \"y0\": 1", "", "", "{\"t_end\": 200, \"dt\": 1}"));
     CHECK(r.outcome.reason == Outcome::Diverged);
     CHECK(r.outcome.component == "plant");
-    CheckSameRun(LagLoop(false, "\"a\": 3, \"y0\": 1", "", "", sim), LagLoop(true, "\"a\": 3, \"y0\": 1", "", "", sim));
+    CheckAdvanceMatchesV11("\"a\": 3, \"y0\": 1");
   }
   SUBCASE("an update that fails fails at the same time with the same message") {
-    Ran r = Simulate(LagLoop(false, "\"a\": 0.8, \"fail_at\": 17", "", "", sim));
+    Ran r = Simulate(LagLoop("test_lag", "\"a\": 0.8, \"fail_at\": 17", "", "", "{\"t_end\": 200, \"dt\": 1}"));
     CHECK(r.outcome.reason == Outcome::Failed);
     CHECK(r.outcome.message.find("lag refuses to update") != std::string::npos);
-    CheckSameRun(LagLoop(false, "\"a\": 0.8, \"fail_at\": 17", "", "", sim),
-                 LagLoop(true, "\"a\": 0.8, \"fail_at\": 17", "", "", sim));
+    CheckAdvanceMatchesV11("\"a\": 0.8, \"fail_at\": 17");
   }
 }
