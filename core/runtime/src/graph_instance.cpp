@@ -166,8 +166,7 @@ void GraphInstance::BuildProgram() {
     for (const InputCopy& c : b.inputs) none_feedthrough = none_feedthrough && !c.feedthrough;
     const bool has_advance =
         l.api->struct_size >= offsetof(cicada_block_api, advance) + sizeof(l.api->advance) && l.api->advance;
-    o.advance = (has_advance && !b.continuous && b.period_steps == 1 && none_feedthrough && !o.step) ? l.api->advance
-                                                                                                   : nullptr;
+    o.advance = (has_advance && !b.continuous && b.period_steps == 1 && none_feedthrough) ? l.api->advance : nullptr;
     o.s_handle = o.handle;
     o.s_u = o.u;
     o.s_y = o.y;
