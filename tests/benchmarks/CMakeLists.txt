@@ -31,3 +31,9 @@ if(Pagmo_FOUND AND TARGET Pagmo::pagmo)
     CICADA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(bench_pagmo cicada_plugin_pso cicada_plugin_test_functions)
 endif()
+
+# The boundary ratio taken apart: the runtime against host loops written by hand for the same graph.
+add_executable(bench_host_loop bench_host_loop.cpp)
+target_link_libraries(bench_host_loop PRIVATE cicada::runtime)
+target_compile_definitions(bench_host_loop PRIVATE CICADA_PLUGIN_DIR="${CICADA_PLUGIN_OUTPUT_DIR}")
+add_dependencies(bench_host_loop cicada_plugin_narx cicada_plugin_pid cicada_plugin_sine)
