@@ -108,7 +108,6 @@ std::string Loop(const std::string& plant, const std::string& ref, const std::st
 const char* kLag = R"({ "type": "lag1", "params": { "tau": 0.5, "gain": 1.5 } })";
 const char* kStep = R"({ "type": "step", "params": { "t_step": 0.0 } })";
 const char* kPid = R"({ "type": "pid", "params": { "kp": 1.0, "ki": 0.0, "dt": 0.1 } })";
-const char* kTracking = R"("tracking": [ { "reference": "ref.r", "output": "plant.y" } ])";
 
 const char* kCompareTask = R"({
     "kind": "compare",
