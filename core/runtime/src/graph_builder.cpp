@@ -452,9 +452,7 @@ void GraphBuilder::BuildSimulation(Plan& plan) {
 Json GraphBuilder::ElementGroups(const PlannedBlock& b) {
   // Groups that depend on the configuration come from a configured instance (ABI 1.1).
   const cicada_block_api* api = b.factory->api;
-  if (api->struct_size < offsetof(cicada_block_api, tunable_groups) + sizeof(api->tunable_groups) ||
-      !api->tunable_groups)
-    return Json::object();
+  if (!CICADA_HAS_FIELD(api, cicada_block_api, tunable_groups) || !api->tunable_groups) return Json::object();
   cicada_block h = nullptr;
   Json groups = Json::object();
   void* log_ctx = const_cast<char*>(b.name.c_str());

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <type_traits>
 
 #include "cicada/runtime/diagnostics.hpp"
@@ -153,20 +152,17 @@ void GraphInstance::BuildProgram() {
         if (c.feedthrough)
           for (int j = 0; j < c.len; ++j) copies.emplace_back(u_offset_[i] + c.dst + j, c.src + j);
     p.out_end = p.upd_begin = static_cast<int>(copies.size());
-    bool all_feedthrough = true;
-    for (const InputCopy& c : b.inputs) all_feedthrough = all_feedthrough && c.feedthrough;
     if (!in_place)
       for (const InputCopy& c : b.inputs)
         if (!c.feedthrough)
           for (int j = 0; j < c.len; ++j) copies.emplace_back(u_offset_[i] + c.dst + j, c.src + j);
     p.upd_end = static_cast<int>(copies.size());
-    const bool has_step = l.api->struct_size >= offsetof(cicada_block_api, step) + sizeof(l.api->step) && l.api->step;
-    o.step = (has_step && !b.continuous && all_feedthrough && b.nu > 0) ? l.api->step : nullptr;
-    bool none_feedthrough = true;
-    for (const InputCopy& c : b.inputs) none_feedthrough = none_feedthrough && !c.feedthrough;
-    const bool has_advance =
-        l.api->struct_size >= offsetof(cicada_block_api, advance) + sizeof(l.api->advance) && l.api->advance;
-    o.advance = (has_advance && !b.continuous && b.period_steps == 1 && none_feedthrough) ? l.api->advance : nullptr;
+    size_t feedthrough = 0;  // how many of the input connections are feedthrough
+    for (const InputCopy& c : b.inputs) feedthrough += c.feedthrough;
+    const bool has_step = CICADA_HAS_FIELD(l.api, cicada_block_api, step) && l.api->step;
+    o.step = (has_step && !b.continuous && feedthrough == b.inputs.size() && b.nu > 0) ? l.api->step : nullptr;
+    const bool has_advance = CICADA_HAS_FIELD(l.api, cicada_block_api, advance) && l.api->advance;
+    o.advance = (has_advance && !b.continuous && b.period_steps == 1 && feedthrough == 0) ? l.api->advance : nullptr;
     o.s_handle = o.handle;
     o.s_u = o.u;
     o.s_y = o.y;

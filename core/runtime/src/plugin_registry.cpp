@@ -93,7 +93,7 @@ void PluginRegistry::LoadLibrary(const std::string& path) {
   try {
     for (int i = 0; i < info.n_blocks; ++i) {
       const cicada_block_api* api = info.blocks[i];
-      if (!api || api->struct_size < offsetof(cicada_block_api, reset) + sizeof(void*))
+      if (!api || !CICADA_HAS_FIELD(api, cicada_block_api, reset))
         throw std::runtime_error("block table " + std::to_string(i) + " is truncated");
       if (CICADA_ABI_MAJOR_OF(api->abi_version) != CICADA_ABI_MAJOR)
         throw std::runtime_error(std::string("component '") + api->name + "' speaks ABI " +
@@ -103,7 +103,7 @@ void PluginRegistry::LoadLibrary(const std::string& path) {
     }
     for (int i = 0; i < info.n_optimizers; ++i) {
       const cicada_optimizer_api* api = info.optimizers[i];
-      if (!api || api->struct_size < offsetof(cicada_optimizer_api, reset) + sizeof(void*))
+      if (!api || !CICADA_HAS_FIELD(api, cicada_optimizer_api, reset))
         throw std::runtime_error("optimizer table " + std::to_string(i) + " is truncated");
       if (CICADA_ABI_MAJOR_OF(api->abi_version) != CICADA_ABI_MAJOR)
         throw std::runtime_error(std::string("component '") + api->name + "' speaks ABI " +

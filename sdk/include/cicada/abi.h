@@ -31,6 +31,10 @@ extern "C" {
 #define CICADA_ABI_MINOR_OF(v) ((uint32_t)(v) & 0xFFFFu)
 /* [abi-version] */
 
+/* Does the table or struct *p of type T hold field f (does f end within struct_size)? The rule
+ * above, for readers of optional fields: CICADA_HAS_FIELD(api, cicada_block_api, advance). */
+#define CICADA_HAS_FIELD(p, T, f) ((p)->struct_size >= offsetof(T, f) + sizeof((p)->f))
+
 /* [status] Status codes, with the meanings of FMI. Failures are negative. */
 typedef int32_t cicada_status;
 enum {

@@ -25,8 +25,8 @@ cicada_status PluginEntry(const char* plugin_name, const cicada_host_info* host,
   static char refusal[256];
   const uint32_t mine = CICADA_ABI_VERSION;
   // Read and write only what both sides' struct sizes hold.
-  const size_t info_needs = offsetof(cicada_plugin_info, optimizers) + sizeof(info->optimizers);
-  if (host->struct_size < offsetof(cicada_host_info, log) || info->struct_size < info_needs) return CICADA_FATAL;
+  if (host->struct_size < offsetof(cicada_host_info, log) || !CICADA_HAS_FIELD(info, cicada_plugin_info, optimizers))
+    return CICADA_FATAL;
   // Same major version, and the host must accept our minor (hosts read only the fields we fill).
   if (CICADA_ABI_MAJOR_OF(host->abi_version) != CICADA_ABI_MAJOR ||
       host->abi_min_version > mine) {
@@ -35,8 +35,7 @@ cicada_status PluginEntry(const char* plugin_name, const cicada_host_info* host,
                   CICADA_ABI_MAJOR_OF(mine), CICADA_ABI_MINOR_OF(mine),
                   CICADA_ABI_MAJOR_OF(host->abi_min_version), CICADA_ABI_MINOR_OF(host->abi_min_version),
                   CICADA_ABI_MAJOR_OF(host->abi_version), CICADA_ABI_MINOR_OF(host->abi_version));
-    if (info->struct_size >= offsetof(cicada_plugin_info, message) + sizeof(const char*))
-      info->message = refusal;
+    if (CICADA_HAS_FIELD(info, cicada_plugin_info, message)) info->message = refusal;
     return CICADA_FATAL;
   }
   static const cicada_block_api* blocks[sizeof...(Ts) + 1];  // + 1: no zero-length arrays
