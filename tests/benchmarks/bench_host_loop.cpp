@@ -37,6 +37,8 @@ struct Block {
     }
   }
   ~Block() { api->destroy(h); }
+  Block(const Block&) = delete;  // owns its handle
+  Block& operator=(const Block&) = delete;
   void Start() {
     api->reset(h);
     if (api->init(h, 0.0, nullptr, 0) < 0) std::exit(1);
