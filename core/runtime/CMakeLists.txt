@@ -7,3 +7,14 @@ target_link_libraries(cicada_runtime
   PUBLIC cicada::sdk cicada::numerics nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE Boost::filesystem Boost::headers SUNDIALS::cvode_shared SUNDIALS::arkode_shared
           SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared ${CMAKE_DL_LIBS})
+
+# Loop kernels (loop_kernel.cpp) are compiled at run time with the compiler and optimisation
+# flags of this build, so that their floating-point code is the generic loop's.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _cicada_build_type)
+set(_cicada_kernel_flags "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_cicada_build_type}}")
+if(CICADA_NATIVE)
+  string(APPEND _cicada_kernel_flags " -march=native")
+endif()
+string(STRIP "${_cicada_kernel_flags}" _cicada_kernel_flags)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/loop_kernel.cpp PROPERTIES COMPILE_DEFINITIONS
+  "CICADA_LOOP_KERNEL_CXX=\"${CMAKE_CXX_COMPILER}\";CICADA_LOOP_KERNEL_FLAGS=\"${_cicada_kernel_flags}\"")

@@ -326,10 +326,66 @@ Outcome GraphInstance::Run(StepObserver* observer, InputProvider* external) {
   StepObserver::ScalarTracking fused;
   bool every = true;  // every op fires at every major step: no sample-hit bookkeeping
   for (const Op& o : out_ops_) every = every && o.period == 1;
+  if (kernel_ && !external) {  // the generated loop, where it applies (it was made for this program)
+    if (!observer) return RunKernel(false, fused);
+    if (observer->FusedScalarTracking(&fused) && fused.ref == kernel_->ref() && fused.out == kernel_->out())
+      return RunKernel(true, fused);
+  }
   if (!observer) return every ? Loop<kNoObserver, true>(nullptr, external, fused) : Loop<kNoObserver, false>(nullptr, external, fused);
   if (observer->FusedScalarTracking(&fused))
     return every ? Loop<kFusedObserver, true>(observer, external, fused) : Loop<kFusedObserver, false>(observer, external, fused);
   return every ? Loop<kVirtualObserver, true>(observer, external, fused) : Loop<kVirtualObserver, false>(observer, external, fused);
+}
+
+void GraphInstance::UseLoopKernel(std::shared_ptr<const LoopKernel> kernel) {
+  if (!kernel) {
+    kernel_.reset();
+    return;
+  }
+  StepObserver::ScalarTracking pair;
+  pair.ref = kernel->ref();
+  pair.out = kernel->out();
+  std::vector<void*> handles, functions;
+  const LoopKernelSpec mine = GenerateKernel(kernel->ref() >= 0 ? &pair : nullptr, &handles, &functions);
+  if (mine.source.empty()) throw RunError("loop kernel: graph '" + plan_.name + "' cannot use one: " + mine.why);
+  if (mine.id != kernel->id())
+    throw RunError("loop kernel " + kernel->path() + " was generated for another graph than '" + plan_.name + "'");
+  kernel_ = std::move(kernel);
+  kernel_handles_ = std::move(handles);
+  kernel_functions_ = std::move(functions);
+}
+
+int32_t GraphInstance::KernelCheck(void* self, long, double t) {
+  auto* g = static_cast<GraphInstance*>(self);
+  g->kernel_result_ = g->CheckSignals(t);
+  return g->kernel_result_.reason != Outcome::Completed;
+}
+
+Outcome GraphInstance::RunKernel(bool sums, const StepObserver::ScalarTracking& fused) {
+  cicada_loop_kernel_args a{};
+  a.signals = signals_.data();
+  a.inputs = inputs_.data();
+  a.states = states_.data();
+  a.handles = kernel_handles_.data();
+  a.functions = kernel_functions_.data();
+  a.t0 = plan_.t0;
+  a.dt = plan_.dt;
+  a.steps = plan_.steps;
+  if (sums) a.sae = *fused.sae, a.ise = *fused.ise, a.n = *fused.n;
+  a.host = this;
+  a.check = &GraphInstance::KernelCheck;
+  const int rc = kernel_->Run(&a, sums);
+  if (sums) *fused.sae = a.sae, *fused.ise = a.ise, *fused.n = a.n;
+  // The outcome as Loop reports it: the same t (t0 + k dt, or t0 before the first step).
+  if (rc == 1) return kernel_result_;
+  if (rc == 2) {
+    const double t = a.k < 0 ? plan_.t0 : plan_.t0 + a.k * plan_.dt;
+    const Live& l = live_[a.block];
+    return Fail(a.status == CICADA_DISCARD ? Outcome::Diverged : Outcome::Failed, t, a.block, l.api->last_error(l.handle));
+  }
+  Outcome done;
+  done.t_reached = plan_.t0 + plan_.steps * plan_.dt;
+  return done;
 }
 
 // The hot loop: the program's ops through plain pointers, failures leave through one cold exit.

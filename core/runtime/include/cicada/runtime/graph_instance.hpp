@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cicada/runtime/integrator.hpp"
+#include "cicada/runtime/loop_kernel.hpp"
 #include "cicada/runtime/plan.hpp"
 
 namespace cicada::runtime {
@@ -71,6 +72,16 @@ class GraphInstance {
   const Plan& plan() const { return plan_; }
   long rhs_evaluations() const { return rhs_evals_; }
 
+  // The major-step loop of this instance's program generated as C++ (loop_kernel.hpp,
+  // docs/loop-kernels.md). fused: the tracking pair to accumulate, or null for a kernel that
+  // serves runs without an observer only. The spec's source is empty (and why says why) when the
+  // program is outside what kernels cover.
+  LoopKernelSpec LoopKernelFor(const StepObserver::ScalarTracking* fused = nullptr) const;
+  // From now on, Run uses the kernel instead of the generic loop whenever it applies (no external
+  // inputs; no observer, or a lone observer fusing the kernel's pair). Throws RunError when the
+  // kernel was generated for another program. Null goes back to the generic loop.
+  void UseLoopKernel(std::shared_ptr<const LoopKernel> kernel);
+
  private:
   struct Live;
   static int RhsThunk(void* ctx, double t, const double* x, double* xdot);
@@ -82,6 +93,11 @@ class GraphInstance {
   // The major-step loop, one instantiation per observer kind (none, fused, virtual).
   template <int kObserver, bool kEvery>
   Outcome Loop(StepObserver* observer, InputProvider* external, const StepObserver::ScalarTracking& fused);
+  // The same run through kernel_ (sums: with the fused pair).
+  Outcome RunKernel(bool sums, const StepObserver::ScalarTracking& fused);
+  static int32_t KernelCheck(void* self, long k, double t);
+  LoopKernelSpec GenerateKernel(const StepObserver::ScalarTracking* fused, std::vector<void*>* handles,
+                                std::vector<void*>* functions) const;
 
   const Plan& plan_;
   std::vector<Live> live_;
@@ -161,6 +177,11 @@ class GraphInstance {
     std::vector<double> values;
   };
   std::vector<TunableBatch> tunable_batches_;
+
+  // The loop kernel in use, with the handles and C-table entries it calls (in its order).
+  std::shared_ptr<const LoopKernel> kernel_;
+  std::vector<void*> kernel_handles_, kernel_functions_;
+  Outcome kernel_result_;  // what KernelCheck found
 };
 
 }  // namespace cicada::runtime
