@@ -16,7 +16,7 @@ namespace {
 const std::vector<std::string> kTopKeys = {"name", "description", "plugin_paths", "components",
                                            "connections", "simulation", "task"};
 const std::vector<std::string> kComponentKeys = {"type", "params", "doc"};
-const std::vector<std::string> kSimulationKeys = {"t0", "t_end", "dt", "integrator", "rtol",
+const std::vector<std::string> kSimulationKeys = {"t0", "t_end", "dt", "integrator", "loop", "rtol",
                                                   "atol", "max_step", "log"};
 const std::vector<std::string> kTaskKeys = {"kind", "objective", "optimizer", "tunables", "seed",
                                             "threads", "max_evaluations", "divergence_penalty",
@@ -434,6 +434,15 @@ void GraphBuilder::BuildSimulation(Plan& plan) {
     }
   }
   plan.integrator = integ;
+  // The major-step loop: the generic one, or the loop kernel generated for this graph.
+  const std::vector<std::string> loops = {"generic", "kernel", "auto"};
+  if (sim.contains("loop")) {
+    const std::string loop = sim["loop"].is_string() ? sim["loop"].get<std::string>() : "";
+    if (std::find(loops.begin(), loops.end(), loop) == loops.end())
+      Error("/simulation/loop", "simulation.loop must be \"generic\", \"kernel\" or \"auto\"" +
+                                    (loop.empty() ? std::string() : NearestHint(loop, loops)));
+    else plan.loop = loop;
+  }
   // Logged signals: all by default.
   if (sim.contains("log")) {
     if (!sim["log"].is_array()) Error("/simulation/log", "simulation.log must be an array of \"block.port\"");
@@ -605,7 +614,7 @@ Plan GraphBuilder::Build() {
   for (auto& b : plan.blocks) plan.resolved["components"][b.name]["params"] = b.params;
   Json& sim = plan.resolved["simulation"];
   sim["t0"] = plan.t0; sim["t_end"] = plan.t_end; sim["dt"] = plan.dt;
-  sim["integrator"] = plan.integrator; sim["rtol"] = plan.rtol; sim["atol"] = plan.atol;
+  sim["integrator"] = plan.integrator; sim["loop"] = plan.loop; sim["rtol"] = plan.rtol; sim["atol"] = plan.atol;
   sim["max_step"] = plan.max_step; sim["log"] = plan.logged;
   Json order = Json::array();
   for (int i : plan.order) order.push_back(plan.blocks[i].name);

@@ -48,6 +48,13 @@ struct Evaluated {
 Evaluated EvaluateOn(const ObjectiveSpec& objective, double divergence_penalty, GraphInstance& g, const double* x,
                      StepObserver* extra = nullptr);
 
+// simulation.loop for a tuning run: generates and compiles the loop kernel for the plan and the
+// objective's tracking pair, and gives it to every instance. Returns the loop they run
+// ("kernel" or "generic"). "kernel" throws RunError when the graph or objective does not qualify
+// or the compiler fails; "auto" then says why on stderr (unless quiet) and keeps the generic loop.
+std::string AttachLoopKernel(const Plan& plan, const ObjectiveSpec& objective,
+                             const std::vector<std::unique_ptr<GraphInstance>>& graphs, bool quiet);
+
 Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro);
 Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro);
 FitSpec ParseFit(const JsonDocument& doc, const RunOptions& ro);
