@@ -1,6 +1,6 @@
-// Where the plugin-boundary ratio goes. The quick-start loop (bench_plugin_boundary) four ways in
-// one process, over the same plugins: through the runtime (GraphInstance with the tracking
-// objective), and by a host loop written out by hand for this one graph, calling the same C
+// Where the plugin-boundary ratio goes. The quick-start loop (bench_plugin_boundary) several ways
+// in one process, over the same plugins: through the runtime (GraphInstance with the tracking
+// objective) with its generic loop and with the loop kernel generated for the graph, and by a host loop written out by hand for this one graph, calling the same C
 // tables with the same arguments: with the runtime's per-step divergence test and tracking sums,
 // with the sums only, and with neither (nothing but the calls and the input copies: the boundary
 // itself). Each against the inline C++ loop, interleaved, medians of 7 repetitions (or of the
@@ -89,7 +89,8 @@ int main(int argc, char** argv) {
   const Json pid_params = quickstart::PidParams();
   const Plan plan = quickstart::BuildPlan(registry);
   const TrackingPair pair = quickstart::Tracking(plan);
-  GraphInstance g(plan);
+  GraphInstance g(plan), gk(plan);
+  quickstart::UseLoopKernel(gk, pair);
   Block sine(registry, "sine", {{"period", 200.0}}), pid(registry, "pid", pid_params), narx(registry, "narx", Json::object());
 
   struct Way {
@@ -99,6 +100,7 @@ int main(int argc, char** argv) {
   };
   std::vector<Way> ways = {{"inline C++ (the baseline)", {}},
                            {"runtime: GraphInstance + tracking objective", {}},
+                           {"runtime with the graph's loop kernel", {}},
                            {"hand-written host loop: checks + sums", {}},
                            {"hand-written host loop: sums only", {}},
                            {"hand-written host loop: calls + copies only", {}}};
@@ -114,9 +116,13 @@ int main(int argc, char** argv) {
       TrackingMetrics m(pair);
       return g.Run(&m).reason == Outcome::Completed ? m.sae_total() : NAN;
     }, ways[1]);
-    timed([&] { return HandLoop<true, true>(sine, pid, narx); }, ways[2]);
-    timed([&] { return HandLoop<false, true>(sine, pid, narx); }, ways[3]);
-    timed([&] { return HandLoop<false, false>(sine, pid, narx); }, ways[4]);
+    timed([&] {
+      TrackingMetrics m(pair);
+      return gk.Run(&m).reason == Outcome::Completed ? m.sae_total() : NAN;
+    }, ways[2]);
+    timed([&] { return HandLoop<true, true>(sine, pid, narx); }, ways[3]);
+    timed([&] { return HandLoop<false, true>(sine, pid, narx); }, ways[4]);
+    timed([&] { return HandLoop<false, false>(sine, pid, narx); }, ways[5]);
   }
   const double base = quickstart::Median(ways[0].ms);
   std::printf("closed loop, %ld steps (sine -> PID -> NARX), median of %d, same process:\n", kSteps, reps);
@@ -124,7 +130,7 @@ int main(int argc, char** argv) {
   for (size_t i = 0; i < ways.size(); ++i) {
     const double ms = quickstart::Median(ways[i].ms);
     std::printf("  %-45s %8.2f ms  %6.1f ns/step  ratio %.3f\n", ways[i].what, ms, ms / kSteps * 1e6, ms / base);
-    if (i < 4 && std::fabs(ways[i].sae - ways[0].sae) > 1e-9 * std::fabs(ways[0].sae)) same = false;
+    if (i < 5 && std::fabs(ways[i].sae - ways[0].sae) > 1e-9 * std::fabs(ways[0].sae)) same = false;
   }
   if (!same) {
     std::printf("  MISMATCH: the loops compute different SAE\n");

@@ -7,10 +7,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <vector>
 
 #include "cicada/numerics/pid_velocity.hpp"
 #include "cicada/runtime/graph_builder.hpp"
+#include "cicada/runtime/graph_instance.hpp"
+#include "cicada/runtime/loop_kernel.hpp"
 #include "cicada/runtime/metrics.hpp"
 
 namespace quickstart {
@@ -43,6 +46,17 @@ inline cicada::runtime::TrackingPair Tracking(const cicada::runtime::Plan& plan)
   pair.ref_offset = plan.signals.at("ref.r").offset;
   pair.out_offset = plan.signals.at("plant.y").offset;
   return pair;
+}
+
+// Gives g the loop kernel for its graph with the tracking pair fused (docs/loop-kernels.md),
+// compiled into the temporary folder the first time.
+inline void UseLoopKernel(cicada::runtime::GraphInstance& g, const cicada::runtime::TrackingPair& pair) {
+  using namespace cicada::runtime;
+  TrackingMetrics probe(pair);
+  StepObserver::ScalarTracking fused;
+  probe.FusedScalarTracking(&fused);
+  const std::string dir = (std::filesystem::temp_directory_path() / "cicada-bench-kernels").string();
+  g.UseLoopKernel(LoopKernel::Compile(g.LoopKernelFor(&fused), dir));
 }
 
 // r(k), u(k) = PID(r - y), y(k+1) by eq. (176), SAE over k = 1..K.
