@@ -200,6 +200,31 @@ TEST_CASE("simulation.loop: a tuning run on its loop kernel finds the generic lo
   ::unsetenv("CICADA_KERNEL_DIR");
 }
 
+TEST_CASE("simulation.loop: a compare run tunes every method on its loop kernel, with the generic loop's results") {
+  ::setenv("CICADA_KERNEL_DIR", TempDir("compare-kernels").c_str(), 1);
+  RunOptions ro;
+  ro.quiet = true;
+  ro.overrides = {"task.runs=2", "task.max_evaluations=60"};
+  const std::string config = std::string(CICADA_SOURCE_DIR) + "/configs/compare_narx_pid_pso_vs_nlopt.json";
+  Experiment generic = LoadExperiment(config, ro, Registry());
+  ro.overrides.push_back("simulation.loop=kernel");
+  Experiment kernel = LoadExperiment(config, ro, Registry());
+  const Json mg = RunExperiment(generic, TempDir("compare-generic"), ro);
+  const Json mk = RunExperiment(kernel, TempDir("compare-kernel"), ro);
+  REQUIRE(mg["methods"].size() == 3);
+  REQUIRE(mk["methods"].size() == 3);
+  for (size_t k = 0; k < 3; ++k) {
+    CAPTURE(k);
+    CHECK(mg["methods"][k]["loop"] == "generic");
+    CHECK(mk["methods"][k]["loop"] == "kernel");
+    REQUIRE(mk["methods"][k]["runs"].size() == 2);
+    for (size_t r = 0; r < 2; ++r)
+      CHECK(SameBits(mg["methods"][k]["runs"][r]["best_fitness"].get<double>(),
+                     mk["methods"][k]["runs"][r]["best_fitness"].get<double>()));
+  }
+  ::unsetenv("CICADA_KERNEL_DIR");
+}
+
 TEST_CASE("simulation.loop: an unknown value is refused with the nearest known one; \"kernel\" where none applies fails") {
   CHECK(CompileError(Loop("narx", "", "{\"t_end\": 10, \"dt\": 1, \"loop\": \"kernal\"}"))
             .find("simulation.loop must be \"generic\", \"kernel\" or \"auto\" (did you mean 'kernel'?)") != std::string::npos);

@@ -243,9 +243,21 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
   // k's, graph K + j K + k method k's on also_evaluate entry j.
   std::vector<std::vector<std::unique_ptr<GraphInstance>>> graphs(pool.size());
   for (auto& g : graphs) g.resize(static_cast<size_t>(K) * (1 + E));
+  // simulation.loop: each method's tuning flights on its graph's loop kernel, made up front.
+  std::vector<std::shared_ptr<const LoopKernel>> kernels(K);
+  for (int k = 0; k < K; ++k) {
+    const Plan& p = *t.methods[k].graph.plan;
+    if (p.loop == "generic") continue;
+    graphs[0][k] = std::make_unique<GraphInstance>(p);
+    kernels[k] = MakeLoopKernel(p, t.methods[k].graph.objective, *graphs[0][k], ro.quiet);
+    if (kernels[k]) graphs[0][k]->UseLoopKernel(kernels[k]);
+  }
   auto instance = [&](int worker, int id, const Plan& p) -> GraphInstance& {
     auto& slot = graphs[worker][id];
-    if (!slot) slot = std::make_unique<GraphInstance>(p);
+    if (!slot) {
+      slot = std::make_unique<GraphInstance>(p);
+      if (id < K && kernels[id]) slot->UseLoopKernel(kernels[id]);
+    }
     return *slot;
   };
   std::vector<RunRecord> runs(static_cast<size_t>(K) * R);
@@ -359,6 +371,7 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
                {"mean", st["mean"]}, {"std", st["std"]}, {"best", st["best"]}, {"worst", st["worst"]},
                {"median", st["median"]}, {"diverged_evaluations", diverged}, {"best_runs_diverged", st["diverged"]}};
     if (!m.components.empty()) mj["components"] = m.components;
+    mj["loop"] = kernels[k] ? "kernel" : "generic";
     if (!m.components.empty() || m.own_tunables) {
       Json names = Json::array();
       for (auto& tu : m.graph.plan->tunables) names.push_back(tu.name);

@@ -48,10 +48,13 @@ struct Evaluated {
 Evaluated EvaluateOn(const ObjectiveSpec& objective, double divergence_penalty, GraphInstance& g, const double* x,
                      StepObserver* extra = nullptr);
 
-// simulation.loop for a tuning run: generates and compiles the loop kernel for the plan and the
-// objective's tracking pair, and gives it to every instance. Returns the loop they run
-// ("kernel" or "generic"). "kernel" throws RunError when the graph or objective does not qualify
-// or the compiler fails; "auto" then says why on stderr (unless quiet) and keeps the generic loop.
+// simulation.loop for a tuning run: the loop kernel for the plan (g an instance of it) with the
+// objective's tracking pair fused, compiled or found in LoopKernel::DefaultDir(); null for the
+// generic loop. "kernel" throws RunError when the graph or objective does not qualify or the
+// compiler fails; "auto" then says why on stderr (unless quiet) and returns null.
+std::shared_ptr<const LoopKernel> MakeLoopKernel(const Plan& plan, const ObjectiveSpec& objective, const GraphInstance& g,
+                                                 bool quiet);
+// The same, given to every instance. Returns the loop they run ("kernel" or "generic").
 std::string AttachLoopKernel(const Plan& plan, const ObjectiveSpec& objective,
                              const std::vector<std::unique_ptr<GraphInstance>>& graphs, bool quiet);
 
