@@ -122,7 +122,8 @@ TEST_CASE("loop kernel: divergence and failures are reported as the generic loop
 
 TEST_CASE("loop kernel: refused for another graph, and where it does not apply") {
   Compiled a = Compile(Loop("narx", "", kEveryStep));
-  Compiled b = Compile(Loop("test_lag", "\"a\": 0.8", kEveryStep));
+  Compiled b = Compile(Loop("narx", "", kEveryStep, ", \"f\": {\"type\": \"test_lag\", \"params\": {\"a\": 0.3}}",
+                            ", \"plant.y -> f.u\""));  // one block more
   GraphInstance ga(a.plan), gb(b.plan);
   auto kernel = KernelFor(ga, nullptr);
   try {
