@@ -181,37 +181,41 @@ TEST_CASE("loop kernel: a compiler that fails is reported with its output, and n
   CHECK(Exists(k->path()));
 }
 
-TEST_CASE("simulation.loop: a tuning run on its loop kernel finds the generic loop's best, bit for bit") {
-  ::setenv("CICADA_KERNEL_DIR", TempDir("tune-kernels").c_str(), 1);
-  RunOptions ro;
+namespace {
+
+// The committed config run twice, with the generic loop and with simulation.loop = "kernel"
+// (kernels compiled into a fresh folder): the two metrics.json.
+std::pair<Json, Json> RunBothLoops(const std::string& config, RunOptions ro, const std::string& tag) {
+  ::setenv("CICADA_KERNEL_DIR", TempDir(tag + "-kernels").c_str(), 1);
   ro.quiet = true;
+  const std::string path = std::string(CICADA_SOURCE_DIR) + "/configs/" + config;
+  Experiment generic = LoadExperiment(path, ro, Registry());
+  ro.overrides.push_back("simulation.loop=kernel");
+  Experiment kernel = LoadExperiment(path, ro, Registry());
+  std::pair<Json, Json> m = {RunExperiment(generic, TempDir(tag + "-generic"), ro),
+                             RunExperiment(kernel, TempDir(tag + "-kernel"), ro)};
+  ::unsetenv("CICADA_KERNEL_DIR");
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("simulation.loop: a tuning run on its loop kernel finds the generic loop's best, bit for bit") {
+  RunOptions ro;
   ro.threads = 2;
   ro.overrides = {"task.optimizer.params.generations=10", "task.max_evaluations=300"};
-  const std::string config = std::string(CICADA_SOURCE_DIR) + "/configs/quickstart_narx_pid_pso.json";
-  Experiment generic = LoadExperiment(config, ro, Registry());
-  ro.overrides.push_back("simulation.loop=\"kernel\"");
-  Experiment kernel = LoadExperiment(config, ro, Registry());
-  const Json mg = RunExperiment(generic, TempDir("tune-generic"), ro);
-  const Json mk = RunExperiment(kernel, TempDir("tune-kernel"), ro);
+  const auto [mg, mk] = RunBothLoops("quickstart_narx_pid_pso.json", ro, "tune");
   CHECK(mg["loop"] == "generic");
   CHECK(mk["loop"] == "kernel");
   CHECK(mk["evaluations"] == 300);
   CHECK(SameBits(mg["best_fitness"].get<double>(), mk["best_fitness"].get<double>()));
   CHECK(mg["best_parameters_flat"] == mk["best_parameters_flat"]);
-  ::unsetenv("CICADA_KERNEL_DIR");
 }
 
 TEST_CASE("simulation.loop: a compare run tunes every method on its loop kernel, with the generic loop's results") {
-  ::setenv("CICADA_KERNEL_DIR", TempDir("compare-kernels").c_str(), 1);
   RunOptions ro;
-  ro.quiet = true;
   ro.overrides = {"task.runs=2", "task.max_evaluations=60"};
-  const std::string config = std::string(CICADA_SOURCE_DIR) + "/configs/compare_narx_pid_pso_vs_nlopt.json";
-  Experiment generic = LoadExperiment(config, ro, Registry());
-  ro.overrides.push_back("simulation.loop=kernel");
-  Experiment kernel = LoadExperiment(config, ro, Registry());
-  const Json mg = RunExperiment(generic, TempDir("compare-generic"), ro);
-  const Json mk = RunExperiment(kernel, TempDir("compare-kernel"), ro);
+  const auto [mg, mk] = RunBothLoops("compare_narx_pid_pso_vs_nlopt.json", ro, "compare");
   REQUIRE(mg["methods"].size() == 3);
   REQUIRE(mk["methods"].size() == 3);
   for (size_t k = 0; k < 3; ++k) {
@@ -223,7 +227,6 @@ TEST_CASE("simulation.loop: a compare run tunes every method on its loop kernel,
       CHECK(SameBits(mg["methods"][k]["runs"][r]["best_fitness"].get<double>(),
                      mk["methods"][k]["runs"][r]["best_fitness"].get<double>()));
   }
-  ::unsetenv("CICADA_KERNEL_DIR");
 }
 
 TEST_CASE("simulation.loop: an unknown value is refused with the nearest known one; \"kernel\" where none applies fails") {
