@@ -208,6 +208,8 @@ TEST_CASE("simulation.loop: a tuning run on its loop kernel finds the generic lo
   CHECK(mg["loop"] == "generic");
   CHECK(mk["loop"] == "kernel");
   CHECK(mk["evaluations"] == 300);
+  CHECK(mk["loop_kernel"] == "loop_kernel.cpp");
+  CHECK_FALSE(mg.contains("loop_kernel"));
   CHECK(SameBits(mg["best_fitness"].get<double>(), mk["best_fitness"].get<double>()));
   CHECK(mg["best_parameters_flat"] == mk["best_parameters_flat"]);
 }
@@ -222,6 +224,7 @@ TEST_CASE("simulation.loop: a compare run tunes every method on its loop kernel,
     CAPTURE(k);
     CHECK(mg["methods"][k]["loop"] == "generic");
     CHECK(mk["methods"][k]["loop"] == "kernel");
+    CHECK(mk["methods"][k]["loop_kernel"] == "loop_kernel_" + std::to_string(k + 1) + ".cpp");
     REQUIRE(mk["methods"][k]["runs"].size() == 2);
     for (size_t r = 0; r < 2; ++r)
       CHECK(SameBits(mg["methods"][k]["runs"][r]["best_fitness"].get<double>(),

@@ -128,6 +128,7 @@ std::shared_ptr<const LoopKernel> LoopKernel::Compile(const LoopKernelSpec& spec
   k->ref_ = spec.ref;
   k->out_ = spec.out;
   k->path_ = so.string();
+  k->source_ = spec.source;
   return k;
 }
 

@@ -372,6 +372,11 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
                {"median", st["median"]}, {"diverged_evaluations", diverged}, {"best_runs_diverged", st["diverged"]}};
     if (!m.components.empty()) mj["components"] = m.components;
     mj["loop"] = kernels[k] ? "kernel" : "generic";
+    if (kernels[k]) {  // what ran, in the open: the generated loop's source
+      const std::string file = "loop_kernel_" + std::to_string(k + 1) + ".cpp";
+      folder.Write(file, kernels[k]->source());
+      mj["loop_kernel"] = file;
+    }
     if (!m.components.empty() || m.own_tunables) {
       Json names = Json::array();
       for (auto& tu : m.graph.plan->tunables) names.push_back(tu.name);

@@ -228,13 +228,14 @@ std::shared_ptr<const LoopKernel> MakeLoopKernel(const Plan& plan, const Objecti
   }
 }
 
-std::string AttachLoopKernel(const Plan& plan, const ObjectiveSpec& objective,
-                             const std::vector<std::unique_ptr<GraphInstance>>& graphs, bool quiet) {
-  if (graphs.empty()) return "generic";
+std::shared_ptr<const LoopKernel> AttachLoopKernel(const Plan& plan, const ObjectiveSpec& objective,
+                                                   const std::vector<std::unique_ptr<GraphInstance>>& graphs,
+                                                   bool quiet) {
+  if (graphs.empty()) return nullptr;
   std::shared_ptr<const LoopKernel> kernel = MakeLoopKernel(plan, objective, *graphs[0], quiet);
-  if (!kernel) return "generic";
-  for (auto& g : graphs) g->UseLoopKernel(kernel);
-  return "kernel";
+  if (kernel)
+    for (auto& g : graphs) g->UseLoopKernel(kernel);
+  return kernel;
 }
 
 CandidateResult EvaluateCandidate(const Experiment& e, GraphInstance& g, const double* x) {

@@ -54,8 +54,8 @@ Evaluated EvaluateOn(const ObjectiveSpec& objective, double divergence_penalty, 
 // compiler fails; "auto" then says why on stderr (unless quiet) and returns null.
 std::shared_ptr<const LoopKernel> MakeLoopKernel(const Plan& plan, const ObjectiveSpec& objective, const GraphInstance& g,
                                                  bool quiet);
-// The same, given to every instance. Returns the loop they run ("kernel" or "generic").
-std::string AttachLoopKernel(const Plan& plan, const ObjectiveSpec& objective,
+// The same, given to every instance; null when they run the generic loop.
+std::shared_ptr<const LoopKernel> AttachLoopKernel(const Plan& plan, const ObjectiveSpec& objective,
                              const std::vector<std::unique_ptr<GraphInstance>>& graphs, bool quiet);
 
 Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro);

@@ -15,7 +15,7 @@ Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
   // One graph per worker, each with its own instances (created here, used by one thread each).
   std::vector<std::unique_ptr<GraphInstance>> graphs;
   for (int w = 0; w < pool.size(); ++w) graphs.push_back(std::make_unique<GraphInstance>(plan));
-  const std::string loop = AttachLoopKernel(plan, t.objective, graphs, ro.quiet);
+  const std::shared_ptr<const LoopKernel> kernel = AttachLoopKernel(plan, t.objective, graphs, ro.quiet);
 
   CandidateEvaluator evaluate = [&](int worker, const double* x) { return EvaluateCandidate(e, *graphs[worker], x); };
   DriverOptions dopt;
@@ -47,7 +47,11 @@ Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
   m["batches"] = r.batches;
   m["seed"] = t.seed;
   m["threads"] = threads;
-  m["loop"] = loop;
+  m["loop"] = kernel ? "kernel" : "generic";
+  if (kernel) {  // what ran, in the open: the generated loop's source
+    folder.Write("loop_kernel.cpp", kernel->source());
+    m["loop_kernel"] = "loop_kernel.cpp";
+  }
   m["wall_time_s"] = r.wall_seconds;
   m["evaluations_per_second"] = r.wall_seconds > 0 ? r.evaluations / r.wall_seconds : 0.0;
   m["optimizer_report"] = r.report;

@@ -63,6 +63,7 @@ class LoopKernel {
   int ref() const { return ref_; }
   int out() const { return out_; }
   const std::string& path() const { return path_; }
+  const std::string& source() const { return source_; }  // the C++ it was compiled from
   // 0: completed; 1: diverged (check said stop); 2: a block's call failed (block, status).
   int Run(cicada_loop_kernel_args* args, bool sums) const { return (sums ? run_sums_ : run_plain_)(args); }
 
@@ -70,7 +71,7 @@ class LoopKernel {
   LoopKernel() = default;
   struct Library;
   std::unique_ptr<Library> lib_;
-  std::string id_, path_;
+  std::string id_, path_, source_;
   int ref_ = -1, out_ = -1;
   int (*run_plain_)(cicada_loop_kernel_args*) = nullptr;
   int (*run_sums_)(cicada_loop_kernel_args*) = nullptr;
