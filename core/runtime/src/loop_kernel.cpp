@@ -113,13 +113,18 @@ std::shared_ptr<const LoopKernel> LoopKernel::Compile(const LoopKernelSpec& spec
     throw RunError("loop kernel: cannot load " + so.string() + ": " + e.what());
   }
   auto& lib = k->lib_->lib;
-  for (const char* sym : {"cicada_loop_kernel_abi", "cicada_loop_kernel_id", "cicada_loop_kernel_run_plain",
-                          "cicada_loop_kernel_run_sums"})
+  for (const char* sym : {"cicada_loop_kernel_abi", "cicada_loop_kernel_args_size", "cicada_loop_kernel_id",
+                          "cicada_loop_kernel_run_plain", "cicada_loop_kernel_run_sums"})
     if (!lib.has(sym)) throw RunError("loop kernel: " + so.string() + " has no symbol " + sym);
   const int abi = lib.get<int()>("cicada_loop_kernel_abi")();
   if (abi != kLoopKernelAbi)
     throw RunError("loop kernel: " + so.string() + " has interface version " + std::to_string(abi) + ", this cicada " +
                    std::to_string(kLoopKernelAbi));
+  // The generated source repeats cicada_loop_kernel_args: a layout that drifted is caught here.
+  const int args_size = lib.get<int()>("cicada_loop_kernel_args_size")();
+  if (args_size != static_cast<int>(sizeof(cicada_loop_kernel_args)))
+    throw RunError("loop kernel: " + so.string() + " passes arguments of " + std::to_string(args_size) +
+                   " bytes, this cicada " + std::to_string(sizeof(cicada_loop_kernel_args)));
   const std::string id = lib.get<const char*()>("cicada_loop_kernel_id")();
   if (id != spec.id) throw RunError("loop kernel: " + so.string() + " is kernel " + id + ", not " + spec.id);
   k->run_plain_ = lib.get<int(cicada_loop_kernel_args*)>("cicada_loop_kernel_run_plain");

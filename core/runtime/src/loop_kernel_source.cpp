@@ -58,6 +58,7 @@ const char* const kTail = R"(}
 #define CICADA_EXPORT extern "C" __attribute__((visibility("default")))
 CICADA_EXPORT int cicada_loop_kernel_run_plain(cicada_loop_kernel_args* a) { return Run<false>(a); }
 CICADA_EXPORT int cicada_loop_kernel_run_sums(cicada_loop_kernel_args* a) { return Run<true>(a); }
+CICADA_EXPORT int cicada_loop_kernel_args_size() { return static_cast<int>(sizeof(cicada_loop_kernel_args)); }
 CICADA_EXPORT int cicada_loop_kernel_abi() { return )";
 
 // A double as a C++ expression with exactly its value.
@@ -154,15 +155,14 @@ LoopKernelSpec GraphInstance::GenerateKernel(const StepObserver::ScalarTracking*
   auto copies = [&](const Op& o) {
     for (const Copy* c = o.copy_begin; c != o.copy_end; ++c) body << "    " << elem(c->dst) << " = " << elem(c->src) << ";\n";
   };
-  auto comment = [&](const Op& o, const char* what) {
+  auto comment = [&](const Op& o, const char* indent, const char* what) {
     const PlannedBlock& b = plan_.blocks[o.block];
-    body << "    // " << Clean(b.name) << " (" << Clean(b.factory->api->name) << "): " << what << "\n";
+    body << indent << "// " << Clean(b.name) << " (" << Clean(b.factory->api->name) << "): " << what << "\n";
   };
 
   body << "  // Advancing blocks: their first output (later ones come from advance).\n";
   for (const Op& o : adv_ops_) {
-    const PlannedBlock& b = plan_.blocks[o.block];
-    body << "  // " << Clean(b.name) << " (" << Clean(b.factory->api->name) << ")\n";
+    comment(o, "  ", "output at t0");
     body << "  " << call(o, function("OutputFn", reinterpret_cast<void*>(o.output)), output_args(o, "t0")) << "\n";
   }
   body << "  for (k = 0;; ++k) {\n";
@@ -170,7 +170,7 @@ LoopKernelSpec GraphInstance::GenerateKernel(const StepObserver::ScalarTracking*
   body << "    const bool last = k == steps;\n";
   for (const Op& o : out_ops_) {
     if (o.step) {
-      comment(o, "output and update in one call (step), the output alone at the last step");
+      comment(o, "    ", "output and update in one call (step), the output alone at the last step");
       copies(o);
       const std::string fstep = function("StepFn", reinterpret_cast<void*>(o.step));
       const std::string fout = function("OutputFn", reinterpret_cast<void*>(o.output));
@@ -179,7 +179,7 @@ LoopKernelSpec GraphInstance::GenerateKernel(const StepObserver::ScalarTracking*
            << " }\n";
       body << "    else " << call(o, fout, output_args(o, "t")) << "\n";
     } else {
-      comment(o, "output");
+      comment(o, "    ", "output");
       copies(o);
       body << "    " << call(o, function("OutputFn", reinterpret_cast<void*>(o.output)), output_args(o, "t")) << "\n";
     }
@@ -211,14 +211,14 @@ LoopKernelSpec GraphInstance::GenerateKernel(const StepObserver::ScalarTracking*
   }
   body << "    if (last) break;\n";
   for (const Op& o : upd_ops_) {
-    comment(o, "update");
+    comment(o, "    ", "update");
     copies(o);
     body << "    "
          << call(o, function("UpdateFn", reinterpret_cast<void*>(o.update)), "t, " + ptr(o.s_u) + ", " + std::to_string(o.s_nu))
          << "\n";
   }
   for (const Op& o : adv_ops_) {
-    comment(o, "update, then the output at the next step (advance)");
+    comment(o, "    ", "update, then the output at the next step (advance)");
     copies(o);
     body << "    "
          << call(o, function("AdvanceFn", reinterpret_cast<void*>(o.advance)),

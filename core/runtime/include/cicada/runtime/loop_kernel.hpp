@@ -14,8 +14,8 @@
 
 namespace cicada::runtime {
 
-// The runtime <-> kernel interface (C layout). The generated source repeats this struct, and a
-// kernel reports kLoopKernelAbi, so a kernel built against another layout is refused.
+// The runtime <-> kernel interface (C layout). The generated source repeats this struct; a kernel
+// reports kLoopKernelAbi and the struct's size, so one built against another layout is refused.
 extern "C" {
 struct cicada_loop_kernel_args {
   double* signals;                 // GraphInstance's signal vector
@@ -50,9 +50,9 @@ struct LoopKernelSpec {
 class LoopKernel {
  public:
   // Compiles spec.source into dir (created if missing) as cicada_loop_<id>_<command hash>.so, or
-  // loads it from there when that library is already present. The compiler is $CICADA_CXX, else the one
-  // that built cicada, with cicada's optimisation flags. Throws RunError with the compiler's
-  // output when it fails; a half-built library never takes the final name.
+  // loads it from there when that library is already present. The compiler is $CICADA_CXX, else
+  // the one that built cicada, with cicada's optimisation flags. Throws RunError with the
+  // compiler's output when it fails; a half-built library never takes the final name.
   static std::shared_ptr<const LoopKernel> Compile(const LoopKernelSpec& spec, const std::string& dir);
   // Where runs keep their kernels: $CICADA_KERNEL_DIR, else $XDG_CACHE_HOME/cicada/loop-kernels,
   // else ~/.cache/cicada/loop-kernels, else the temporary folder's cicada-loop-kernels.
