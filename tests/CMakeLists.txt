@@ -13,6 +13,7 @@ add_subdirectory(plugins)  # plugins that exist only to be refused or to fail on
 file(GLOB numerics_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/numerics/*.cpp)
 add_executable(numerics_tests doctest_main.cpp ${numerics_test_sources})
 target_link_libraries(numerics_tests PRIVATE cicada::numerics doctest::doctest)
+target_compile_definitions(numerics_tests PRIVATE CICADA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 doctest_discover_tests(numerics_tests TEST_PREFIX "numerics/")
 
 file(GLOB abi_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/abi/*.cpp)
