@@ -37,3 +37,9 @@ add_executable(bench_host_loop bench_host_loop.cpp)
 target_link_libraries(bench_host_loop PRIVATE cicada::runtime)
 target_compile_definitions(bench_host_loop PRIVATE CICADA_PLUGIN_DIR="${CICADA_PLUGIN_OUTPUT_DIR}")
 add_dependencies(bench_host_loop cicada_plugin_narx cicada_plugin_pid cicada_plugin_sine)
+
+# One IEEE 123 ORPF fitness evaluation: kernel, through the runtime, and the sweep alone (docs/ieee123.md).
+add_executable(bench_ieee123 bench_ieee123.cpp)
+target_link_libraries(bench_ieee123 PRIVATE cicada::runtime cicada::numerics)
+target_compile_definitions(bench_ieee123 PRIVATE CICADA_PLUGIN_DIR="${CICADA_PLUGIN_OUTPUT_DIR}")
+add_dependencies(bench_ieee123 cicada_plugin_ieee123_orpf)

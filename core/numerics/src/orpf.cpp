@@ -112,7 +112,7 @@ const OrpfEvaluation& OrpfProblem::Evaluate(const double* q, const double* apc) 
   e.v_hi = -e.v_lo;
   const int slack = flow_.network().slack;
   for (int i = 0; i < static_cast<int>(r.v.size()); ++i) {
-    const double m = std::abs(r.v[i]);
+    const double m = std::sqrt(std::norm(r.v[i]));  // not std::abs: hypot is slow
     e.v_lo = std::min(e.v_lo, m);
     e.v_hi = std::max(e.v_hi, m);
     e.violation += std::max(0.0, m - settings_.v_max) + std::max(0.0, settings_.v_min - m);

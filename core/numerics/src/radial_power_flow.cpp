@@ -104,6 +104,20 @@ RadialPowerFlow::RadialPowerFlow(RadialNetwork net, PowerFlowOptions options)
   result_.v.resize(net_.bus_count);
 }
 
+namespace {
+
+// conj(s / v) + y v, written out: std::complex division takes the slow, NaN-careful library
+// route (__divdc3), which dominated the sweep. |v| >= collapse_voltage > 0 here.
+inline Complex LoadCurrent(Complex s, Complex y, Complex v) {
+  const double vr = v.real(), vi = v.imag(), inv = 1.0 / (vr * vr + vi * vi);
+  const double sr = s.real(), si = s.imag();
+  // conj(s) v / |v|^2 = (sr - j si)(vr + j vi) / |v|^2
+  return {(sr * vr + si * vi) * inv + y.real() * vr - y.imag() * vi,
+          (sr * vi - si * vr) * inv + y.real() * vi + y.imag() * vr};
+}
+
+}  // namespace
+
 void RadialPowerFlow::Backward(const std::vector<Complex>& s, const std::vector<Complex>& y) {
   const int n = net_.bus_count;
   const auto& v = result_.v;
@@ -111,7 +125,7 @@ void RadialPowerFlow::Backward(const std::vector<Complex>& s, const std::vector<
   // Leaves first: a bus's children come after it in `order`, so they are complete when it is.
   for (int i = n - 1; i >= 0; --i) {
     const int k = net_.order[i];
-    j_[k] += std::conj(s[k] / v[k]) + y[k] * v[k];
+    j_[k] += LoadCurrent(s[k], y[k], v[k]);
     if (i > 0) j_[net_.parent[k]] += net_.ratio[k] * j_[k];
   }
 }
@@ -130,15 +144,17 @@ const PowerFlowResult& RadialPowerFlow::Solve(Complex v_slack, const std::vector
   result_.iterations = 0;
   for (int it = 1; it <= options_.max_iterations; ++it) {
     Backward(s, y);
-    double change = 0;
+    double change2 = 0;  // squared: no hypot in the loop
     bool collapsed = false;
+    const double collapse2 = options_.collapse_voltage * options_.collapse_voltage;
     for (int i = 1; i < n; ++i) {  // forward: parents first
       const int k = order[i];
       const Complex vk = net_.ratio[k] * v[parent[k]] - net_.z[k] * j_[k];
-      change = std::max(change, std::abs(vk - v[k]));
+      change2 = std::max(change2, std::norm(vk - v[k]));
       v[k] = vk;
-      if (!(std::abs(vk) >= options_.collapse_voltage)) collapsed = true;  // also catches NaN
+      if (!(std::norm(vk) >= collapse2)) collapsed = true;  // also catches NaN
     }
+    const double change = std::sqrt(change2);
     result_.iterations = it;
     result_.max_change = change;
     if (collapsed || !std::isfinite(change)) {
