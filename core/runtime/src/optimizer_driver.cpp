@@ -25,6 +25,43 @@ struct OptimizerHandle {
   }
 };
 
+// The candidates of one batch, a row each, grown on demand and never copied: a batch of 40 at
+// dimension 10,000 holds 40 rows, not the most the optimizer may hand out (issue 11: 4096 rows
+// cost 683 MB at dimension 20,000).
+struct CandidateBuffer {
+  int dim = 0;
+  std::vector<std::vector<double>> x;
+  std::vector<int64_t> ids;
+  std::vector<double> f;
+  std::vector<int32_t> st;
+  void EnsureRows(size_t n) {
+    while (x.size() < n) {
+      x.emplace_back(static_cast<size_t>(dim));
+      ids.push_back(0);
+      f.push_back(0);
+      st.push_back(0);
+    }
+  }
+};
+
+// Asks for up to `want` candidates one at a time, until the optimizer has no more for now. It
+// hands out the same candidates in the same order as to one ask of `want` (ask writes "up to
+// max_n"; the ledger of pso, cpso and ga hands a batch out over any number of asks), so results
+// do not change, and the buffer grows to the largest batch, plus the row of the last ask, which
+// finds nothing (none when the batch fills `want`).
+int32_t AskBatch(const OptimizerHandle& o, int32_t want, CandidateBuffer& b) {
+  int32_t n = 0;
+  while (n < want) {
+    b.EnsureRows(static_cast<size_t>(n) + 1);
+    int32_t got = 0;
+    if (o.api->ask(o.h, 1, b.x[n].data(), &b.ids[n], &got) < 0) throw RunError(o.Error("ask failed"));
+    if (got != 0 && got != 1) throw RunError(o.Error("ask returned more candidates than asked for"));
+    if (got == 0) break;
+    ++n;
+  }
+  return n;
+}
+
 }  // namespace
 
 DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, const SearchSpace& space,
@@ -52,11 +89,9 @@ DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, c
   if (o.api->init(o.h, &prob) < 0) throw RunError(o.Error("init failed"));
 
   const Descriptor& d = factory.descriptor;
-  int batch = d.sequential_only ? 1 : (d.max_batch > 0 ? d.max_batch : 4096);
-  std::vector<double> x(static_cast<size_t>(batch) * dim);
-  std::vector<int64_t> ids(batch);
-  std::vector<double> f(batch);
-  std::vector<int32_t> st(batch);
+  const int batch = d.sequential_only ? 1 : (d.max_batch > 0 ? d.max_batch : 4096);  // most per ask
+  CandidateBuffer buf;
+  buf.dim = dim;
 
   DriverResult r;
   r.best_fitness = std::numeric_limits<double>::infinity();
@@ -68,11 +103,13 @@ DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, c
       if (left <= 0) break;
       if (left < want) want = static_cast<int32_t>(left);
     }
-    int32_t n = 0;
-    if (o.api->ask(o.h, want, x.data(), ids.data(), &n) < 0) throw RunError(o.Error("ask failed"));
+    const int32_t n = AskBatch(o, want, buf);
     if (n <= 0) break;  // nothing outstanding (we always tell a whole batch): done
+    const std::vector<std::vector<double>>& x = buf.x;
+    std::vector<double>& f = buf.f;
+    std::vector<int32_t>& st = buf.st;
     pool.Run(n, [&](int worker, int i) {
-      CandidateResult c = evaluate(worker, x.data() + static_cast<size_t>(i) * dim);
+      CandidateResult c = evaluate(worker, x[i].data());
       f[i] = c.fitness;
       st[i] = c.status;
     });
@@ -83,12 +120,12 @@ DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, c
       // Ask order decides ties, so the best point never depends on timing.
       if (st[i] != CICADA_EVAL_FAILED && f[i] < r.best_fitness) {
         r.best_fitness = f[i];
-        r.best_x.assign(x.begin() + static_cast<size_t>(i) * dim, x.begin() + static_cast<size_t>(i + 1) * dim);
+        r.best_x = x[i];
       }
     }
     r.evaluations += n;
     ++r.batches;
-    if (o.api->tell(o.h, n, ids.data(), f.data(), st.data()) < 0) throw RunError(o.Error("tell failed"));
+    if (o.api->tell(o.h, n, buf.ids.data(), f.data(), st.data()) < 0) throw RunError(o.Error("tell failed"));
     r.history.emplace_back(r.evaluations, r.best_fitness);
     auto now = Clock::now();
     if (opt.progress && now - last_print > std::chrono::seconds(2)) {
@@ -107,6 +144,7 @@ DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, c
     r.report = Json{{"unparsed", rep ? rep : ""}};
   }
   r.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  r.candidate_rows = static_cast<int>(buf.x.size());
   if (r.best_x.empty()) throw RunError("no candidate produced a fitness (every evaluation failed)");
   return r;
 }

@@ -41,6 +41,7 @@ struct DriverResult {
   long evaluations = 0, diverged = 0, failed = 0, batches = 0;
   std::vector<std::pair<long, double>> history;  // (evaluations so far, best so far) per batch
   double wall_seconds = 0;
+  int candidate_rows = 0;  // candidate rows the driver allocated: the largest batch (+ 1, see AskBatch)
   Json report;  // the optimizer's own report
 };
 
