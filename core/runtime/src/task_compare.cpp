@@ -355,10 +355,7 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
                  {"evaluations", rec.result.evaluations}, {"diverged", rec.result.diverged},
                  {"wall_time_s", rec.result.wall_seconds}};
       if (t.threshold) pr["evaluations_to_threshold"] = rec.evals_to_threshold >= 0 ? Json(rec.evals_to_threshold) : Json();
-      Json best = Json::object();
-      for (size_t i = 0; i < m.graph.plan->tunables.size() && i < rec.result.best_x.size(); ++i)
-        best[m.graph.plan->tunables[i].name] = rec.result.best_x[i];
-      pr["best_parameters"] = best;
+      pr["best_parameters"] = TunableValues(*m.graph.plan, rec.result.best_x);
       if (rec.best.flown) {
         pr["best_run"] = rec.best.outcome;
         pr["best_run"]["fitness"] = rec.best.fitness;

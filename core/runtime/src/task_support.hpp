@@ -33,6 +33,12 @@ void WriteRecorded(RunFolder& folder, const RecordedRun& r, Json& metrics);
 bool WriteSwarmHistories(RunFolder& folder, const std::vector<const Json*>& reports,
                          const std::vector<std::string>& group_names, const std::string& stem);
 
+// Tunable name -> value (x[i] for tunables[i]), in tunable order; by group: group name -> such an
+// object, groups in order of first appearance. Linear in the tunables (ordered_json's operator[]
+// searches the keys, so inserting one by one would be quadratic: 10 s at 40,000 tunables).
+Json TunableValues(const Plan& plan, const std::vector<double>& x);
+Json TunableValuesByGroup(const Plan& plan, const std::vector<double>& x);
+
 // The search space of the plan's tunables.
 SearchSpace MakeSearchSpace(const Plan& plan);
 // Simulates one candidate on a graph and returns its (penalised) fitness; throws RunError when a

@@ -25,12 +25,8 @@ Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
   dopt.label = plan.name;
   DriverResult r = RunOptimizer(*t.optimizer, t.optimizer_params, space, pool, evaluate, dopt);
 
-  Json best_by_group = Json::object();
-  Json best_flat = Json::object();
-  for (size_t i = 0; i < plan.tunables.size(); ++i) {
-    best_by_group[plan.tunables[i].group_name][plan.tunables[i].name] = r.best_x[i];
-    best_flat[plan.tunables[i].name] = r.best_x[i];
-  }
+  const Json best_by_group = TunableValuesByGroup(plan, r.best_x);
+  const Json best_flat = TunableValues(plan, r.best_x);
   Json m;
   m["task"] = "tune";
   m["optimizer"] = t.optimizer->descriptor.name;
