@@ -516,3 +516,85 @@ TEST_CASE("pso inertia: a copied swarm owns its own adaptive state") {
   CHECK(a.NextWeight() == doctest::Approx(1.1));
   CHECK(b.NextWeight() == doctest::Approx(0.55));
 }
+
+// ------------------------------------------------------- the stagnation rule, turn by turn
+
+TEST_CASE("cpso: the stagnation reset fires exactly when its rule says, turn by turn") {
+  // Algorithm 1, lines 5-7: before its turn, swarm k is scattered iff it has had a turn before,
+  // the global best of another swarm has changed since k's previous turn, and Spread() <
+  // epsilon (strictly). The fitnesses are scripted: in each turn a coin says whether the swarm
+  // improves the context (its first candidate beats it by 1) or not (all lose by 1), so changes
+  // happen in some turns and not in others. One-dimensional integer swarms on 0..4 have
+  // spreads in steps of 1/4, so epsilon = 1/2 is met exactly, and the strict test is tried.
+  const SearchBox box{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(4, 4, 4), {true, true, true}};
+  const Partition p{{{0}, {1}, {2}}};
+  CpsoOptions o = TestOptions();
+  o.swarm.swarm_size = 3;
+  o.generations = 60;
+  o.epsilon = 0.5;
+  int64_t resets = 0, others_moved_spread_equal = 0, others_moved_spread_above = 0,
+          others_still_collapsed = 0, first_turn_collapsed = 0, mispredicted = 0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    CooperativeSwarm cpso(box, p, o, seed);
+    std::mt19937_64 coin(seed);
+    std::vector<int64_t> changes(3, 0), seen(3, 0);  // the rule's bookkeeping, kept by the test
+    while (!cpso.done()) {
+      const int cur = cpso.current_swarm(), next = (cur + 1) % 3;
+      // Swarm `next` does not move before its turn: its state now is what the rule will see.
+      const double spread = cpso.swarm(next).Spread();
+      const int generation = cpso.swarm(next).generation();
+      const int resets_before = cpso.resets_per_swarm()[next];
+      const double before = cpso.best_fitness();
+      const bool improve = std::isinf(before) || coin() % 2 == 0;
+      Eigen::VectorXd f = Eigen::VectorXd::Constant(cpso.batch_size(), std::isinf(before) ? 100 : before + 1);
+      if (improve) f[0] = std::isinf(before) ? 100 : before - 1;
+      cpso.Tell(f);
+      if (cpso.best_fitness() < before) ++changes[cur];
+      if (cpso.done()) break;
+      REQUIRE(cpso.current_swarm() == next);
+      int64_t others = 0;
+      for (int j = 0; j < 3; ++j)
+        if (j != next) others += changes[j];
+      const bool moved = others > seen[next];
+      const bool expect = generation >= 1 && moved && spread < o.epsilon;
+      seen[next] = others;
+      const bool reset = cpso.resets_per_swarm()[next] == resets_before + 1;
+      mispredicted += reset != expect || cpso.resets_per_swarm()[next] > resets_before + 1;
+      resets += reset;
+      // The cases the rule must tell apart all occur.
+      if (generation >= 1 && moved && spread == o.epsilon) ++others_moved_spread_equal;
+      if (generation >= 1 && moved && spread > o.epsilon) ++others_moved_spread_above;
+      if (generation >= 1 && !moved && spread < o.epsilon) ++others_still_collapsed;
+      if (generation == 0 && moved && spread < o.epsilon) ++first_turn_collapsed;
+    }
+  }
+  MESSAGE("resets ", resets, "; no reset: spread = epsilon ", others_moved_spread_equal, ", above ",
+          others_moved_spread_above, ", nothing moved ", others_still_collapsed, ", first turn ",
+          first_turn_collapsed);
+  CHECK(mispredicted == 0);
+  CHECK(resets > 0);
+  CHECK(others_moved_spread_equal > 0);
+  CHECK(others_moved_spread_above > 0);
+  CHECK(others_still_collapsed > 0);
+  CHECK(first_turn_collapsed > 0);
+}
+
+TEST_CASE("cpso: equal fitnesses leave the context, its fitness and the change count alone") {
+  // Every candidate scores the same: the first batch sets the context to swarm 0's first
+  // particle (the first of the tie), and no later tie may replace it. A tie counted as a change
+  // would also scatter converged swarms (epsilon > any spread), which must not happen either.
+  const SearchBox box = Box(4, -1, 1);
+  CpsoOptions o = TestOptions();
+  o.swarm.swarm_size = 4;
+  o.generations = 10;
+  o.epsilon = 2.0;  // the spread is at most 1: only "another swarm's best changed" decides
+  CooperativeSwarm cpso(box, Partition{{{0, 1}, {2, 3}}}, o, 8);
+  const Eigen::VectorXd first = cpso.candidates().row(0).transpose();
+  while (!cpso.done()) cpso.Tell(Eigen::VectorXd::Constant(cpso.batch_size(), 2.5));
+  CHECK(cpso.best_fitness() == 2.5);
+  CHECK(cpso.best_position() == first);
+  CHECK(cpso.context() == first);
+  // Swarm 0's first turn changed the context (from +inf), before swarm 1's first turn, which
+  // takes it as seen; no change after it: no reset at all.
+  CHECK(cpso.resets() == 0);
+}

@@ -417,3 +417,21 @@ TEST_CASE("ga: misuse is refused") {
   CHECK(ga.done());
   CHECK_THROWS_AS(ga.Tell(Eigen::VectorXd::Zero(0)), std::logic_error);
 }
+
+TEST_CASE("ga: equal fitnesses keep the first candidate of the tie as the best") {
+  GaOptions o;
+  o.population_size = 8;
+  o.max_generations = 6;
+  GeneticAlgorithm ga(GaBox(3, -1, 1), o, 12);
+  // Generation 0: candidates 2, 5 and 6 tie for the best; 2 is the first asked.
+  const Eigen::VectorXd first = ga.candidates().row(2).transpose();
+  Eigen::VectorXd f(8);
+  f << 4, 3, 1, 2, 3, 1, 1, 9;
+  ga.Tell(f);
+  CHECK(ga.best_fitness() == 1);
+  CHECK(ga.best_position() == first);
+  // Every later child ties with the best: it stays.
+  while (!ga.done()) ga.Tell(Eigen::VectorXd::Constant(ga.batch_size(), 1.0));
+  CHECK(ga.best_fitness() == 1);
+  CHECK(ga.best_position() == first);
+}

@@ -341,3 +341,102 @@ TEST_CASE("pso: misuse is refused") {
   CHECK_THROWS_AS(swarm.Tell(Eigen::VectorXd::Zero(0)), std::logic_error);
   CHECK_THROWS_AS(swarm.Scatter(), std::logic_error);
 }
+
+// ------------------------------------------------ one rule each: clamp, walls, ties (issue 11)
+
+TEST_CASE("pso: every velocity is clamped to its own dimension's vmax, and the clamp is reached") {
+  // Ranges 10 and 2, vmax 0.5 and 0.1; w = 1 and c1 = c2 = 4 make the raw velocities grow far
+  // past vmax, so the clamp acts on most moves.
+  SearchBox box{Eigen::Vector2d(0, -1), Eigen::Vector2d(10, 1), {}};
+  PsoOptions o;
+  o.swarm_size = 20;
+  o.max_generations = 30;
+  o.vmax_fraction = 0.05;
+  o.inertia = std::make_shared<cicada::numerics::ConstantInertia>(1.0);
+  o.c1 = o.c2 = 4.0;
+  ParticleSwarm swarm(box, o, 9);
+  const Eigen::Vector2d vmax(0.5, 0.1);
+  // Initial velocities: uniform in [-vmax, vmax] per dimension.
+  for (int j = 0; j < 2; ++j) {
+    const double top = swarm.velocities().col(j).cwiseAbs().maxCoeff();
+    CHECK(top <= vmax[j]);
+    CHECK(top > 0.5 * vmax[j]);
+  }
+  int64_t over = 0, moved_by_other = 0, at_clamp[2] = {0, 0};
+  while (true) {
+    const ParticleSwarm::Matrix before = swarm.positions();
+    Eigen::VectorXd f(swarm.batch_size());
+    for (int i = 0; i < swarm.batch_size(); ++i)
+      f[i] = std::pow(before(i, 0) - 7, 2) + std::pow(before(i, 1) - 0.3, 2);
+    swarm.Tell(f);
+    if (swarm.done()) break;
+    for (int i = 0; i < swarm.size(); ++i)
+      for (int j = 0; j < 2; ++j) {
+        const double v = swarm.velocities()(i, j), x = swarm.positions()(i, j);
+        over += std::abs(v) > vmax[j];
+        at_clamp[j] += std::abs(v) == vmax[j];
+        // Off the walls, the particle moved by exactly its (clamped) velocity (eq. 14).
+        if (x != box.lower[j] && x != box.upper[j]) moved_by_other += x != before(i, j) + v;
+      }
+  }
+  CHECK(over == 0);
+  CHECK(moved_by_other == 0);
+  CHECK(at_clamp[0] > 0);  // the clamp is vmax itself, not some smaller bound
+  CHECK(at_clamp[1] > 0);
+}
+
+TEST_CASE("pso: a particle leaving the box stops on the wall with zero velocity (absorbing, not reflecting)") {
+  // The minimum of x0 + x1 is the lower corner: the swarm keeps running into the lower walls.
+  const SearchBox box = Box(2, 0, 1);
+  PsoOptions o;
+  o.swarm_size = 15;
+  o.max_generations = 40;
+  o.vmax_fraction = 0.5;
+  ParticleSwarm swarm(box, o, 21);
+  int64_t outside = 0, on_wall = 0, wall_with_speed = 0, inside_not_moved_by_v = 0;
+  while (true) {
+    const ParticleSwarm::Matrix before = swarm.positions();
+    Eigen::VectorXd f(swarm.batch_size());
+    for (int i = 0; i < swarm.batch_size(); ++i) f[i] = before.row(i).sum();
+    swarm.Tell(f);
+    if (swarm.done()) break;
+    for (int i = 0; i < swarm.size(); ++i)
+      for (int j = 0; j < 2; ++j) {
+        const double x = swarm.positions()(i, j), v = swarm.velocities()(i, j);
+        outside += x < 0 || x > 1;
+        if (x == 0 || x == 1) {
+          ++on_wall;
+          wall_with_speed += v != 0;
+        } else {
+          // A reflected particle would be inside, but not where its velocity took it.
+          inside_not_moved_by_v += x != before(i, j) + v;
+        }
+      }
+  }
+  CHECK(outside == 0);
+  CHECK(on_wall > 0);
+  CHECK(wall_with_speed == 0);
+  CHECK(inside_not_moved_by_v == 0);
+  CHECK(swarm.best_position() == Eigen::Vector2d(0, 0));
+}
+
+TEST_CASE("pso: equal fitnesses keep the first particle as the global best and the old personal bests") {
+  PsoOptions o;
+  o.swarm_size = 6;
+  o.max_generations = 5;
+  ParticleSwarm swarm(Box(3, -1, 1), o, 4);
+  // Generation 0: particles 1, 3 and 4 tie for the best; particle 1 is the first of them.
+  const ParticleSwarm::Matrix first = swarm.positions();
+  Eigen::VectorXd f(6);
+  f << 3, 1, 2, 1, 1, 5;
+  swarm.Tell(f);
+  CHECK(swarm.best_fitness() == 1);
+  CHECK(swarm.best_position() == first.row(1).transpose());
+  // Later generations: every particle ties with its own personal best and with the global best,
+  // so nothing is replaced (eq. 15 and 16 are strict).
+  const ParticleSwarm::Matrix pbest = swarm.personal_best_positions();
+  while (!swarm.done()) swarm.Tell(f);
+  CHECK(swarm.personal_best_positions() == pbest);
+  CHECK(swarm.personal_best_fitness() == f);
+  CHECK(swarm.best_position() == first.row(1).transpose());
+}
