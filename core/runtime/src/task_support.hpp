@@ -35,7 +35,7 @@ bool WriteSwarmHistories(RunFolder& folder, const std::vector<const Json*>& repo
 
 // Tunable name -> value (x[i] for tunables[i]), in tunable order; by group: group name -> such an
 // object, groups in order of first appearance. Linear in the tunables (ordered_json's operator[]
-// searches the keys, so inserting one by one would be quadratic: 10 s at 40,000 tunables).
+// searches the keys, so inserting one by one is quadratic: 3.4 s of CPU at 40,000 tunables).
 Json TunableValues(const Plan& plan, const std::vector<double>& x);
 Json TunableValuesByGroup(const Plan& plan, const std::vector<double>& x);
 
