@@ -127,3 +127,31 @@ TEST_CASE("ORPF: scenario 1 gains from the PVs, scenario 2 is an overvoltage cas
                                                    << "], violation " << e2.violation);
   CHECK(e2.status == FlowStatus::Converged);
 }
+
+TEST_CASE("ORPF: per-bus magnitudes and per-zone VDM and losses add up to the totals") {
+  auto d = std::make_shared<feeder::FeederData>(feeder::LoadFeeder(kData));
+  OrpfProblem problem(d, ScenarioSettings(*d, 1, OrpfObjective::Vdm));
+  std::vector<double> q(20), apc(20);
+  for (int i = 0; i < 20; ++i) q[i] = 0.1 * (i % 7) - 0.3, apc[i] = 0.05 * (i % 5);
+  const auto& e = problem.Evaluate(q.data(), apc.data());
+  REQUIRE(e.status == FlowStatus::Converged);
+  const auto& m = problem.voltage_magnitudes();
+  REQUIRE(m.size() == d->buses.size());
+  for (size_t i = 0; i < m.size(); ++i) CHECK(m[i] == doctest::Approx(std::abs(problem.voltages()[i])));
+  CHECK(*std::min_element(m.begin(), m.end()) == e.v_lo);
+  CHECK(*std::max_element(m.begin(), m.end()) == e.v_hi);
+  REQUIRE(problem.zone_vdm().size() == 4);
+  double vdm = 0, rplm = 0;
+  for (int z = 0; z < 4; ++z) {
+    CHECK(problem.zone_vdm()[z] > 0);
+    CHECK(problem.zone_rplm()[z] > 0);
+    vdm += problem.zone_vdm()[z], rplm += problem.zone_rplm()[z];
+  }
+  CHECK(vdm == doctest::Approx(e.vdm).epsilon(1e-12));
+  CHECK(rplm == doctest::Approx(e.rplm).epsilon(1e-12));
+  // Zone C1 (index 0) holds the feeder head: moving PV 1's set point changes its share first.
+  const double c1 = problem.zone_vdm()[0], c4 = problem.zone_vdm()[3];
+  q[0] = 1.0;
+  problem.Evaluate(q.data(), apc.data());
+  CHECK(std::fabs(problem.zone_vdm()[0] - c1) > std::fabs(problem.zone_vdm()[3] - c4));
+}

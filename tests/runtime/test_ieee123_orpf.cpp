@@ -1,6 +1,7 @@
 // The IEEE 123 ORPF objective through the runtime: its Girvan-Newman groups reach the plan (and
 // config.resolved.json) with no grouping in the config, a committed tune config runs, a power
 // flow that fails is a diverged candidate, and bad data or parameters are refused by name.
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -53,6 +54,27 @@ TEST_CASE("ieee123_orpf: the CPSO tune config runs and writes the groups into co
   for (auto& t : r["tunables_resolved"]) groups.insert(t["group"].get<std::string>());
   CHECK(groups.size() == 12);
   CHECK(groups.count("zone1") == 1);
+}
+
+TEST_CASE("ieee123_orpf: the voltage profile and the per-zone VDM and losses are outputs") {
+  Ran r = Simulate(Grid(""));  // q = apc = 0: every PV at unity power factor, no curtailment
+  REQUIRE(r.outcome.reason == Outcome::Completed);
+  auto at = [&](const std::string& s) { return r.ts->Column(s).back(); };
+  double lo = 10, hi = 0, vdm = 0, rplm = 0;
+  for (int i = 0; i < 130; ++i) {
+    const double v = at("grid.v[" + std::to_string(i) + "]");
+    lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  CHECK(lo == at("grid.v_min"));
+  CHECK(hi == at("grid.v_max"));
+  CHECK(at("grid.v[119]") == 1.0);  // the slack, bus 150 (line 121 of buses.csv), at scenario 1's 1.00 pu
+  for (int z = 0; z < 4; ++z) {
+    vdm += at("grid.vdm_zone[" + std::to_string(z) + "]");
+    rplm += at("grid.rplm_zone[" + std::to_string(z) + "]");
+  }
+  CHECK(vdm == doctest::Approx(at("grid.vdm")).epsilon(1e-12));
+  CHECK(rplm == doctest::Approx(at("grid.rplm")).epsilon(1e-12));
+  CHECK(CompileError(Grid("\"bus_count\": 129")).find("buses.csv has 130 buses") != std::string::npos);
 }
 
 TEST_CASE("ieee123_orpf: a power flow that does not converge is a diverged candidate") {

@@ -92,6 +92,9 @@ OrpfProblem::OrpfProblem(std::shared_ptr<const FeederData> data, const OrpfSetti
   }
   pv_p_.assign(d.pvs.size(), 0.0);
   pv_q_.assign(d.pvs.size(), 0.0);
+  v_mag_.assign(n, 0.0);
+  zone_vdm_.assign(zones.size(), 0.0);
+  zone_rplm_.assign(zones.size(), 0.0);
   if (!(s.v_min < s.v_max)) throw std::invalid_argument("voltage limits need v_min < v_max");
 }
 
@@ -111,12 +114,21 @@ const OrpfEvaluation& OrpfProblem::Evaluate(const double* q, const double* apc) 
   e.v_lo = std::numeric_limits<double>::infinity();
   e.v_hi = -e.v_lo;
   const int slack = flow_.network().slack;
+  std::fill(zone_vdm_.begin(), zone_vdm_.end(), 0.0);
+  std::fill(zone_rplm_.begin(), zone_rplm_.end(), 0.0);
   for (int i = 0; i < static_cast<int>(r.v.size()); ++i) {
     const double m = std::sqrt(std::norm(r.v[i]));  // not std::abs: hypot is slow
+    v_mag_[i] = m;
     e.v_lo = std::min(e.v_lo, m);
     e.v_hi = std::max(e.v_hi, m);
     e.violation += std::max(0.0, m - settings_.v_max) + std::max(0.0, settings_.v_min - m);
-    if (i != slack) e.vdm += std::fabs(m - settings_.v_nominal);
+    const int z = bus_zone_[i];
+    if (i != slack) {
+      const double dev = std::fabs(m - settings_.v_nominal);
+      e.vdm += dev;
+      if (z >= 0) zone_vdm_[z] += dev;
+    }
+    if (z >= 0) zone_rplm_[z] += r.branch_loss_p[i] * d.s_base_mva;
   }
   e.rplm = r.loss_p * d.s_base_mva;
   const double objective = settings_.objective == OrpfObjective::Vdm ? e.vdm : e.rplm;

@@ -102,6 +102,7 @@ const char* ToString(FlowStatus s) {
 RadialPowerFlow::RadialPowerFlow(RadialNetwork net, PowerFlowOptions options)
     : net_(std::move(net)), options_(options), j_(net_.bus_count) {
   result_.v.resize(net_.bus_count);
+  result_.branch_loss_p.assign(net_.bus_count, 0.0);
 }
 
 namespace {
@@ -169,7 +170,11 @@ const PowerFlowResult& RadialPowerFlow::Solve(Complex v_slack, const std::vector
   // Branch currents at the final voltages give the losses and the slack's power.
   Backward(s, y);
   Complex loss(0, 0);
-  for (int i = 1; i < n; ++i) loss += net_.z[order[i]] * std::norm(j_[order[i]]);
+  for (int i = 1; i < n; ++i) {
+    const Complex l = net_.z[order[i]] * std::norm(j_[order[i]]);
+    result_.branch_loss_p[order[i]] = l.real();
+    loss += l;
+  }
   result_.loss_p = loss.real();
   result_.loss_q = loss.imag();
   result_.s_slack = v_slack * std::conj(j_[net_.slack]);

@@ -6,6 +6,7 @@
 // The tunables' groups are computed at configure by Girvan-Newman on the feeder's voltage
 // coupling (cicada/numerics/feeder_zones.hpp), so cpso forms one swarm per voltage zone with no
 // grouping in the config. docs/ieee123.md.
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -33,6 +34,7 @@ std::string DataDir(const std::string& given) {
 class Ieee123Orpf : public cicada::Objective {
  public:
   static constexpr const char* kName = "ieee123_orpf";
+  static constexpr int kZones = 4;  // Table 1's C1..C4, as irradiance and load_multiplier
 
   static void Declare(cicada::Spec<Ieee123Orpf>& s) {
     using T = Ieee123Orpf;
@@ -62,6 +64,8 @@ class Ieee123Orpf : public cicada::Objective {
         .Doc("girvan_newman only: 0 = the partition of highest modularity; k > 0 = the best of the "
              "partitions that put the PVs in at most k groups (4 reproduces Table 1's zones)");
     s.Integer("pv_count", &T::pv_count_, 20).Bounds(1, 100000).Structural().Doc("rows of pvs.csv");
+    s.Integer("bus_count", &T::bus_count_, 130).Bounds(1, 100000).Structural()
+        .Doc("rows of buses.csv (the size of the output v)");
     s.RealVector("q", &T::q_, "pv_count", 0.0).Bounds(-1, 1).Tunable("ieee123")
         .Doc("per PV: reactive set point as a share of the capability left by P, Q = q sqrt(S^2 - P^2)");
     s.RealVector("apc", &T::apc_, "pv_count", 0.0).Bounds(0, 1).Tunable("ieee123")
@@ -72,6 +76,10 @@ class Ieee123Orpf : public cicada::Objective {
     s.Output("violation", 1, "pu").Doc("sum of the voltage-limit violations");
     s.Output("v_min", 1, "pu").Doc("lowest bus voltage");
     s.Output("v_max", 1, "pu").Doc("highest bus voltage");
+    s.Output("v", "bus_count", "pu").Doc("voltage magnitude per bus, in buses.csv order (the voltage profile)");
+    s.Output("vdm_zone", kZones, "pu")
+        .Doc("VDM per Table 1 zone C1..C4 (a bus's zone: that of its nearest PV); sums to vdm");
+    s.Output("rplm_zone", kZones, "MW").Doc("real losses of the branches feeding each zone's buses; sums to rplm");
   }
 
   void DoConfigure() override {
@@ -80,14 +88,18 @@ class Ieee123Orpf : public cicada::Objective {
     if (static_cast<int>(data->pvs.size()) != pv_count_)
       throw std::invalid_argument("pv_count = " + std::to_string(pv_count_) + " but " + dir + "/pvs.csv has " +
                                   std::to_string(data->pvs.size()) + " PVs");
+    if (static_cast<int>(data->buses.size()) != bus_count_)
+      throw std::invalid_argument("bus_count = " + std::to_string(bus_count_) + " but " + dir + "/buses.csv has " +
+                                  std::to_string(data->buses.size()) + " buses");
+    if (data->ZoneNames().size() != kZones)
+      throw std::invalid_argument(dir + "/pvs.csv names " + std::to_string(data->ZoneNames().size()) +
+                                  " zones; this block has 4 (Table 1's C1..C4)");
     const auto kind = objective_ == "rplm" ? num::OrpfObjective::Rplm : num::OrpfObjective::Vdm;
     num::OrpfSettings s;
     if (scenario_ > 0) {
       s = num::ScenarioSettings(*data, scenario_, kind);
     } else {
       const auto zones = data->ZoneNames();
-      if (zones.size() != irradiance_.size())
-        throw std::invalid_argument("scenario 0 gives 4 zones, but pvs.csv has " + std::to_string(zones.size()));
       s.objective = kind;
       s.slack_v = slack_v_;
       for (size_t z = 0; z < zones.size(); ++z) {
@@ -113,8 +125,12 @@ class Ieee123Orpf : public cicada::Objective {
     out_[0] = e.fitness, out_[1] = e.vdm, out_[2] = e.rplm, out_[3] = e.violation, out_[4] = e.v_lo, out_[5] = e.v_hi;
   }
 
+  // y: f, vdm, rplm, violation, v_min, v_max, v[bus_count], vdm_zone[4], rplm_zone[4].
   void DoOutput(double, const double*, const double*, double* y) override {
     for (int i = 0; i < 6; ++i) y[i] = out_[i];
+    y = std::copy(problem_->voltage_magnitudes().begin(), problem_->voltage_magnitudes().end(), y + 6);
+    y = std::copy(problem_->zone_vdm().begin(), problem_->zone_vdm().end(), y);
+    std::copy(problem_->zone_rplm().begin(), problem_->zone_rplm().end(), y);
   }
 
   std::string DoTunableGroups() const override { return groups_; }
@@ -134,7 +150,7 @@ class Ieee123Orpf : public cicada::Objective {
   }
 
   std::string data_dir_, objective_ = "vdm", grouping_ = "girvan_newman";
-  int scenario_ = 1, pv_count_ = 20, max_groups_ = 0;
+  int scenario_ = 1, pv_count_ = 20, bus_count_ = 130, max_groups_ = 0;
   double slack_v_ = 1.0, v_min_ = 0.95, v_max_ = 1.05, penalty_ = 100.0;
   bool capacitors_ = true;
   std::vector<double> irradiance_, load_mult_, q_, apc_;

@@ -66,6 +66,11 @@ class OrpfProblem {
   const OrpfEvaluation& Evaluate(const double* q, const double* apc);
   // Voltages and per-PV set points of the last Evaluate (call Evaluate first).
   const std::vector<Complex>& voltages() const { return last_->v; }
+  const std::vector<double>& voltage_magnitudes() const { return v_mag_; }  // per bus, pu
+  // Per zone of data().ZoneNames() (a bus's zone: bus_zone()): the VDM of its non-slack buses
+  // [pu] and the real losses of the branches feeding its buses [MW]; each sums to vdm, rplm.
+  const std::vector<double>& zone_vdm() const { return zone_vdm_; }
+  const std::vector<double>& zone_rplm() const { return zone_rplm_; }
   const std::vector<double>& pv_p() const { return pv_p_; }
   const std::vector<double>& pv_q() const { return pv_q_; }
 
@@ -75,6 +80,7 @@ class OrpfProblem {
   std::vector<int> bus_zone_;
   std::vector<Complex> demand_, shunt_, s_;   // scaled loads, shunts, net demand workspace
   std::vector<double> pv_irradiance_, pv_p_, pv_q_;
+  std::vector<double> v_mag_, zone_vdm_, zone_rplm_;
   RadialPowerFlow flow_;
   const PowerFlowResult* last_ = nullptr;
   OrpfEvaluation eval_;

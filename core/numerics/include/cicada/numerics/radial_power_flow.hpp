@@ -53,6 +53,7 @@ struct PowerFlowResult {
   std::vector<Complex> v;       // bus voltages, pu
   Complex s_slack;              // power the slack delivers, pu
   double loss_p = 0, loss_q = 0;  // series losses, pu
+  std::vector<double> branch_loss_p;  // per bus: real loss of the branch from its parent, pu (0 at the slack)
 };
 
 class RadialPowerFlow {
