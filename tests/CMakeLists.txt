@@ -37,3 +37,9 @@ if(runtime_test_sources)
   add_dependencies(runtime_tests ${all_plugins} cicada cicada_test_plugins)
   doctest_discover_tests(runtime_tests TEST_PREFIX "runtime/")
 endif()
+
+# Scripts under scripts/ that have tests of their own (Python's unittest, standard library only).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME scripts/ieee123_plots COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_ieee123_plots.py)
+endif()

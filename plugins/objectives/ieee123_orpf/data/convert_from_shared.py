@@ -28,9 +28,9 @@ def main(src, dst):
           [[b["bus"], b["bus_type"], b["nominal_kv_ll"], b["p_load_pu"], b["q_load_pu"]] for b in buses])
 
     branches = rows(src / "branches.csv")
-    write(dst / "branches.csv", ["name", "element", "from_bus", "to_bus", "status", "r_pu", "x_pu"],
-          [[b["name"], b["element"], b["from_bus"], b["to_bus"], b["status"], b["r_pu"], b["x_pu"]]
-           for b in branches])
+    write(dst / "branches.csv", ["name", "element", "from_bus", "to_bus", "status", "r_pu", "x_pu", "length_ft"],
+          [[b["name"], b["element"], b["from_bus"], b["to_bus"], b["status"], b["r_pu"], b["x_pu"],
+            b["length_ft"] or 0] for b in branches])
 
     regs = rows(src / "regulators.csv")
     write(dst / "regulators.csv", ["name", "tap_step_pu", "tap_min", "tap_max", "tap_case_c"],
