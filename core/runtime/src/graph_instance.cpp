@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include "cicada/runtime/diagnostics.hpp"
+#include "cicada/runtime/interrupt.hpp"
 
 namespace cicada::runtime {
 
@@ -515,7 +516,10 @@ Outcome GraphInstance::Loop(StepObserver* observer, InputProvider* external,
     return true;
   };
   bool ok = true;
-  for (long k = 0; k < steps && ok; ++k) ok = step(std::false_type{}, k);
+  for (long k = 0; k < steps && ok; ++k) {
+    if (__builtin_expect((k & 4095) == 4095, 0)) ThrowIfStopRequested();  // a long simulation stops promptly
+    ok = step(std::false_type{}, k);
+  }
   if (ok) step(std::true_type{}, steps);
 
   if (kObserver == kFusedObserver) *fused.sae = sae, *fused.ise = ise, *fused.n = n;

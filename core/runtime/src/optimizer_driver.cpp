@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cicada/runtime/diagnostics.hpp"
+#include "cicada/runtime/interrupt.hpp"
 
 namespace cicada::runtime {
 
@@ -62,6 +63,7 @@ DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, c
   r.best_fitness = std::numeric_limits<double>::infinity();
   auto last_print = start;
   while (!o.api->is_done(o.h)) {
+    ThrowIfStopRequested();  // between batches: a signal ends the run here (interrupt.hpp)
     int32_t want = batch;
     if (opt.max_evaluations > 0) {
       int64_t left = opt.max_evaluations - r.evaluations;

@@ -1,6 +1,11 @@
 #include "cicada/runtime/plots.hpp"
 
-#include <cstdlib>
+#include <atomic>
+#include <cstdio>
+
+#include <boost/process/search_path.hpp>
+
+#include "cicada/runtime/child_process.hpp"
 
 namespace cicada::runtime {
 
@@ -12,16 +17,26 @@ std::string Quote(const std::string& s) {
   return q + "'";
 }
 
+// Draws one plot; a missing or failing gnuplot costs the PNG, never the run (a warning, once).
 void RunGnuplot(RunFolder& folder, const std::string& script) {
-  if (!GnuplotAvailable()) return;
-  std::string cmd = "cd " + Quote(folder.staging()) + " && gnuplot " + Quote(script) + " >/dev/null 2>&1";
-  (void)std::system(cmd.c_str());
+  static std::atomic<bool> warned_missing{false};
+  if (!GnuplotAvailable()) {
+    if (!warned_missing.exchange(true))
+      std::fprintf(stderr, "warning: gnuplot not found: no .png plots (the .gp scripts are in the results)\n");
+    return;
+  }
+  ChildResult r = RunChild({"gnuplot", script}, folder.staging());
+  if (!r.started && !warned_missing.exchange(true))
+    std::fprintf(stderr, "warning: cannot start gnuplot (%s): no .png plots\n", r.error.c_str());
+  else if (r.started && (r.exit_code != 0 || r.signal != 0))
+    std::fprintf(stderr, "warning: gnuplot failed on %s (%s %d): that plot is missing\n", script.c_str(),
+                 r.signal ? "signal" : "exit code", r.signal ? r.signal : r.exit_code);
 }
 
 }  // namespace
 
 bool GnuplotAvailable() {
-  static const bool ok = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+  static const bool ok = !boost::process::search_path("gnuplot").empty();
   return ok;
 }
 

@@ -1,5 +1,7 @@
 #include "cicada/runtime/worker_pool.hpp"
 
+#include "cicada/runtime/interrupt.hpp"
+
 namespace cicada::runtime {
 
 WorkerPool::WorkerPool(int threads) : threads_(threads < 1 ? 1 : threads) {
@@ -20,7 +22,7 @@ void WorkerPool::Work(int worker) {
     int i;
     {
       std::lock_guard<std::mutex> lock(m_);
-      if (next_ >= n_ || error_) return;
+      if (next_ >= n_ || error_ || StopRequested()) return;  // a stop: hand out no more work
       i = next_++;
     }
     try {
@@ -69,6 +71,7 @@ void WorkerPool::Run(int n, const std::function<void(int, int)>& task) {
     err = error_;
     task_ = nullptr;
   }
+  ThrowIfStopRequested();  // before err: a task may have failed only because of the stop
   if (err) std::rethrow_exception(err);
 }
 

@@ -21,6 +21,7 @@ class WorkerPool {
 
   int size() const { return threads_; }
   // Runs task(worker, i) for i in [0, n); returns when all are done. Rethrows the first exception.
+  // After a stop request (interrupt.hpp) no further task starts, and Run throws Interrupted.
   void Run(int n, const std::function<void(int worker, int task)>& task);
 
  private:

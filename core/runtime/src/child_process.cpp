@@ -1,0 +1,45 @@
+#include "cicada/runtime/child_process.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include "cicada/runtime/interrupt.hpp"
+
+extern char** environ;
+
+namespace cicada::runtime {
+
+ChildResult RunChild(const std::vector<std::string>& argv, const std::string& cwd) {
+  ChildResult r;
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addchdir_np(&fa, cwd.c_str());
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, args[0], &fa, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) {
+    r.error = std::strerror(rc);
+    return r;
+  }
+  r.started = true;
+  SetStopChild(pid);
+  if (StopRequested()) ::kill(pid, SIGTERM);  // a stop that came before the handler knew the child
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  SetStopChild(0);
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+  ThrowIfStopRequested();
+  return r;
+}
+
+}  // namespace cicada::runtime
