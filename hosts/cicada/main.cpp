@@ -6,13 +6,15 @@
 //   cicada describe NAME
 //   cicada simulate-plant NAME --input u.csv --out y.csv [--params JSON] [--dt S] [--t-end S]
 //
-// Exit status: 0 success, 1 a run failed, 2 bad input (config, plugin, command line).
+// Exit status: 0 success, 1 a run failed, 2 bad input (config, plugin, command line, --out),
+// 128 + signal when stopped by SIGHUP (129), SIGINT (130) or SIGTERM (143).
 #include <cstdio>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
 #include "cicada/runtime/experiment.hpp"
+#include "cicada/runtime/interrupt.hpp"
 #include "cicada/runtime/simulate_plant.hpp"
 
 using namespace cicada::runtime;
@@ -41,6 +43,7 @@ Json ComponentSummary(const Descriptor& d, const std::string& library) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  InstallStopHandlers();  // a signal stops at the next safe point; what was half written goes
   CLI::App app{"cicada: computational-intelligence control experiments"};
   app.require_subcommand(1);
 
@@ -178,6 +181,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s: %s; wrote %s\n", sp.plant.c_str(), outcome.c_str(), sp.output_csv.c_str());
       return 0;
     }
+  } catch (const Interrupted& e) {
+    std::cerr << e.what() << ": stopped, nothing written (earlier results are untouched)\n";
+    return e.exit_code();
   } catch (const ConfigError& e) {
     return Report(e);
   } catch (const RunError& e) {

@@ -627,7 +627,7 @@ Experiment LoadExperiment(const std::string& path, const RunOptions& ro, PluginR
 
 Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& ro) {
   auto start = std::chrono::steady_clock::now();
-  RunFolder folder(out_dir);
+  RunFolder folder(out_dir, {e.doc.file(), e.fit.data});  // never inside the folder it would replace
   Json m;
   if (e.task.kind == "fit") {
     m = RunFit(e, folder, ro);

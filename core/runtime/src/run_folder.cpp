@@ -1,30 +1,32 @@
 #include "cicada/runtime/run_folder.hpp"
 
 #include <fstream>
-#include <random>
 
 #include <unistd.h>
 
 #include <boost/filesystem.hpp>
 
 #include "cicada/runtime/diagnostics.hpp"
+#include "cicada/runtime/interrupt.hpp"
+#include "cicada/runtime/output_target.hpp"
 
 namespace cicada::runtime {
 
 namespace fs = boost::filesystem;
 
-RunFolder::RunFolder(const std::string& target) : target_(fs::absolute(target).lexically_normal().string()) {
+RunFolder::RunFolder(const std::string& target, const std::vector<std::string>& inputs)
+    : target_(ResolveTarget(target)), inputs_(inputs) {
+  CheckRunFolderTarget(target_, inputs_);
   fs::path t(target_);
-  if (t.filename() == "." || t.filename().empty()) t = t.parent_path();
-  target_ = t.string();
   fs::path parent = t.parent_path();
   boost::system::error_code ec;
   fs::create_directories(parent, ec);
   if (ec) throw RunError("cannot create folder " + parent.string() + ": " + ec.message());
+  RemoveStalePartials(target_);
   staging_ = (parent / ("." + t.filename().string() + ".partial-" + std::to_string(::getpid()))).string();
-  fs::remove_all(staging_, ec);
   fs::create_directory(staging_, ec);
   if (ec) throw RunError("cannot create folder " + staging_ + ": " + ec.message());
+  Write(kRunFolderMarker, "This folder was written by cicada; a later run with the same --out may replace it.\n");
 }
 
 RunFolder::~RunFolder() {
@@ -44,6 +46,8 @@ void RunFolder::Write(const std::string& name, const std::string& content) {
 }
 
 void RunFolder::Commit() {
+  ThrowIfStopRequested();
+  CheckRunFolderTarget(target_, inputs_);  // again: something may have appeared there meanwhile
   boost::system::error_code ec;
   fs::path old;
   if (fs::exists(target_)) {

@@ -6,7 +6,7 @@
 #include "cicada/runtime/csv.hpp"
 #include "cicada/runtime/graph_builder.hpp"
 #include "cicada/runtime/graph_instance.hpp"
-#include "cicada/runtime/run_folder.hpp"
+#include "cicada/runtime/output_target.hpp"
 #include "cicada/runtime/time_series.hpp"
 
 #include <boost/filesystem.hpp>
@@ -34,6 +34,9 @@ class TableInputs : public InputProvider {
 std::string SimulatePlant(PluginRegistry& registry, const SimulatePlantOptions& o) {
   const BlockFactory* f = registry.FindBlock(o.plant);
   if (!f) throw ConfigError("unknown component type '" + o.plant + "'" + NearestHint(o.plant, registry.BlockNames()));
+  const std::string target = ResolveTarget(o.output_csv);
+  CheckOutputFileTarget(target, {o.input_csv});  // before an hour's work, not after
+  RemoveStalePartials(target);
   CsvTable table = ReadCsv(o.input_csv);
   if (table.rows.empty()) throw ConfigError({Diagnostic{o.input_csv, 0, 0, "the input table has no rows"}});
   for (size_t r = 1; r < table.rows.size(); ++r)
@@ -76,16 +79,7 @@ std::string SimulatePlant(PluginRegistry& registry, const SimulatePlantOptions& 
   TableInputs in(table);
   Outcome out = g.Run(&ts, &in);
   if (out.reason == Outcome::Failed) throw RunError(out.message);
-  // Complete or not at all: write beside the target, then rename.
-  namespace fs = boost::filesystem;
-  fs::path target = fs::absolute(o.output_csv);
-  fs::path tmp = target.string() + ".partial";
-  {
-    std::ofstream f_out(tmp.string(), std::ios::binary);
-    f_out << ts.ToCsv();
-    if (!f_out) throw RunError("cannot write " + o.output_csv);
-  }
-  fs::rename(tmp, target);
+  WriteFileAtomically(target, ts.ToCsv());  // complete or not at all
   if (out.reason == Outcome::Diverged)
     std::fprintf(stderr, "warning: the simulation diverged at t = %g: %s (the table stops there)\n", out.t_reached,
                  out.message.c_str());
