@@ -161,7 +161,7 @@ int main(int argc, char** argv) {
       else {
         std::vector<std::string> all = registry.BlockNames();
         for (auto& n : registry.OptimizerNames()) all.push_back(n);
-        std::cerr << "unknown component '" << name << "'" << NearestHint(name, all) << "\n";
+        std::cerr << "unknown component '" << name << "'" << NearestHint(name, all) << registry.SkippedNote() << "\n";
         return kBadInput;
       }
       return 0;

@@ -1,6 +1,7 @@
 // Plugin discovery, loading and every refusal.
 #include <doctest/doctest.h>
 
+#include "child.hpp"
 #include "support.hpp"
 
 using namespace test;
@@ -96,4 +97,56 @@ TEST_CASE("a component name provided twice is refused") {
   } catch (const ConfigError& e) {
     CHECK(std::string(e.what()).find("already provided") != std::string::npos);
   }
+}
+
+namespace {
+
+// A plugin folder with an empty .so, a shared library without the entry symbol, and a good one.
+std::string FolderWithBadLibraries() {
+  const std::string dir = TempDir("bad-libs");
+  WriteFile(dir + "/cicada_empty.so", "");
+  const std::string cp = std::string("cp '") + CICADA_TEST_PLUGIN_DIR + "/refused/cicada_test_no_entry.so' '" + dir +
+                         "/cicada_no_entry.so' && cp '" + CICADA_TEST_PLUGIN_DIR + "/cicada_test_probe.so' '" + dir + "/'";
+  REQUIRE(std::system(cp.c_str()) == 0);
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("a bad library in a plugin folder is skipped with its reason; the others load") {
+  const std::string dir = FolderWithBadLibraries();
+  PluginRegistry r;
+  CHECK_NOTHROW(r.LoadFolder(dir));
+  REQUIRE(r.skipped().size() == 2);
+  CHECK(r.skipped()[0].find(dir + "/cicada_empty.so") != std::string::npos);
+  CHECK(r.skipped()[0].find("file too short") != std::string::npos);  // the loader's reason, without Boost's wrapping
+  CHECK(r.skipped()[0].find("boost") == std::string::npos);
+  CHECK(r.skipped()[1].find(dir + "/cicada_no_entry.so") != std::string::npos);
+  CHECK(r.skipped()[1].find("cicada_plugin_entry") != std::string::npos);
+  CHECK(r.FindBlock("test_gain"));
+  CHECK(r.SkippedNote().find("skipped") != std::string::npos);
+  // Named directly, a bad library is still refused.
+  CHECK_THROWS_AS(r.LoadLibrary(dir + "/cicada_empty.so"), ConfigError);
+}
+
+TEST_CASE("cli: a bad library in the plugin path does not stop plugins, describe or a run that does not need it") {
+  const std::string dir = FolderWithBadLibraries();
+  const std::vector<std::string> env = {"CICADA_PLUGIN_PATH=" + dir};
+  Finished r = RunCli({"plugins"}, dir, env);
+  CHECK(r.status == 0);
+  CHECK(r.output.find("warning: skipping " + dir + "/cicada_empty.so") != std::string::npos);
+  CHECK(r.output.find("test_gain") != std::string::npos);
+  CHECK(RunCli({"describe", "lag1"}, dir, env).status == 0);
+  r = RunCli({"validate", std::string(CICADA_SOURCE_DIR) + "/configs/quickstart_narx_pid_pso.json"}, dir, env);
+  CHECK(r.status == 0);
+  // A component that is nowhere: the error says a library was skipped, on the same line.
+  r = RunCli({"describe", "no_such_block"}, dir, env);
+  CHECK(r.status == 2);
+  CHECK(r.output.find("unknown component 'no_such_block'") != std::string::npos);
+  CHECK(r.output.find("2 plugin libraries that may provide it were skipped") != std::string::npos);
+  WriteFile(dir + "/cfg.json", "{\"components\": {\"p\": {\"type\": \"no_such_plant\"}}, \"simulation\": {\"t_end\": 1, \"dt\": 1}}");
+  r = RunCli({"validate", dir + "/cfg.json"}, dir, env);
+  CHECK(r.status == 2);
+  CHECK(r.output.find("unknown component type 'no_such_plant'") != std::string::npos);
+  CHECK(r.output.find("were skipped") != std::string::npos);
 }

@@ -115,7 +115,7 @@ std::shared_ptr<const Plan> DerivedPlan(const JsonDocument& doc, const PluginReg
         if (!f) {
           std::string hint = NearestHint(type, registry.BlockNames());
           if (registry.FindOptimizer(type)) hint = " ('" + type + "' is an optimizer, not a component)";
-          errs.push_back(doc.At(PointerJoin(cptr, "type"), who + ": unknown component type '" + type + "'" + hint));
+          errs.push_back(doc.At(PointerJoin(cptr, "type"), who + ": unknown component type '" + type + "'" + hint + registry.SkippedNote()));
           continue;
         }
         if (type != c.value("type", "")) {
@@ -478,7 +478,7 @@ TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, PluginRegistry& re
       if (!factory) {
         std::string hint = NearestHint(type, registry.OptimizerNames());
         if (registry.FindBlock(type)) hint = " ('" + type + "' is a block, not an optimizer)";
-        errs.push_back(doc.At(ptr + "/type", "unknown optimizer '" + type + "'" + hint));
+        errs.push_back(doc.At(ptr + "/type", "unknown optimizer '" + type + "'" + hint + registry.SkippedNote()));
         return;
       }
       for (auto k = oj.begin(); k != oj.end(); ++k)

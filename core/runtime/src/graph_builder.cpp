@@ -165,7 +165,7 @@ void GraphBuilder::BuildComponents(Plan& plan) {
     if (!f) {
       std::string hint = NearestHint(type, registry_.BlockNames());
       if (registry_.FindOptimizer(type)) hint = " ('" + type + "' is an optimizer: put it under task.optimizer)";
-      Error(PointerJoin(cptr, "type"), "unknown component type '" + type + "'" + hint);
+      Error(PointerJoin(cptr, "type"), "unknown component type '" + type + "'" + hint + registry_.SkippedNote());
       continue;
     }
     PlannedBlock b;

@@ -33,6 +33,17 @@ void HostLog(void* ctx, int32_t level, const char* message) {
             << (message ? message : "") << "\n";
 }
 
+// The dynamic loader's own reason ("file too short", "invalid ELF header") without Boost's wrapping.
+std::string LoaderMessage(const std::string& what) {
+  const std::string key = "dlerror system message: ";
+  size_t at = what.find(key);
+  if (at == std::string::npos) return what;
+  std::string m = what.substr(at + key.size());
+  m = m.substr(0, m.find(')'));
+  size_t colon = m.rfind(": ");  // "/path/lib.so: file too short"
+  return colon == std::string::npos ? m : m.substr(colon + 2);
+}
+
 std::string VersionString(uint32_t v) {
   return std::to_string(CICADA_ABI_MAJOR_OF(v)) + "." + std::to_string(CICADA_ABI_MINOR_OF(v));
 }
@@ -53,24 +64,32 @@ std::string PluginRegistry::BuiltinPluginFolder() {
   return (exe.parent_path().parent_path() / "lib" / "cicada" / "plugins").string();
 }
 
-void PluginRegistry::LoadLibrary(const std::string& path) {
+// What one library offers, checked but not yet registered.
+struct PluginRegistry::Opened {
+  std::unique_ptr<LoadedLibrary> lib;
+  std::vector<BlockFactory> blocks;
+  std::vector<OptimizerFactory> optimizers;
+};
+
+std::optional<PluginRegistry::Opened> PluginRegistry::Open(const std::string& path) const {
   fs::path p = fs::absolute(path);
   std::string canonical = fs::exists(p) ? fs::canonical(p).string() : p.string();
-  if (std::find(loaded_paths_.begin(), loaded_paths_.end(), canonical) != loaded_paths_.end()) return;
+  if (std::find(loaded_paths_.begin(), loaded_paths_.end(), canonical) != loaded_paths_.end()) return std::nullopt;
   if (!fs::exists(p)) throw ConfigError({Diagnostic{path, 0, 0, "plugin file not found"}});
 
-  auto lib = std::make_unique<LoadedLibrary>();
-  lib->path = canonical;
+  Opened o;
+  o.lib = std::make_unique<LoadedLibrary>();
+  o.lib->path = canonical;
   try {
-    lib->lib.load(p, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
+    o.lib->lib.load(p, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
   } catch (const std::exception& e) {
-    throw ConfigError({Diagnostic{path, 0, 0, std::string("cannot load plugin library: ") + e.what()}});
+    throw ConfigError({Diagnostic{path, 0, 0, "cannot load plugin library: " + LoaderMessage(e.what())}});
   }
-  if (!lib->lib.has(CICADA_PLUGIN_ENTRY_SYMBOL))
+  if (!o.lib->lib.has(CICADA_PLUGIN_ENTRY_SYMBOL))
     throw ConfigError({Diagnostic{path, 0, 0, "not a cicada plugin: the entry symbol '" +
                                                    std::string(CICADA_PLUGIN_ENTRY_SYMBOL) +
                                                    "' is missing"}});
-  auto entry = lib->lib.get<cicada_status(const cicada_host_info*, cicada_plugin_info*)>(
+  auto entry = o.lib->lib.get<cicada_status(const cicada_host_info*, cicada_plugin_info*)>(
       CICADA_PLUGIN_ENTRY_SYMBOL);
 
   cicada_plugin_info info;
@@ -87,9 +106,6 @@ void PluginRegistry::LoadLibrary(const std::string& path) {
     throw ConfigError({Diagnostic{path, 0, 0, "ABI version mismatch: the plugin speaks " +
                                                    VersionString(info.abi_version) + ", the host " +
                                                    VersionString(CICADA_ABI_VERSION)}});
-
-  std::vector<BlockFactory> new_blocks;
-  std::vector<OptimizerFactory> new_opts;
   try {
     for (int i = 0; i < info.n_blocks; ++i) {
       const cicada_block_api* api = info.blocks[i];
@@ -99,7 +115,7 @@ void PluginRegistry::LoadLibrary(const std::string& path) {
         throw std::runtime_error(std::string("component '") + api->name + "' speaks ABI " +
                                  VersionString(api->abi_version) + ", the host " +
                                  VersionString(CICADA_ABI_VERSION));
-      new_blocks.push_back(BlockFactory{api, Descriptor::FromJson(api->describe()), canonical});
+      o.blocks.push_back(BlockFactory{api, Descriptor::FromJson(api->describe()), canonical});
     }
     for (int i = 0; i < info.n_optimizers; ++i) {
       const cicada_optimizer_api* api = info.optimizers[i];
@@ -109,24 +125,50 @@ void PluginRegistry::LoadLibrary(const std::string& path) {
         throw std::runtime_error(std::string("component '") + api->name + "' speaks ABI " +
                                  VersionString(api->abi_version) + ", the host " +
                                  VersionString(CICADA_ABI_VERSION));
-      new_opts.push_back(OptimizerFactory{api, Descriptor::FromJson(api->describe()), canonical});
+      o.optimizers.push_back(OptimizerFactory{api, Descriptor::FromJson(api->describe()), canonical});
     }
   } catch (const std::exception& e) {
     throw ConfigError({Diagnostic{path, 0, 0, std::string("invalid plugin: ") + e.what()}});
   }
+  return o;
+}
+
+void PluginRegistry::Register(Opened o, const std::string& path) {
   // A name clash is refused rather than resolved silently by load order.
-  for (auto& b : new_blocks)
+  for (auto& b : o.blocks)
     if (auto* old = FindBlock(b.descriptor.name))
       throw ConfigError({Diagnostic{path, 0, 0, "component '" + b.descriptor.name +
                                                      "' is already provided by " + old->library}});
-  for (auto& o : new_opts)
-    if (auto* old = FindOptimizer(o.descriptor.name))
-      throw ConfigError({Diagnostic{path, 0, 0, "optimizer '" + o.descriptor.name +
+  for (auto& op : o.optimizers)
+    if (auto* old = FindOptimizer(op.descriptor.name))
+      throw ConfigError({Diagnostic{path, 0, 0, "optimizer '" + op.descriptor.name +
                                                      "' is already provided by " + old->library}});
-  for (auto& b : new_blocks) blocks_.push_back(std::move(b));
-  for (auto& o : new_opts) optimizers_.push_back(std::move(o));
-  loaded_paths_.push_back(canonical);
-  libraries_.push_back(std::move(lib));
+  for (auto& b : o.blocks) blocks_.push_back(std::move(b));
+  for (auto& op : o.optimizers) optimizers_.push_back(std::move(op));
+  loaded_paths_.push_back(o.lib->path);
+  libraries_.push_back(std::move(o.lib));
+}
+
+void PluginRegistry::LoadLibrary(const std::string& path) {
+  if (auto o = Open(path)) Register(std::move(*o), path);
+}
+
+void PluginRegistry::LoadOrSkip(const std::string& path) {
+  std::optional<Opened> o;
+  try {
+    o = Open(path);
+  } catch (const ConfigError& e) {
+    skipped_.push_back(e.what());
+    std::cerr << "warning: skipping " << e.what() << "\n";
+    return;
+  }
+  if (o) Register(std::move(*o), path);
+}
+
+std::string PluginRegistry::SkippedNote() const {
+  if (skipped_.empty()) return "";
+  if (skipped_.size() == 1) return "; a plugin library that may provide it was skipped: " + skipped_[0];
+  return "; " + std::to_string(skipped_.size()) + " plugin libraries that may provide it were skipped (see the warnings)";
 }
 
 void PluginRegistry::LoadFolder(const std::string& folder) {
@@ -139,13 +181,13 @@ void PluginRegistry::LoadFolder(const std::string& folder) {
       files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
-  for (auto& f : files) LoadLibrary(f.string());
+  for (auto& f : files) LoadOrSkip(f.string());
 }
 
 void PluginRegistry::LoadDefault(const std::vector<std::string>& extra_paths) {
   for (auto& p : extra_paths) {
     if (fs::is_directory(p)) LoadFolder(p);
-    else LoadLibrary(p);
+    else LoadLibrary(p);  // named by the config: it is needed
   }
   if (const char* env = std::getenv("CICADA_PLUGIN_PATH")) {
     std::string s = env;
@@ -156,7 +198,7 @@ void PluginRegistry::LoadDefault(const std::vector<std::string>& extra_paths) {
       std::string part = s.substr(start, end - start);
       if (!part.empty()) {
         if (fs::is_directory(part)) LoadFolder(part);
-        else LoadLibrary(part);
+        else LoadOrSkip(part);
       }
       start = end + 1;
     }

@@ -33,7 +33,7 @@ class TableInputs : public InputProvider {
 
 std::string SimulatePlant(PluginRegistry& registry, const SimulatePlantOptions& o) {
   const BlockFactory* f = registry.FindBlock(o.plant);
-  if (!f) throw ConfigError("unknown component type '" + o.plant + "'" + NearestHint(o.plant, registry.BlockNames()));
+  if (!f) throw ConfigError("unknown component type '" + o.plant + "'" + NearestHint(o.plant, registry.BlockNames()) + registry.SkippedNote());
   const std::string target = ResolveTarget(o.output_csv);
   CheckOutputFileTarget(target, {o.input_csv});  // before an hour's work, not after
   RemoveStalePartials(target);

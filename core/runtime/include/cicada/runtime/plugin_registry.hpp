@@ -6,6 +6,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,10 +41,17 @@ class PluginRegistry {
   // Loads one library; throws ConfigError naming the file when it is missing, lacks the entry
   // symbol, or speaks an incompatible ABI.
   void LoadLibrary(const std::string& path);
-  // Loads every cicada_*.so in a folder (a missing folder is not an error here).
+  // Loads every cicada_*.so in a folder (a missing folder is not an error here). A library that
+  // cannot be loaded is skipped with a one-line warning on stderr (one bad file in a folder
+  // must not stop every command); a component name provided twice is still refused.
   void LoadFolder(const std::string& folder);
-  // The standard search: extra paths, CICADA_PLUGIN_PATH, then the built-in folder.
+  // The standard search: extra paths, CICADA_PLUGIN_PATH, then the built-in folder. A file the
+  // config names is loaded or refused; libraries found otherwise are skipped as in LoadFolder.
   void LoadDefault(const std::vector<std::string>& extra_paths = {});
+  // "" when nothing was skipped, else a note for an "unknown component" error saying which
+  // library was skipped (it may have provided the name).
+  std::string SkippedNote() const;
+  const std::vector<std::string>& skipped() const { return skipped_; }  // "path: why" each
 
   const BlockFactory* FindBlock(const std::string& name) const;
   const OptimizerFactory* FindOptimizer(const std::string& name) const;
@@ -59,10 +67,16 @@ class PluginRegistry {
   void AddNativeBlock(const cicada_block_api* api);
 
  private:
+  struct Opened;
+  std::optional<Opened> Open(const std::string& path) const;  // throws ConfigError
+  void Register(Opened o, const std::string& path);           // throws ConfigError on a clash
+  void LoadOrSkip(const std::string& path);
+
   std::vector<std::unique_ptr<LoadedLibrary>> libraries_;
   std::vector<BlockFactory> blocks_;
   std::vector<OptimizerFactory> optimizers_;
   std::vector<std::string> loaded_paths_;
+  std::vector<std::string> skipped_;
 };
 
 }  // namespace cicada::runtime
