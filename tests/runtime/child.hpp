@@ -26,6 +26,17 @@ struct Child {
   int exit_code() const { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; }
 };
 
+// Kills and reaps a child the test did not wait for (a failed REQUIRE leaves no process behind).
+struct ChildGuard {
+  Child& c;
+  ~ChildGuard() {
+    if (c.pid > 0 && !c.exited && ::waitpid(c.pid, &c.status, WNOHANG) == 0) {
+      ::kill(c.pid, SIGKILL);
+      ::waitpid(c.pid, &c.status, 0);
+    }
+  }
+};
+
 // Starts cicada with args, in folder cwd, with extra "NAME=value" environment entries (they
 // replace inherited ones of the same name), stdout and stderr to log.
 inline Child StartCli(const std::vector<std::string>& args, const std::string& cwd, const std::string& log,

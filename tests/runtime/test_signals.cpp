@@ -59,6 +59,14 @@ long ReadPid(const std::string& file) {
   return s.empty() || s.back() != '\n' ? 0 : std::stol(s);
 }
 
+// Kills the gnuplot stand-in whose pid is in `file` when the test ends, whatever happened.
+struct GnuplotGuard {
+  std::string file;
+  ~GnuplotGuard() {
+    if (long pid = ReadPid(file)) ::kill(static_cast<pid_t>(pid), SIGKILL);
+  }
+};
+
 }  // namespace
 
 TEST_CASE("signals: SIGTERM, SIGINT and SIGHUP stop a tune with 143, 130 and 129 and leave nothing") {
@@ -68,6 +76,7 @@ TEST_CASE("signals: SIGTERM, SIGINT and SIGHUP stop a tune with 143, 130 and 129
     EarlierResults(dir);
     Child c = StartCli(LongTune(dir + "/out"), dir, dir + "/log");
     REQUIRE(c.pid > 0);
+    ChildGuard guard{c};
     const std::string staging = dir + "/.out.partial-" + std::to_string(c.pid);
     REQUIRE(WaitFor([&] { return Exists(staging); }));  // the run has started
     ::kill(c.pid, sig);
@@ -86,8 +95,10 @@ TEST_CASE("signals: SIGINT during gnuplot stops the run promptly") {
   const std::string dir = TempDir("sig-gnuplot");
   EarlierResults(dir);
   const std::string path = FakeGnuplot(dir, "echo $$ > '" + dir + "/gnuplot.pid'; exec sleep 100");
+  GnuplotGuard gnuplot{dir + "/gnuplot.pid"};
   Child c = StartCli(ShortSimulate(dir, dir + "/out"), dir, dir + "/log", {path});
   REQUIRE(c.pid > 0);
+  ChildGuard guard{c};
   REQUIRE(WaitFor([&] { return ReadPid(dir + "/gnuplot.pid") > 0; }));
   ::kill(c.pid, SIGINT);
   WaitChild(c, 30);
@@ -95,7 +106,6 @@ TEST_CASE("signals: SIGINT during gnuplot stops the run promptly") {
   CHECK(c.exit_code() == 130);
   CHECK_FALSE(AnyPartial(dir));
   CHECK(ReadText(dir + "/out/metrics.json") == "earlier");
-  ::kill(static_cast<pid_t>(ReadPid(dir + "/gnuplot.pid")), SIGKILL);  // in case it outlived us
 }
 
 TEST_CASE("signals: a second SIGINT ends at once; the next run removes the staging folder left") {
@@ -105,14 +115,15 @@ TEST_CASE("signals: a second SIGINT ends at once; the next run removes the stagi
   EarlierResults(dir);
   const std::string path = FakeGnuplot(dir, "trap 'touch \"" + dir + "/got-term\"' TERM\necho $$ > '" + dir +
                                                 "/gnuplot.pid'\nwhile :; do sleep 0.1; done");
+  GnuplotGuard gnuplot{dir + "/gnuplot.pid"};
   Child c = StartCli(ShortSimulate(dir, dir + "/out"), dir, dir + "/log", {path});
   REQUIRE(c.pid > 0);
+  ChildGuard guard{c};
   REQUIRE(WaitFor([&] { return ReadPid(dir + "/gnuplot.pid") > 0; }));
   ::kill(c.pid, SIGINT);
   REQUIRE(WaitFor([&] { return Exists(dir + "/got-term"); }));  // the first one was handled
   ::kill(c.pid, SIGINT);
   WaitChild(c, 30);
-  ::kill(static_cast<pid_t>(ReadPid(dir + "/gnuplot.pid")), SIGKILL);
   CHECK(c.exited);
   CHECK(c.exit_code() == 130);
   CHECK(ReadText(dir + "/out/metrics.json") == "earlier");

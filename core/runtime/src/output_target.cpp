@@ -57,12 +57,13 @@ void CheckRunFolderTarget(const std::string& target, const std::vector<std::stri
   if (t == t.root_path()) Refuse(target, "it is the root folder");
   if (const char* home = std::getenv("HOME"))
     if (*home && t == Real(home)) Refuse(target, "it is your home folder; give --out a folder of its own");
-  if (IsWithin(Real(fs::current_path()), t))
+  boost::system::error_code ec;
+  const fs::path cwd = fs::current_path(ec);
+  if (!ec && IsWithin(Real(cwd), t))
     Refuse(target, "it is the current folder or one that contains it; give --out a folder of its own");
   for (const std::string& in : inputs)
     if (!in.empty() && IsWithin(Real(fs::absolute(in)), t))
       Refuse(target, "it contains " + in + ", which this run reads");
-  boost::system::error_code ec;
   const fs::file_status st = fs::status(t, ec);
   if (!fs::exists(st)) return;
   if (!fs::is_directory(st)) Refuse(target, "it exists and is not a folder");

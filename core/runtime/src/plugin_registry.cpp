@@ -48,6 +48,35 @@ std::string VersionString(uint32_t v) {
   return std::to_string(CICADA_ABI_MAJOR_OF(v)) + "." + std::to_string(CICADA_ABI_MINOR_OF(v));
 }
 
+// The component tables of a plugin that answered its entry call; throws ConfigError.
+void ReadTables(const cicada_plugin_info& info, const std::string& path, const std::string& canonical,
+                std::vector<BlockFactory>& blocks, std::vector<OptimizerFactory>& optimizers) {
+  try {
+    for (int i = 0; i < info.n_blocks; ++i) {
+      const cicada_block_api* api = info.blocks[i];
+      if (!api || !CICADA_HAS_FIELD(api, cicada_block_api, reset))
+        throw std::runtime_error("block table " + std::to_string(i) + " is truncated");
+      if (CICADA_ABI_MAJOR_OF(api->abi_version) != CICADA_ABI_MAJOR)
+        throw std::runtime_error(std::string("component '") + api->name + "' speaks ABI " +
+                                 VersionString(api->abi_version) + ", the host " +
+                                 VersionString(CICADA_ABI_VERSION));
+      blocks.push_back(BlockFactory{api, Descriptor::FromJson(api->describe()), canonical});
+    }
+    for (int i = 0; i < info.n_optimizers; ++i) {
+      const cicada_optimizer_api* api = info.optimizers[i];
+      if (!api || !CICADA_HAS_FIELD(api, cicada_optimizer_api, reset))
+        throw std::runtime_error("optimizer table " + std::to_string(i) + " is truncated");
+      if (CICADA_ABI_MAJOR_OF(api->abi_version) != CICADA_ABI_MAJOR)
+        throw std::runtime_error(std::string("component '") + api->name + "' speaks ABI " +
+                                 VersionString(api->abi_version) + ", the host " +
+                                 VersionString(CICADA_ABI_VERSION));
+      optimizers.push_back(OptimizerFactory{api, Descriptor::FromJson(api->describe()), canonical});
+    }
+  } catch (const std::exception& e) {
+    throw ConfigError({Diagnostic{path, 0, 0, std::string("invalid plugin: ") + e.what()}});
+  }
+}
+
 }  // namespace
 
 PluginRegistry::PluginRegistry() = default;
@@ -106,30 +135,7 @@ std::optional<PluginRegistry::Opened> PluginRegistry::Open(const std::string& pa
     throw ConfigError({Diagnostic{path, 0, 0, "ABI version mismatch: the plugin speaks " +
                                                    VersionString(info.abi_version) + ", the host " +
                                                    VersionString(CICADA_ABI_VERSION)}});
-  try {
-    for (int i = 0; i < info.n_blocks; ++i) {
-      const cicada_block_api* api = info.blocks[i];
-      if (!api || !CICADA_HAS_FIELD(api, cicada_block_api, reset))
-        throw std::runtime_error("block table " + std::to_string(i) + " is truncated");
-      if (CICADA_ABI_MAJOR_OF(api->abi_version) != CICADA_ABI_MAJOR)
-        throw std::runtime_error(std::string("component '") + api->name + "' speaks ABI " +
-                                 VersionString(api->abi_version) + ", the host " +
-                                 VersionString(CICADA_ABI_VERSION));
-      o.blocks.push_back(BlockFactory{api, Descriptor::FromJson(api->describe()), canonical});
-    }
-    for (int i = 0; i < info.n_optimizers; ++i) {
-      const cicada_optimizer_api* api = info.optimizers[i];
-      if (!api || !CICADA_HAS_FIELD(api, cicada_optimizer_api, reset))
-        throw std::runtime_error("optimizer table " + std::to_string(i) + " is truncated");
-      if (CICADA_ABI_MAJOR_OF(api->abi_version) != CICADA_ABI_MAJOR)
-        throw std::runtime_error(std::string("component '") + api->name + "' speaks ABI " +
-                                 VersionString(api->abi_version) + ", the host " +
-                                 VersionString(CICADA_ABI_VERSION));
-      o.optimizers.push_back(OptimizerFactory{api, Descriptor::FromJson(api->describe()), canonical});
-    }
-  } catch (const std::exception& e) {
-    throw ConfigError({Diagnostic{path, 0, 0, std::string("invalid plugin: ") + e.what()}});
-  }
+  ReadTables(info, path, canonical, o.blocks, o.optimizers);
   return o;
 }
 
