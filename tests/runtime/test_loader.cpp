@@ -113,7 +113,7 @@ std::string FolderWithBadLibraries() {
 
 }  // namespace
 
-TEST_CASE("a bad library in a plugin folder is skipped with its reason; the others load") {
+TEST_CASE("a bad library in a plugin folder is skipped with its reason, and the others load") {
   const std::string dir = FolderWithBadLibraries();
   PluginRegistry r;
   CHECK_NOTHROW(r.LoadFolder(dir));

@@ -59,6 +59,11 @@ long ReadPid(const std::string& file) {
   return s.empty() || s.back() != '\n' ? 0 : std::stol(s);
 }
 
+// Forgets a stop request made in-process, however the test ends (later tests run in this process).
+struct ClearStop {
+  ~ClearStop() { ClearStopRequest(); }
+};
+
 // Kills the gnuplot stand-in whose pid is in `file` when the test ends, whatever happened.
 struct GnuplotGuard {
   std::string file;
@@ -108,7 +113,7 @@ TEST_CASE("signals: SIGINT during gnuplot stops the run promptly") {
   CHECK(ReadText(dir + "/out/metrics.json") == "earlier");
 }
 
-TEST_CASE("signals: a second SIGINT ends at once; the next run removes the staging folder left") {
+TEST_CASE("signals: a second SIGINT ends at once, and the next run removes the staging folder left") {
   // This gnuplot notes the SIGTERM cicada forwards on the first SIGINT, and goes on: the first
   // SIGINT alone would wait for it for ever.
   const std::string dir = TempDir("sig-twice");
@@ -154,6 +159,7 @@ TEST_CASE("signals: after a stop request the worker pool hands out no more work"
   for (int threads : {1, 2}) {
     CAPTURE(threads);
     WorkerPool pool(threads);
+    ClearStop clear;
     std::atomic<int> ran{0};
     try {
       pool.Run(1000, [&](int, int i) {
@@ -165,7 +171,6 @@ TEST_CASE("signals: after a stop request the worker pool hands out no more work"
       CHECK(e.signal() == SIGTERM);
       CHECK(e.exit_code() == 143);
     }
-    ClearStopRequest();
     CHECK(ran.load() <= threads);  // the tasks already started, no others
   }
 }
@@ -177,8 +182,10 @@ TEST_CASE("signals: a long simulation notices a stop request within its step loo
       " \"plant\": {\"type\": \"narx\", \"params\": {\"dt\": 0.5}}},"
       " \"connections\": [\"a.r -> pid.r\", \"plant.y -> pid.y\", \"pid.u -> plant.u\"],"
       " \"simulation\": {\"t_end\": 5000, \"dt\": 0.5}}";
-  RequestStop(SIGINT);
-  CHECK_THROWS_AS(Simulate(cfg), Interrupted);
-  ClearStopRequest();
+  {
+    ClearStop clear;
+    RequestStop(SIGINT);
+    CHECK_THROWS_AS(Simulate(cfg), Interrupted);
+  }
   CHECK(Simulate(cfg).outcome.reason == Outcome::Completed);
 }
