@@ -184,3 +184,17 @@ TEST_CASE("simulate-plant --out: a folder, the input table and a non-CSV file ar
   CHECK(ReadText(dir + "/y.csv").rfind("t [s]", 0) == 0);
   CHECK(std::system(("ls -a '" + dir + "' | grep -q partial").c_str()) != 0);
 }
+
+TEST_CASE("run folder: an earlier run folder is refused when this run reads from it") {
+  // A config or a fit's data kept in an earlier run folder (the marker alone would allow it).
+  const std::string dir = TempDir("rf-reads");
+  REQUIRE(mkdir((dir + "/out").c_str(), 0755) == 0);
+  WriteFile(dir + "/out/" + kRunFolderMarker, "");
+  const std::string cfg = WriteConfig(dir + "/out");
+  Finished r = RunCli({"run", cfg, "--out", dir + "/out", "--quiet"}, dir);
+  CHECK(r.status == 2);
+  CHECK(r.output.find("it contains " + cfg) != std::string::npos);
+  CHECK(Exists(cfg));
+  CHECK(Refusal(dir + "/out", {dir + "/out/data.csv"}).find("data.csv, which this run reads") != std::string::npos);
+  CHECK(Refusal(dir + "/out", {dir + "/elsewhere.csv"}) == "");
+}
