@@ -115,7 +115,7 @@ std::shared_ptr<const Plan> DerivedPlan(const JsonDocument& doc, const PluginReg
         if (!f) {
           std::string hint = NearestHint(type, registry.BlockNames());
           if (registry.FindOptimizer(type)) hint = " ('" + type + "' is an optimizer, not a component)";
-          errs.push_back(doc.At(PointerJoin(cptr, "type"), who + ": unknown component type '" + type + "'" + hint));
+          errs.push_back(doc.At(PointerJoin(cptr, "type"), who + ": unknown component type '" + type + "'" + hint + registry.SkippedNote()));
           continue;
         }
         if (type != c.value("type", "")) {
@@ -478,7 +478,7 @@ TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, PluginRegistry& re
       if (!factory) {
         std::string hint = NearestHint(type, registry.OptimizerNames());
         if (registry.FindBlock(type)) hint = " ('" + type + "' is a block, not an optimizer)";
-        errs.push_back(doc.At(ptr + "/type", "unknown optimizer '" + type + "'" + hint));
+        errs.push_back(doc.At(ptr + "/type", "unknown optimizer '" + type + "'" + hint + registry.SkippedNote()));
         return;
       }
       for (auto k = oj.begin(); k != oj.end(); ++k)
@@ -627,7 +627,7 @@ Experiment LoadExperiment(const std::string& path, const RunOptions& ro, PluginR
 
 Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& ro) {
   auto start = std::chrono::steady_clock::now();
-  RunFolder folder(out_dir);
+  RunFolder folder(out_dir, {e.doc.file(), e.fit.data});  // never inside the folder it would replace
   Json m;
   if (e.task.kind == "fit") {
     m = RunFit(e, folder, ro);
