@@ -336,6 +336,7 @@ void GraphBuilder::BuildOrder(Plan& plan) {
       if (o.depends_on) read.insert(o.depends_on->begin(), o.depends_on->end());
       else if (DefaultFeedthrough(d.kind)) for (auto& in : d.inputs) read.insert(in.name);
     }
+    b.feedthrough = !read.empty();
     // Map each input copy back to its port; feedthrough inputs order their source first.
     for (auto& c : b.inputs) {
       int port = 0, acc = 0;

@@ -157,12 +157,16 @@ void GraphInstance::BuildProgram() {
         if (!c.feedthrough)
           for (int j = 0; j < c.len; ++j) copies.emplace_back(u_offset_[i] + c.dst + j, c.src + j);
     p.upd_end = static_cast<int>(copies.size());
+    // step: every connected input is read by the output pass (the unconnected ones, fed from
+    // outside, are in place before it), so output and update see the same u.
     size_t feedthrough = 0;  // how many of the input connections are feedthrough
     for (const InputCopy& c : b.inputs) feedthrough += c.feedthrough;
     const bool has_step = CICADA_HAS_FIELD(l.api, cicada_block_api, step) && l.api->step;
     o.step = (has_step && !b.continuous && feedthrough == b.inputs.size() && b.nu > 0) ? l.api->step : nullptr;
+    // advance computes the output at t_{k+1} from u(t_k): only for a block whose outputs read no
+    // input by declaration, connected or not (an unconnected one is fed at t_{k+1} too late).
     const bool has_advance = CICADA_HAS_FIELD(l.api, cicada_block_api, advance) && l.api->advance;
-    o.advance = (has_advance && !b.continuous && b.period_steps == 1 && feedthrough == 0) ? l.api->advance : nullptr;
+    o.advance = (has_advance && !b.continuous && b.period_steps == 1 && !b.feedthrough) ? l.api->advance : nullptr;
     o.s_handle = o.handle;
     o.s_u = o.u;
     o.s_y = o.y;

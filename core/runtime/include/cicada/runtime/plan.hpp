@@ -41,6 +41,9 @@ struct PlannedBlock {
   int y_offset = 0;       // this block's outputs in the signal vector
   int x_offset = 0;       // this block's continuous states in the state vector
   std::vector<InputCopy> inputs;
+  // Some output reads an input directly (declared depends_on, else the kind's default), whether
+  // or not that input is connected: such a block's output at t_k needs u(t_k).
+  bool feedthrough = true;
   std::vector<SafeRangeCheck> ranges;
 };
 
