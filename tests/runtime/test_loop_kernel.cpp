@@ -37,9 +37,10 @@ std::shared_ptr<const LoopKernel> KernelFor(GraphInstance& g, const StepObserver
 }
 
 // The config run by the generic loop and by its kernel, with the tracking pair ref -> out fused,
-// then both again without an observer: the same sums and outcomes, bit for bit.
-void CheckKernelMatchesGeneric(const std::string& cfg, const std::string& ref, const std::string& out,
-                               Outcome::Reason expected) {
+// then both again without an observer: the same sums and outcomes, bit for bit. Returns the
+// generic loop's outcome.
+Outcome CheckKernelMatchesGeneric(const std::string& cfg, const std::string& ref, const std::string& out,
+                                  Outcome::Reason expected) {
   Compiled c = Compile(cfg);
   TrackingPair p;
   p.reference = ref;
@@ -51,9 +52,11 @@ void CheckKernelMatchesGeneric(const std::string& cfg, const std::string& ref, c
   StepObserver::ScalarTracking fused;
   REQUIRE(b.FusedScalarTracking(&fused));
   compiled.UseLoopKernel(KernelFor(compiled, &fused));
+  Outcome first;
   for (int pass = 0; pass < 2; ++pass) {  // the second pass reuses both instances
     CAPTURE(pass);
     const Outcome x = generic.Run(&a), y = compiled.Run(&b);
+    first = x;
     CHECK(x.reason == expected);
     CHECK(x.reason == y.reason);
     CHECK(SameBits(x.t_reached, y.t_reached));
@@ -71,6 +74,7 @@ void CheckKernelMatchesGeneric(const std::string& cfg, const std::string& ref, c
     a = TrackingMetrics(p), b = TrackingMetrics(p);
   }
   CHECK(a.samples() == 0);
+  return first;
 }
 
 }  // namespace
@@ -115,8 +119,25 @@ TEST_CASE("loop kernel: divergence and failures are reported as the generic loop
     CheckKernelMatchesGeneric(Loop("test_lag", "\"a\": 3, \"y0\": 1", kEveryStep), "ref.r", "plant.y", Outcome::Diverged);
   }
   SUBCASE("an advance that fails") {
-    CheckKernelMatchesGeneric(Loop("test_lag", "\"a\": 0.8, \"fail_at\": 17", kEveryStep), "ref.r", "plant.y",
-                              Outcome::Failed);
+    const Outcome o = CheckKernelMatchesGeneric(Loop("test_lag", "\"a\": 0.8, \"fail_at\": 17", kEveryStep), "ref.r",
+                                                "plant.y", Outcome::Failed);
+    CHECK(o.message == "component 'plant' at t = 17: lag refuses to update");
+  }
+  // The producer of a NaN is named, with its port, though a block earlier in the config reads it.
+  SUBCASE("a NaN from a block evaluated first but listed last") {
+    const Outcome o = CheckKernelMatchesGeneric(
+        "{\"components\": {\"s\": {\"type\": \"step\"}, \"g\": {\"type\": \"test_gain\", \"params\": {\"k\": 2}},"
+        " \"p\": {\"type\": \"test_nan_plant\", \"params\": {\"fault\": \"output\", \"at\": 0.5}}},"
+        " \"connections\": [\"p.b -> g.u\", \"g.y -> p.u\"], \"simulation\": {\"t_end\": 1, \"dt\": 0.1}}",
+        "s.r", "g.y", Outcome::Diverged);
+    CHECK(o.component == "p");
+    CHECK_MESSAGE(o.message.find("non-finite output p.b = nan") != std::string::npos, o.message);
+  }
+  SUBCASE("a NaN from an advanced plant, read by the PID before it") {
+    const Outcome o = CheckKernelMatchesGeneric(Loop("test_lag", "\"a\": 0.8, \"nan_at\": 17", kEveryStep), "ref.r",
+                                                "plant.y", Outcome::Diverged);
+    CHECK(o.component == "plant");
+    CHECK(o.t_reached == 17);
   }
 }
 

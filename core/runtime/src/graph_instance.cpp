@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <type_traits>
 
 #include "cicada/runtime/diagnostics.hpp"
@@ -85,7 +86,6 @@ GraphInstance::GraphInstance(const Plan& plan) : plan_(plan) {
   BuildProgram();
   for (size_t i = 0; i < plan.blocks.size(); ++i)
     for (const SafeRangeCheck& r : plan.blocks[i].ranges) {
-      ranges_.push_back(RangeSlot{(int)i, &r});
       for (int j = 0; j < r.len; ++j) range_elements_.push_back(RangeElement{signals_.data() + r.offset + j, r.lo, r.hi});
     }
   // The finiteness test can stop after the last signal that no finite safe range covers: the
@@ -223,8 +223,42 @@ Outcome GraphInstance::Fail(Outcome::Reason r, double t, int block, const std::s
   o.reason = r;
   o.t_reached = t;
   if (block >= 0) o.component = plan_.blocks[block].name;
-  o.message = (block >= 0 ? "component '" + plan_.blocks[block].name + "': " : std::string()) + what;
+  std::string who = block >= 0 ? "component '" + plan_.blocks[block].name + "'" : "";
+  // A failure's message is printed alone, as the run's error (exit 1): it says when.
+  if (r == Outcome::Failed) {
+    char when[48];
+    std::snprintf(when, sizeof when, "%sat t = %.10g", who.empty() ? "" : " ", t);
+    who += when;
+  }
+  o.message = who.empty() ? what : who + ": " + what;
   return o;
+}
+
+std::string GraphInstance::ElementName(int block, int i) const {
+  const PlannedBlock& b = plan_.blocks[block];
+  int off = b.y_offset;
+  for (size_t p = 0; p < b.output_sizes.size(); ++p) {
+    const int size = b.output_sizes[p];
+    if (i < off + size) {
+      const std::string n = b.name + "." + b.factory->descriptor.outputs[p].name;
+      return size > 1 ? n + "[" + std::to_string(i - off) + "]" : n;
+    }
+    off += size;
+  }
+  return b.name + ".?";
+}
+
+int GraphInstance::StateOwner(int i) const {
+  for (size_t j = 0; j < plan_.blocks.size(); ++j)
+    if (i >= plan_.blocks[j].x_offset && i < plan_.blocks[j].x_offset + plan_.blocks[j].nx) return static_cast<int>(j);
+  return -1;
+}
+
+std::string GraphInstance::StateName(int i) const {
+  const int owner = StateOwner(i);
+  if (owner < 0) return "x[" + std::to_string(i) + "]";
+  const PlannedBlock& b = plan_.blocks[owner];
+  return "state " + std::to_string(i - b.x_offset + 1) + " of " + std::to_string(b.nx);
 }
 
 int GraphInstance::RhsThunk(void* ctx, double t, const double* x, double* xdot) {
@@ -240,7 +274,7 @@ int GraphInstance::Rhs(double t, const double* x, double* xdot) {
     cicada_status s = l.api->output(l.handle, t, x + b.x_offset, b.nx, inputs_.data() + u_offset_[i], b.nu,
                                     signals_.data() + b.y_offset, b.ny);
     if (s < 0) {
-      rhs_block_ = i, rhs_status_ = s, rhs_message_ = l.api->last_error(l.handle);
+      rhs_block_ = i, rhs_status_ = s, rhs_message_ = l.api->last_error(l.handle), rhs_t_ = t;
       return s == CICADA_DISCARD ? 1 : -1;
     }
   }
@@ -252,33 +286,61 @@ int GraphInstance::Rhs(double t, const double* x, double* xdot) {
     cicada_status s = l.api->derivatives(l.handle, t, x + b.x_offset, b.nx, inputs_.data() + u_offset_[i],
                                          b.nu, xdot + b.x_offset);
     if (s < 0) {
-      rhs_block_ = i, rhs_status_ = s, rhs_message_ = l.api->last_error(l.handle);
+      rhs_block_ = i, rhs_status_ = s, rhs_message_ = l.api->last_error(l.handle), rhs_t_ = t;
       return s == CICADA_DISCARD ? 1 : -1;
     }
   }
   for (int i = 0; i < plan_.n_states; ++i)
-    if (!std::isfinite(xdot[i])) {
-      rhs_block_ = -1, rhs_status_ = CICADA_DISCARD, rhs_message_ = "non-finite derivative";
-      return 1;
-    }
+    if (!std::isfinite(xdot[i])) return BlameDerivative(xdot);
   return 0;
 }
 
-Outcome GraphInstance::CheckSignals(double t) {
-  const int nblocks = static_cast<int>(live_.size());
-  for (int i = 0; i < plan_.n_signals; ++i)
-    if (!std::isfinite(signals_[i])) {
-      int owner = -1;
-      for (int j = 0; j < nblocks; ++j)
-        if (i >= plan_.blocks[j].y_offset && i < plan_.blocks[j].y_offset + plan_.blocks[j].ny) owner = j;
-      return Fail(Outcome::Diverged, t, owner, "non-finite output");
+int GraphInstance::BlameDerivative(const double* xdot) {
+  rhs_status_ = CICADA_DISCARD;
+  // A continuous block's output that went bad at this stage explains its readers' derivatives:
+  // name the first one in evaluation order.
+  for (int i : plan_.continuous_order) {
+    const PlannedBlock& b = plan_.blocks[i];
+    for (int j = b.y_offset; j < b.y_offset + b.ny; ++j)
+      if (!std::isfinite(signals_[j])) {
+        rhs_block_ = i;
+        rhs_message_ = "non-finite output " + ElementName(i, j) + " = " + std::to_string(signals_[j]);
+        return 1;
+      }
+  }
+  for (int i = 0; i < plan_.n_states; ++i)
+    if (!std::isfinite(xdot[i])) {
+      rhs_block_ = StateOwner(i);
+      rhs_message_ = "non-finite derivative of " + StateName(i) + " = " + std::to_string(xdot[i]);
+      break;
     }
-  for (const RangeSlot& r : ranges_)
-    for (int j = 0; j < r.check->len; ++j) {
-      double v = signals_[r.check->offset + j];
-      if (v < r.check->lo || v > r.check->hi)
-        return Fail(Outcome::Diverged, t, r.block, r.check->port + " = " + std::to_string(v) + " left its safe range [" +
-                                                       std::to_string(r.check->lo) + ", " + std::to_string(r.check->hi) + "]");
+  return 1;
+}
+
+// Only after the loop's test flagged a step: a re-scan in evaluation order (the advancing blocks
+// first, they wrote this step's outputs at the end of the last one), so the block that produced
+// the bad value is named, not the first of its readers in the config.
+Outcome GraphInstance::CheckSignals(double t) {
+  for (const std::vector<Op>* ops : {&adv_ops_, &out_ops_})
+    for (const Op& o : *ops) {
+      Outcome r = CheckBlock(o.block, t);
+      if (r.reason != Outcome::Completed) return r;
+    }
+  return Outcome{};
+}
+
+Outcome GraphInstance::CheckBlock(int block, double t) {
+  const PlannedBlock& b = plan_.blocks[block];
+  for (int i = b.y_offset; i < b.y_offset + b.ny; ++i)
+    if (!std::isfinite(signals_[i]))
+      return Fail(Outcome::Diverged, t, block, "non-finite output " + ElementName(block, i) + " = " + std::to_string(signals_[i]));
+  for (const SafeRangeCheck& r : b.ranges)
+    for (int j = 0; j < r.len; ++j) {
+      const double v = signals_[r.offset + j];
+      if (v < r.lo || v > r.hi)
+        return Fail(Outcome::Diverged, t, block, ElementName(block, r.offset + j) + " = " + std::to_string(v) +
+                                                     " left its safe range [" + std::to_string(r.lo) + ", " +
+                                                     std::to_string(r.hi) + "]");
     }
   return Outcome{};
 }
@@ -289,13 +351,14 @@ Outcome GraphInstance::Integrate(long k, double t, bool restart) {
   rhs_status_ = 0;
   rhs_message_.clear();
   if (integrator_->Advance(plan_.t0 + (k + 1) * plan_.dt, states_.data()) < 0) {
-    if (rhs_status_ < 0 && rhs_status_ != CICADA_DISCARD) return Fail(Outcome::Failed, t, rhs_block_, rhs_message_);
+    if (rhs_status_ < 0 && rhs_status_ != CICADA_DISCARD) return Fail(Outcome::Failed, rhs_t_, rhs_block_, rhs_message_);
     std::string why = integrator_->message();
     if (!rhs_message_.empty()) why += " (" + rhs_message_ + ")";
     return Fail(Outcome::Diverged, t, rhs_block_, "integration failed: " + why);
   }
   for (int i = 0; i < plan_.n_states; ++i)
-    if (!std::isfinite(states_[i])) return Fail(Outcome::Diverged, t + plan_.dt, -1, "non-finite state");
+    if (!std::isfinite(states_[i]))
+      return Fail(Outcome::Diverged, t + plan_.dt, StateOwner(i), "non-finite " + StateName(i));
   return Outcome{};
 }
 
@@ -324,7 +387,7 @@ Outcome GraphInstance::Run(StepObserver* observer, InputProvider* external) {
     if (s < 0) return Fail(Outcome::Failed, t0, i, std::string("init failed: ") + l.api->last_error(l.handle));
   }
   for (int i = 0; i < plan_.n_states; ++i)
-    if (!std::isfinite(states_[i])) return Fail(Outcome::Diverged, t0, -1, "non-finite initial state");
+    if (!std::isfinite(states_[i])) return Fail(Outcome::Diverged, t0, StateOwner(i), "non-finite initial " + StateName(i));
   if (integrator_) integrator_->Start(t0, states_.data());
 
   StepObserver::ScalarTracking fused;

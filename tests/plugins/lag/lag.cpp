@@ -2,7 +2,9 @@
 // host advances (ABI 1.2: update and next output in one call). The same class is exported twice:
 // as "test_lag" with the full table, and as "test_lag_v11" with its table cut back to the ABI 1.1
 // size, as a plugin built before 1.2 would hand it over. Tests run one against the other: the
-// host must give the same numbers either way. It can also fail in its update at a given time.
+// host must give the same numbers either way. It can also fail in its update, or output NaN, from
+// a given time.
+#include <cmath>
 #include <cstddef>
 #include <stdexcept>
 
@@ -18,20 +20,23 @@ class Lag : public cicada::Plant {
     s.Real("b", &Lag::b_, 1.0).Bounds(-10, 10);
     s.Real("y0", &Lag::y0_, 0.0);
     s.Real("fail_at", &Lag::fail_at_, -1.0).Doc("update throws at the first t >= fail_at (when >= 0)");
+    s.Real("nan_at", &Lag::nan_at_, -1.0).Doc("the output is NaN from t >= nan_at on (when >= 0)");
     s.Real("dt", &Lag::dt_, 1.0).Bounds(1e-6, 1e6);
     s.SampleTime("dt");
     s.Input("u");
     s.Output("y").DependsOn({}).SafeRange(-1e3, 1e3);
   }
   void DoInit(double, double*) override { y_ = y0_; }
-  void DoOutput(double, const double*, const double*, double* y) override { y[0] = y_; }
+  void DoOutput(double t, const double*, const double*, double* y) override {
+    y[0] = nan_at_ >= 0 && t >= nan_at_ ? std::nan("") : y_;
+  }
   void DoUpdate(double t, const double* u) override {
     if (fail_at_ >= 0 && t >= fail_at_) throw std::runtime_error("lag refuses to update");
     y_ = a_ * y_ + b_ * u[0];
   }
 
  private:
-  double a_ = 0.5, b_ = 1, y0_ = 0, fail_at_ = -1, dt_ = 1;
+  double a_ = 0.5, b_ = 1, y0_ = 0, fail_at_ = -1, nan_at_ = -1, dt_ = 1;
   double y_ = 0;
 };
 

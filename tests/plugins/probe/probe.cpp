@@ -67,7 +67,7 @@ class Faulty : public cicada::Trajectory {
   void DoOutput(double t, const double*, const double*, double* y) override {
     y[0] = t + level_;
     if (t < at_) return;
-    if (mode_ == "error") throw std::runtime_error("sensor exploded at t = " + std::to_string(t));
+    if (mode_ == "error") throw std::runtime_error("sensor exploded");  // the host says when
     if (mode_ == "nan") y[0] = std::nan("");
     if (mode_ == "range") y[0] = 1e3;
   }
@@ -75,6 +75,44 @@ class Faulty : public cicada::Trajectory {
  private:
   std::string mode_ = "none";
   double at_ = 1, level_ = 0;
+};
+
+// A plant with two outputs, a = x_1 (or t without states) and b = 2 a, that are never fed through,
+// and dx_i/dt = u. From time `at` it makes the output `port` non-finite (fault "output") or the
+// last state's derivative (fault "derivative"), or its derivatives throw (fault "error"): the host
+// must name it, and that port, even when blocks before it in the config read the bad value.
+class NanPlant : public cicada::Plant {
+ public:
+  static constexpr const char* kName = "test_nan_plant";
+  static void Declare(cicada::Spec<NanPlant>& s) {
+    s.Summary("goes non-finite on demand, on a chosen output or derivative (test block)");
+    s.Integer("states", &NanPlant::states_, 0).Bounds(0, 4).Structural();
+    s.String("fault", &NanPlant::fault_, "none").Choices({"none", "output", "derivative", "error"});
+    s.String("port", &NanPlant::port_, "b").Choices({"a", "b"});
+    s.Real("at", &NanPlant::at_, 1.0).Doc("time from which it misbehaves");
+    s.Input("u");
+    s.Output("a").DependsOn({});
+    s.Output("b").DependsOn({});
+    s.States("states");
+  }
+  void DoInit(double, double* x0) override {
+    for (int i = 0; i < states_; ++i) x0[i] = 0;
+  }
+  void DoOutput(double t, const double* x, const double*, double* y) override {
+    y[0] = states_ > 0 ? x[0] : t;
+    y[1] = 2 * y[0];
+    if (fault_ == "output" && t >= at_) y[port_ == "a" ? 0 : 1] = std::nan("");
+  }
+  void DoDerivatives(double t, const double*, const double* u, double* xdot) override {
+    for (int i = 0; i < states_; ++i) xdot[i] = u[0];
+    if (fault_ == "derivative" && states_ > 0 && t >= at_) xdot[states_ - 1] = std::nan("");
+    if (fault_ == "error" && t >= at_) throw std::runtime_error("derivative exploded");
+  }
+
+ private:
+  int states_ = 0;
+  std::string fault_ = "none", port_ = "b";
+  double at_ = 1;
 };
 
 // f(x) = sum_i (x_i - i)^2 over a vector parameter whose element groups depend on the
@@ -107,4 +145,4 @@ class ShiftedSphere : public cicada::Objective {
   double scale_ = 1;
 };
 
-CICADA_PLUGIN("test_probe", Gain, Hold, Faulty, ShiftedSphere)
+CICADA_PLUGIN("test_probe", Gain, Hold, Faulty, NanPlant, ShiftedSphere)

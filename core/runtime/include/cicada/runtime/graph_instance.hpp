@@ -89,6 +89,11 @@ class GraphInstance {
   void Gather(int block);
   [[gnu::cold, gnu::noinline]] Outcome Fail(Outcome::Reason r, double t, int block, const std::string& what);
   [[gnu::cold, gnu::noinline]] Outcome CheckSignals(double t);  // names what diverged, if anything
+  Outcome CheckBlock(int block, double t);  // the block's outputs: finite, within their safe ranges
+  [[gnu::cold, gnu::noinline]] int BlameDerivative(const double* xdot);  // names the block, returns 1
+  std::string ElementName(int block, int signal) const;  // "p.y", or "p.y[2]" in a vector port
+  int StateOwner(int state) const;                        // the block whose state it is, or -1
+  std::string StateName(int state) const;                 // "state 2 of 3" (of its block)
   Outcome Integrate(long k, double t, bool restart);
   // The major-step loop, one instantiation per observer kind (none, fused, virtual).
   template <int kObserver, bool kEvery>
@@ -109,6 +114,7 @@ class GraphInstance {
   // Set by Rhs when a block refuses, so Run can name it.
   int rhs_block_ = -1;
   int rhs_status_ = 0;
+  double rhs_t_ = 0;  // the time of the refusing call
   std::string rhs_message_;
 
   // The hot loop's program, built once: plain pointers, no lookups, no strings.
@@ -157,11 +163,6 @@ class GraphInstance {
   // output at t0 is written before the first step; the output pass skips them.
   std::vector<Op> adv_ops_;
   std::vector<Copy> copies_;
-  struct RangeSlot {
-    int block;
-    const SafeRangeCheck* check;
-  };
-  std::vector<RangeSlot> ranges_;
   struct RangeElement {  // one signal element with its safe range
     const double* v;
     double lo, hi;
