@@ -1,6 +1,9 @@
 // Blame the right component: a run that diverges or fails names the block that produced the bad
-// value (in evaluation order, not config order) and its port or state, and a failure says when.
-// (Both loops: test_loop_kernel.cpp.)
+// value (in evaluation order, not config order) and its port or state, a failure says when, and a
+// tune run in which no candidate completed says so. (Both loops: test_loop_kernel.cpp.)
+#include <fstream>
+#include <sstream>
+
 #include <doctest/doctest.h>
 
 #include "support.hpp"
@@ -16,6 +19,13 @@ std::string GainReadsPlant(const std::string& plant, const std::string& simulati
 }
 
 bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
 }  // namespace
 
@@ -71,4 +81,30 @@ TEST_CASE("blame: a plugin's exception says at what simulation time it was throw
                               "{\"t_end\": 1, \"dt\": 0.1, \"integrator\": \"rk4\"}"));
   CHECK(r.outcome.reason == Outcome::Failed);
   CHECK(r.outcome.message == "component 'p' at t = 0.55: derivative exploded");
+}
+
+TEST_CASE("blame: a tune run in which every candidate diverged says so, in metrics.json and on stderr") {
+  auto config = [](const char* mode) {
+    return std::string("{\"name\": \"nan\", \"components\": {\"f\": {\"type\": \"test_faulty\", \"params\": {\"mode\": \"") + mode +
+           "\", \"at\": 0.5}}}, \"simulation\": {\"t_end\": 1, \"dt\": 0.5},"
+           " \"task\": {\"kind\": \"tune\", \"objective\": {\"signal\": \"f.y\"}, \"max_evaluations\": 8,"
+           "  \"optimizer\": {\"type\": \"pso\", \"params\": {\"swarm_size\": 4, \"generations\": 2}},"
+           "  \"tunables\": {\"bounds\": {\"f.level\": [-1, 1]}}}}";
+  };
+  const std::string dir = TempDir("all-diverged");
+  WriteFile(dir + "/nan.json", config("nan"));
+  WriteFile(dir + "/none.json", config("none"));
+  CommandResult bad = Cli("run '" + dir + "/nan.json' --out '" + dir + "/nan' --quiet");
+  CHECK_MESSAGE(bad.status == 0, bad.output);
+  CHECK_MESSAGE(Has(bad.output, "warning: nan: all 8 candidates diverged; the best fitness 1.5e+06 is the divergence penalty"),
+                bad.output);
+  CHECK(Has(bad.output, "component 'f': non-finite output f.y = nan"));
+  const Json m = Json::parse(Read(dir + "/nan/metrics.json"));
+  CHECK(m["all_diverged"] == true);
+  CHECK(m["diverged"] == 8);
+
+  CommandResult good = Cli("run '" + dir + "/none.json' --out '" + dir + "/none' --quiet");
+  CHECK_MESSAGE(good.status == 0, good.output);
+  CHECK_FALSE(Has(good.output, "diverged"));
+  CHECK(Json::parse(Read(dir + "/none/metrics.json"))["all_diverged"] == false);
 }

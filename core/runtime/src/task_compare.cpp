@@ -354,6 +354,7 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
       Json pr = {{"seed", rec.seed}, {"best_fitness", rec.result.best_fitness},
                  {"evaluations", rec.result.evaluations}, {"diverged", rec.result.diverged},
                  {"wall_time_s", rec.result.wall_seconds}};
+      pr["all_diverged"] = rec.result.diverged > 0 && rec.result.diverged + rec.result.failed == rec.result.evaluations;
       if (t.threshold) pr["evaluations_to_threshold"] = rec.evals_to_threshold >= 0 ? Json(rec.evals_to_threshold) : Json();
       Json best = Json::object();
       for (size_t i = 0; i < m.graph.plan->tunables.size() && i < rec.result.best_x.size(); ++i)

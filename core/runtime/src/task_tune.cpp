@@ -70,6 +70,11 @@ Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
   // Fly the best candidate once more and record it.
   RecordedRun best = Record(e, &r.best_x);
   m["best_run"] = OutcomeJson(best.outcome);
+  // No candidate completed: the best fitness is a penalty, not a tuned result. Say so, and why.
+  m["all_diverged"] = r.diverged > 0 && r.diverged + r.failed == r.evaluations;
+  if (m["all_diverged"].get<bool>())
+    std::fprintf(stderr, "warning: %s: all %ld candidates diverged; the best fitness %.6g is the divergence penalty (best: %s)\n",
+                 plan.name.c_str(), r.evaluations, r.best_fitness, best.outcome.message.c_str());
   WriteRecorded(folder, best, m);
   return m;
 }
