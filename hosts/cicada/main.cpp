@@ -5,6 +5,7 @@
 //   cicada plugins [--json]
 //   cicada describe NAME
 //   cicada simulate-plant NAME --input u.csv --out y.csv [--params JSON] [--dt S] [--t-end S]
+//                         [--integrator I] [--rtol R] [--atol A]
 //
 // Exit status: 0 success, 1 a run failed, 2 bad input (config, plugin, command line).
 #include <cstdio>
@@ -79,6 +80,9 @@ int main(int argc, char** argv) {
   auto* dt_opt = simp->add_option("--dt", dt, "output sample period [s]");
   auto* tend_opt = simp->add_option("--t-end", t_end, "end time [s] (default: the table's last time)");
   simp->add_option("--integrator", sp.integrator, "auto | cvode | arkode | rk4");
+  double rtol = 0, atol = 0;
+  auto* rtol_opt = simp->add_option("--rtol", rtol, "relative tolerance of CVODE / ARKODE (default 1e-6)");
+  auto* atol_opt = simp->add_option("--atol", atol, "absolute tolerance of CVODE / ARKODE (default 1e-8)");
 
   try {
     app.parse(argc, argv);
@@ -174,6 +178,8 @@ int main(int argc, char** argv) {
       }
       if (*dt_opt) sp.dt = dt;
       if (*tend_opt) sp.t_end = t_end;
+      if (*rtol_opt) sp.rtol = rtol;
+      if (*atol_opt) sp.atol = atol;
       std::string outcome = SimulatePlant(registry, sp);
       std::fprintf(stderr, "%s: %s; wrote %s\n", sp.plant.c_str(), outcome.c_str(), sp.output_csv.c_str());
       return 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "cicada/runtime/csv.hpp"
 #include "cicada/runtime/graph_builder.hpp"
@@ -29,6 +30,45 @@ class TableInputs : public InputProvider {
   size_t row_ = 0;
 };
 
+std::string Num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+// The output period: --dt, else the block's sample time (its parameter as given, or its default, or
+// a fixed one), else the table's first interval. A sample time <= 0 (or not a number, which the
+// graph builder reports) is a continuous block's.
+double ChooseDt(const BlockFactory& f, const SimulatePlantOptions& o, const CsvTable& table) {
+  const Descriptor& d = f.descriptor;
+  if (o.dt) {
+    if (!(*o.dt > 0)) throw ConfigError("--dt must be > 0, got " + Num(*o.dt));
+    return *o.dt;
+  }
+  Json ts = d.sample_time;
+  if (!d.sample_time_param.empty()) {
+    if (o.params.is_object() && o.params.contains(d.sample_time_param)) ts = o.params[d.sample_time_param];
+    else if (int pi = d.ParamIndex(d.sample_time_param); pi >= 0) ts = d.parameters[pi].default_value;
+  }
+  if (ts.is_number() && ts.get<double>() > 0) return ts.get<double>();
+  if (table.rows.size() < 2) throw ConfigError("give --dt: the plant is continuous and the table has a single row");
+  return table.rows[1][0] - table.rows[0][0];
+}
+
+// The table is sampled at t0 + k dt (zero-order hold): a row between two of those takes effect at
+// the next one, or never if another row follows first. Say so once, for the rows up to t_end.
+void WarnOffGrid(const CsvTable& table, const std::string& file, double t0, double dt, double t_end) {
+  long off = 0;
+  size_t first = 0;
+  for (size_t r = 0; r < table.rows.size() && table.rows[r][0] <= t_end; ++r) {
+    const double n = (table.rows[r][0] - t0) / dt;
+    if (std::fabs(n - std::round(n)) > 1e-9 * std::max(1.0, std::fabs(n)) && off++ == 0) first = r;
+  }
+  if (off > 0)
+    std::fprintf(stderr, "warning: %s: %ld row(s) off the dt = %g s grid, the first is row %zu after the header (t = %g); the table is sampled at the grid times\n",
+                 file.c_str(), off, dt, first + 1, table.rows[first][0]);
+}
+
 }  // namespace
 
 std::string SimulatePlant(PluginRegistry& registry, const SimulatePlantOptions& o) {
@@ -40,23 +80,16 @@ std::string SimulatePlant(PluginRegistry& registry, const SimulatePlantOptions& 
     if (!(table.rows[r][0] > table.rows[r - 1][0]))
       throw ConfigError({Diagnostic{o.input_csv, (int)r + 2, 1, "time must increase from row to row"}});
 
+  for (auto [name, v] : {std::make_pair("--rtol", o.rtol), std::make_pair("--atol", o.atol)})
+    if (v && !(*v > 0)) throw ConfigError(std::string(name) + " must be > 0, got " + Num(*v));
+
   const double t0 = table.rows.front()[0];
-  double dt = 0;
-  if (o.dt) dt = *o.dt;
-  else if (!f->descriptor.sample_time_param.empty() && o.params.contains(f->descriptor.sample_time_param))
-    dt = o.params[f->descriptor.sample_time_param].get<double>();
-  else if (!f->descriptor.sample_time_param.empty()) {
-    int pi = f->descriptor.ParamIndex(f->descriptor.sample_time_param);
-    if (pi >= 0 && f->descriptor.parameters[pi].default_value.is_number()) dt = f->descriptor.parameters[pi].default_value.get<double>();
-  } else if (f->descriptor.sample_time > 0)
-    dt = f->descriptor.sample_time;
-  else if (table.rows.size() > 1)
-    dt = table.rows[1][0] - table.rows[0][0];
-  if (!(dt > 0)) throw ConfigError("give --dt: the plant is continuous and the table has a single row");
+  const double dt = ChooseDt(*f, o, table);
   double t_end = o.t_end ? *o.t_end : table.rows.back()[0];
   if (!(t_end > t0)) throw ConfigError("t_end must be after the table's first time (give --t-end for a one-row table)");
   double steps = std::floor((t_end - t0) / dt + 1e-9);
   t_end = t0 + steps * dt;
+  WarnOffGrid(table, o.input_csv, t0, dt, t_end);
 
   Json cfg = {{"name", "simulate-plant"},
               {"components", {{"plant", {{"type", o.plant}, {"params", o.params}}}}},
