@@ -21,6 +21,8 @@
 #include <cicada/batch_ledger.hpp>
 #include <cicada/plugin.hpp>
 
+#include "../kernel_state.hpp"
+
 namespace {
 
 using cicada::numerics::CooperativeSwarm;
@@ -34,6 +36,7 @@ class CooperativePso : public cicada::Optimizer {
   static void Declare(cicada::Spec<CooperativePso>& s) {
     using T = CooperativePso;
     s.Summary("Cooperative PSO, one swarm per variable group: thesis section 2.4, Algorithm 1");
+    s.Version("1.1.0");  // 1.1: save_state / load_state
     s.Integer("swarm_size", &T::swarm_size_, 25).Bounds(1, 1000000).Doc("particles per swarm (Table 12: 25)");
     s.Integer("generations", &T::generations_, 400)
         .Bounds(1, 1000000000)
@@ -170,6 +173,10 @@ class CooperativePso : public cicada::Optimizer {
                  {"stop_reason", cicada::numerics::ToString(cpso_->stop_reason())}})
         .dump();
   }
+
+  // Checkpoint and resume (optimizer.h 1.1): the ledger and the kernel, generator included.
+  std::string DoSaveState() override { return cicada_plugins::SaveKernelState("cicada-cpso-state 1", ledger_, cpso_); }
+  void DoLoadState(const std::string& s) override { cicada_plugins::LoadKernelState("cicada-cpso-state 1", s, ledger_, cpso_); }
 
   void DoReset() override {
     cpso_.reset();

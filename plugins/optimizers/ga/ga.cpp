@@ -18,6 +18,8 @@
 #include <cicada/batch_ledger.hpp>
 #include <cicada/plugin.hpp>
 
+#include "../kernel_state.hpp"
+
 namespace {
 
 using cicada::numerics::GaSelection;
@@ -31,6 +33,7 @@ class GeneticAlgorithmOptimizer : public cicada::Optimizer {
     using T = GeneticAlgorithmOptimizer;
     s.Summary("Genetic algorithm: binary encoding, scattered crossover, Gaussian mutation, elitism "
               "(the thesis's GA baseline, Tables 13-15)");
+    s.Version("1.1.0");  // 1.1: save_state / load_state
     s.Integer("population_size", &T::population_size_, 50)
         .Bounds(2, 1000000)
         .Doc("individuals per generation (P)");
@@ -141,6 +144,10 @@ class GeneticAlgorithmOptimizer : public cicada::Optimizer {
     }
     return r.dump();
   }
+
+  // Checkpoint and resume (optimizer.h 1.1): the ledger and the kernel, generator included.
+  std::string DoSaveState() override { return cicada_plugins::SaveKernelState("cicada-ga-state 1", ledger_, ga_); }
+  void DoLoadState(const std::string& s) override { cicada_plugins::LoadKernelState("cicada-ga-state 1", s, ledger_, ga_); }
 
   void DoReset() override {
     ga_.reset();

@@ -17,6 +17,8 @@
 #include <cicada/batch_ledger.hpp>
 #include <cicada/plugin.hpp>
 
+#include "../kernel_state.hpp"
+
 namespace {
 
 using cicada::numerics::CoefficientDraw;
@@ -29,6 +31,7 @@ class ParticleSwarmOptimizer : public cicada::Optimizer {
   static void Declare(cicada::Spec<ParticleSwarmOptimizer>& s) {
     using T = ParticleSwarmOptimizer;
     s.Summary("Standard particle swarm optimisation, thesis eqs. (13)-(16)");
+    s.Version("1.1.0");  // 1.1: save_state / load_state
     s.Integer("swarm_size", &T::swarm_size_, 40).Bounds(1, 1000000).Doc("particles per generation");
     s.Integer("generations", &T::generations_, 100)
         .Bounds(1, 1000000000)
@@ -126,6 +129,10 @@ class ParticleSwarmOptimizer : public cicada::Optimizer {
     }
     return r.dump();
   }
+
+  // Checkpoint and resume (optimizer.h 1.1): the ledger and the kernel, generator included.
+  std::string DoSaveState() override { return cicada_plugins::SaveKernelState("cicada-pso-state 1", ledger_, swarm_); }
+  void DoLoadState(const std::string& s) override { cicada_plugins::LoadKernelState("cicada-pso-state 1", s, ledger_, swarm_); }
 
   void DoReset() override {
     swarm_.reset();

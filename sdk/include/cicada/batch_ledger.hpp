@@ -10,10 +10,17 @@
 //   void DoTell(int n, const int64_t* ids, const double* f, const int32_t* st) {
 //     if (ledger_.Tell(n, ids, f, st)) { kernel.Tell(ledger_.fitness()); ledger_.Start(kernel.batch_size()); }
 //   }
+//
+// Checkpointing (optimizer.h 1.1): Save writes the ledger as one text line (doubles as hex
+// floats, so they come back exactly) and Load reads it back; save only when outstanding() is 0.
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <istream>
+#include <ostream>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -81,6 +88,40 @@ class BatchLedger {
 
   const std::vector<double>& fitness() const { return fitness_; }
   int size() const { return size_; }
+  // Candidates handed out and not yet told.
+  int outstanding() const { return handed_out_ - told_count_; }
+
+  void Save(std::ostream& os) const {
+    os << "ledger " << first_id_ << ' ' << next_first_id_ << ' ' << size_ << ' ' << handed_out_ << ' '
+       << told_count_;
+    char b[40];
+    for (int r = 0; r < size_; ++r) {
+      std::snprintf(b, sizeof b, "%a", fitness_[r]);
+      os << ' ' << (told_[r] ? 1 : 0) << ' ' << b;
+    }
+    os << '\n';
+  }
+  // Throws std::invalid_argument on a malformed line; the ledger is unchanged then.
+  void Load(std::istream& is) {
+    BatchLedger l;
+    std::string tag;
+    is >> tag >> l.first_id_ >> l.next_first_id_ >> l.size_ >> l.handed_out_ >> l.told_count_;
+    if (!is || tag != "ledger" || l.size_ < 0 || l.handed_out_ < 0 || l.handed_out_ > l.size_ ||
+        l.told_count_ < 0 || l.told_count_ > l.handed_out_)
+      throw std::invalid_argument("load_state: malformed ask/tell ledger");
+    l.told_.assign(l.size_, false);
+    l.fitness_.assign(l.size_, 0.0);
+    for (int r = 0; r < l.size_; ++r) {
+      int told = 0;
+      std::string f;
+      is >> told >> f;
+      char* end = nullptr;
+      l.fitness_[r] = std::strtod(f.c_str(), &end);
+      if (!is || f.empty() || *end != '\0') throw std::invalid_argument("load_state: malformed ask/tell ledger");
+      l.told_[r] = told != 0;
+    }
+    *this = std::move(l);
+  }
 
  private:
   int64_t first_id_ = 0, next_first_id_ = 0;

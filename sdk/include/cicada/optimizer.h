@@ -2,6 +2,9 @@
  *
  * Revision log
  *   1.0  first stable table.
+ *   1.1  appended `save_state` and `load_state` (checkpoint and resume), both optional.
+ *        A host finds them by struct_size (CICADA_HAS_FIELD) and a non-NULL pointer, never by
+ *        the ABI number, which stays at abi.h's.
  *
  * The host asks for a batch of candidates, evaluates them however it likes (threads, later MPI)
  * and tells the fitnesses back, matched by id. An optimizer never calls the objective. Fitness is
@@ -80,6 +83,30 @@ typedef struct cicada_optimizer_api {
    * valid until the next call on the handle. */
   const char* (*report)(cicada_optimizer o);
   cicada_status (*reset)(cicada_optimizer o);
+
+  /* [optimizer-state] 1.1, optional: NULL (or beyond struct_size) = the optimizer cannot save its
+   * state, and a host that resumes a killed run starts it again.
+   *
+   * save_state: RUNNING. Writes the whole run state (population, bests, counters, the random
+   * generators' state, the ask/tell bookkeeping) into buf, which the caller owns, as cap bytes,
+   * and sets *len to the state's size. buf may be NULL when cap is 0: a size query. The bytes are
+   * opaque to the host and only mean something to the same optimizer version, configured with
+   * the same parameters, initialised on the same problem. Saving changes nothing.
+   *   OK       written (or, for a size query, *len set);
+   *   DISCARD  nothing written, state unchanged: *len > cap (retry with a buffer of *len bytes),
+   *            or candidates are outstanding (*len = 0, last_error says so; tell them first);
+   *   ERROR    the state could not be produced (the instance is unusable until reset).
+   *
+   * load_state: RUNNING, normally right after init, with the parameters and problem of the run
+   * that saved it. Replaces the whole run state with len bytes from buf (read during the call
+   * only); candidates asked before it are forgotten. Afterwards ask, tell, recommend and report
+   * behave bit for bit as the saved instance would have.
+   *   OK       loaded;
+   *   ERROR    the bytes are not a state this optimizer saved for this problem (another
+   *            version, parameters or dimension, or damaged): unusable until reset. */
+  cicada_status (*save_state)(cicada_optimizer o, uint8_t* buf, int64_t cap, int64_t* len);
+  cicada_status (*load_state)(cicada_optimizer o, const uint8_t* buf, int64_t len);
+  /* [optimizer-state] */
 } cicada_optimizer_api;
 /* [optimizer-api] */
 

@@ -9,9 +9,16 @@
 //     void DoTell(int n, const int64_t* ids, const double* f, const int32_t* st) override;
 //     bool DoIsDone() override;
 //     void DoRecommend(double* x, double* f) override;
+//     // Optional, for checkpoint and resume (optimizer.h 1.1): override both.
+//     std::string DoSaveState() override;             // throw cicada::Discard while candidates are out
+//     void DoLoadState(const std::string& s) override;
 //   };
 #pragma once
 
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include "cicada/component.hpp"
@@ -43,6 +50,13 @@ class Optimizer : public Component {
   // Optional JSON report: convergence history, per-swarm data, ...
   virtual std::string DoReport() { return "{}"; }
   virtual void DoReset() {}
+  // Optional checkpointing (optimizer.h 1.1). A class that overrides DoSaveState gets the
+  // save_state and load_state entries; one that does not has them NULL, and a resumed run starts
+  // again. DoSaveState returns the whole run state as bytes (RNG state included, so a resumed run
+  // is bit-identical) and throws cicada::Discard while asked candidates are still untold;
+  // DoLoadState replaces the run state with bytes DoSaveState produced, or throws.
+  virtual std::string DoSaveState() { throw std::logic_error("this optimizer cannot save its state"); }
+  virtual void DoLoadState(const std::string&) { throw std::logic_error("this optimizer cannot load a state"); }
 };
 
 template <class T>
@@ -161,11 +175,39 @@ struct OptimizerTable {
     return s;
   }
 
+  static cicada_status SaveState(cicada_optimizer o, uint8_t* buf, int64_t cap, int64_t* len) {
+    Inst* in = Get(o);
+    if (!in || !len) return CICADA_ERROR;
+    *len = 0;
+    if (in->state != State::Running) return in->CallOrder("save_state");
+    if (cap < 0 || (cap > 0 && !buf)) return in->Fail(CICADA_ERROR, "save_state: null buffer or negative capacity");
+    std::string bytes;
+    cicada_status s = in->Guard([&] { bytes = in->obj.T::DoSaveState(); });
+    if (s != CICADA_OK) return s;
+    *len = static_cast<int64_t>(bytes.size());
+    if (cap == 0 && !buf) return CICADA_OK;  // a size query
+    if (*len > cap) return CICADA_DISCARD;
+    std::memcpy(buf, bytes.data(), bytes.size());
+    return CICADA_OK;
+  }
+  static cicada_status LoadState(cicada_optimizer o, const uint8_t* buf, int64_t len) {
+    Inst* in = Get(o);
+    if (!in) return CICADA_ERROR;
+    if (in->state != State::Running) return in->CallOrder("load_state");
+    if (len < 0 || (len > 0 && !buf)) return in->Fail(CICADA_ERROR, "load_state: null buffer or negative length");
+    const std::string bytes(reinterpret_cast<const char*>(buf), static_cast<size_t>(len));
+    return in->Guard([&] { in->obj.T::DoLoadState(bytes); });
+  }
+  // Overridden when &T::DoSaveState is no longer the base class's member.
+  static constexpr bool kSavesState =
+      !std::is_same_v<decltype(&T::DoSaveState), std::string (Optimizer::*)()>;
+
   static const cicada_optimizer_api* Api() {
     static const cicada_optimizer_api api = {
         sizeof(cicada_optimizer_api), CICADA_ABI_VERSION, T::kName, CICADA_KIND_OPTIMIZER, 0,
         &Describe, &Create, &Destroy, &LastError, &Configure, &Init, &Ask, &Tell, &IsDone,
-        &Recommend, &Report, &Reset};
+        &Recommend, &Report, &Reset,
+        kSavesState ? &SaveState : nullptr, kSavesState ? &LoadState : nullptr};
     return &api;
   }
 };

@@ -117,6 +117,10 @@ class CooperativeSwarm {
   // one for the joined vector.
   const std::vector<GenerationRecord>& history() const { return history_; }
 
+  // Checkpoints, as ParticleSwarm's (kernel_state.cpp): every swarm's state and the driver's.
+  void SaveState(StateWriter& w) const;
+  void LoadState(StateReader& r);
+
  private:
   void StartTurn();
   void FillCandidates();

@@ -135,6 +135,10 @@ class GeneticAlgorithm {
   // generations the budget allows, else 0 (no shrinking).
   int planned_generations() const { return planned_; }
 
+  // Checkpoints, as ParticleSwarm's (kernel_state.cpp): population, batch, bests, generator.
+  void SaveState(StateWriter& w) const;
+  void LoadState(StateReader& r);
+
  private:
   double Uniform();  // [0, 1) from the raw bits
   double Normal();   // N(0, 1), Box-Muller

@@ -24,6 +24,8 @@
 
 #include <Eigen/Core>
 
+#include "cicada/numerics/state_io.hpp"
+
 namespace cicada::numerics {
 
 // The dimensions a swarm searches. Bounds must be finite. On integer dimensions the swarm only
@@ -64,6 +66,9 @@ class InertiaSchedule {
   // A copy with the current state; nullptr (the default) = stateless, share me.
   virtual std::unique_ptr<InertiaSchedule> Clone() const { return nullptr; }
   virtual void Observe(const SwarmProgress&) {}
+  // A stateful schedule's memory, for checkpoints (kernel_state.cpp).
+  virtual void SaveState(StateWriter&) const {}
+  virtual void LoadState(StateReader&) {}
 };
 
 class ConstantInertia final : public InertiaSchedule {
@@ -114,6 +119,8 @@ class AdaptiveInertia final : public InertiaSchedule {
   }
   void Observe(const SwarmProgress& p) override;
   int counter() const { return counter_; }
+  void SaveState(StateWriter& w) const override;
+  void LoadState(StateReader& r) override;
 
  private:
   double min_, max_, w_;
@@ -226,6 +233,13 @@ class ParticleSwarm {
 
   // The inertia weight the next move will use (given the state after the last tell).
   double NextWeight() const;
+
+  // Checkpoints (kernel_state.cpp): the whole run state, the generator's included, and back into
+  // a swarm constructed with the same box, options and seed, which then continues bit for bit as
+  // the saved one would have. LoadState throws std::invalid_argument on a state made for another
+  // problem and may leave the swarm partly loaded: load into a copy when that matters.
+  void SaveState(StateWriter& w) const;
+  void LoadState(StateReader& r);
 
  private:
   // Deep-copies a stateful inertia schedule, so that a copied swarm owns its own state.
