@@ -1,6 +1,6 @@
 // cicada — run, check and inspect experiments.
 //
-//   cicada run CONFIG.json [--out DIR] [--set path=value]... [--threads N] [--seed S] [--quiet]
+//   cicada run CONFIG.json [--out DIR] [--set path=value]... [--threads N] [--seed S] [--quiet] [--resume]
 //   cicada validate CONFIG.json [--set path=value]...
 //   cicada plugins [--json]
 //   cicada describe NAME
@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   auto* threads_opt = run->add_option("--threads", threads, "worker threads for tuning (0 = all cores)");
   auto* seed_opt = run->add_option("--seed", seed, "master seed (overrides task.seed)");
   run->add_flag("--quiet", ro.quiet, "no progress on stderr");
+  run->add_flag("--resume", ro.resume, "continue a killed tune or compare run from its checkpoint");
 
   auto* validate = app.add_subcommand("validate", "check an experiment without running it");
   validate->add_option("config", config, "experiment JSON")->required();

@@ -12,6 +12,7 @@
 
 #include <boost/filesystem.hpp>
 
+#include "checkpoint.hpp"
 #include "task_support.hpp"
 #include "cicada/runtime/graph_instance.hpp"
 #include "cicada/runtime/optimizer_driver.hpp"
@@ -627,14 +628,16 @@ Experiment LoadExperiment(const std::string& path, const RunOptions& ro, PluginR
 
 Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& ro) {
   auto start = std::chrono::steady_clock::now();
+  // Before the folder, so that a refused checkpoint leaves nothing behind.
+  const std::unique_ptr<Checkpoint> checkpoint = OpenCheckpoint(e, out_dir, ro);
   RunFolder folder(out_dir);
   Json m;
   if (e.task.kind == "fit") {
     m = RunFit(e, folder, ro);
   } else if (e.task.kind == "tune") {
-    m = RunTune(e, folder, ro);
+    m = RunTune(e, folder, ro, *checkpoint);
   } else if (e.task.kind == "compare") {
-    m = RunCompare(e, folder, ro);
+    m = RunCompare(e, folder, ro, *checkpoint);
   } else {
     RecordedRun r = Record(e, nullptr);
     m["task"] = "simulate";
@@ -646,6 +649,7 @@ Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOpt
   folder.Write("config.resolved.json", resolved.dump(2) + "\n");
   folder.Write("metrics.json", m.dump(2) + "\n");
   folder.Commit();
+  if (checkpoint) checkpoint->Remove();
   return m;
 }
 

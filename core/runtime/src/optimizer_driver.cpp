@@ -1,10 +1,13 @@
 #include "cicada/runtime/optimizer_driver.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "cicada/runtime/diagnostics.hpp"
 
@@ -25,11 +28,72 @@ struct OptimizerHandle {
   }
 };
 
+using Clock = std::chrono::steady_clock;
+const Clock::duration kSaveInterval = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kSaveSeconds));
+
+// Replaces the fresh optimizer's run state and the bookkeeping with a saved run's.
+void Resume(const OptimizerHandle& o, const TuneState& saved, DriverResult& r) {
+  if (!OptimizerSavesState(o.api))
+    throw ConfigError(std::string("cannot resume: optimizer '") + o.api->name + "' cannot load a saved state");
+  const auto* bytes = reinterpret_cast<const uint8_t*>(saved.optimizer_state.data());
+  if (o.api->load_state(o.h, bytes, static_cast<int64_t>(saved.optimizer_state.size())) < 0)
+    throw ConfigError(std::string("cannot resume: optimizer '") + o.api->name + "' refused the saved state: " +
+                      o.api->last_error(o.h) + "; run without --resume to start again");
+  r = saved.progress;
+}
+
+// Saves the optimizer's state with the bookkeeping between batches, when due: every batch in
+// tests, else at most every kSaveSeconds and never more often than 20 times a save's own
+// duration, so that checkpoints cost at most about 5% of the run.
+class StateSaver {
+ public:
+  StateSaver(const OptimizerHandle& o, const DriverOptions& opt)
+      : o_(o), opt_(opt), active_(opt.save && OptimizerSavesState(o.api)), last_(Clock::now()) {}
+
+  void AfterBatch(const DriverResult& r, double wall_seconds) {
+    const auto now = Clock::now();
+    if (!active_ || (!opt_.save_every_batch && now - last_ < interval_)) return;
+    TuneState s{r, ""};
+    s.progress.wall_seconds = wall_seconds;
+    if (!Take(s.optimizer_state)) return;  // candidates outstanding: at the next batch
+    opt_.save(s);
+    last_ = Clock::now();
+    interval_ = std::max<Clock::duration>(kSaveInterval, 20 * (last_ - now));
+  }
+
+ private:
+  // The optimizer's state into `out`; false when it cannot be saved now (DISCARD).
+  bool Take(std::string& out) {
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      int64_t len = 0;
+      const cicada_status st = o_.api->save_state(o_.h, buf_.data(), static_cast<int64_t>(buf_.size()), &len);
+      if (st == CICADA_OK && len <= static_cast<int64_t>(buf_.size())) {
+        out.assign(reinterpret_cast<const char*>(buf_.data()), static_cast<size_t>(len));
+        return true;
+      }
+      if (st < 0 && st != CICADA_DISCARD) throw RunError(o_.Error("save_state failed"));
+      if (len <= static_cast<int64_t>(buf_.size())) return false;  // outstanding candidates
+      buf_.resize(static_cast<size_t>(len + len / 4));               // room for a growing history
+    }
+    return false;
+  }
+
+  const OptimizerHandle& o_;
+  const DriverOptions& opt_;
+  const bool active_;
+  Clock::time_point last_;
+  Clock::duration interval_ = kSaveInterval;
+  std::vector<uint8_t> buf_;
+};
+
 }  // namespace
+
+bool OptimizerSavesState(const cicada_optimizer_api* api) {
+  return api && CICADA_HAS_FIELD(api, cicada_optimizer_api, load_state) && api->save_state && api->load_state;
+}
 
 DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, const SearchSpace& space,
                           WorkerPool& pool, const CandidateEvaluator& evaluate, const DriverOptions& opt) {
-  using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const int dim = static_cast<int>(space.lower.size());
   OptimizerHandle o(factory.api);
@@ -60,6 +124,10 @@ DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, c
 
   DriverResult r;
   r.best_fitness = std::numeric_limits<double>::infinity();
+  if (opt.resume_from) Resume(o, *opt.resume_from, r);
+  const double wall_before = r.wall_seconds;  // the saved run's
+  auto elapsed = [&] { return wall_before + std::chrono::duration<double>(Clock::now() - start).count(); };
+  StateSaver saver(o, opt);
   auto last_print = start;
   while (!o.api->is_done(o.h)) {
     int32_t want = batch;
@@ -90,12 +158,13 @@ DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, c
     ++r.batches;
     if (o.api->tell(o.h, n, ids.data(), f.data(), st.data()) < 0) throw RunError(o.Error("tell failed"));
     r.history.emplace_back(r.evaluations, r.best_fitness);
+    saver.AfterBatch(r, elapsed());
     auto now = Clock::now();
     if (opt.progress && now - last_print > std::chrono::seconds(2)) {
       last_print = now;
       std::fprintf(stderr, "[%s] %ld evaluations%s, best %.6g, %.1f s\n", opt.label.c_str(), r.evaluations,
                    opt.max_evaluations > 0 ? (" of " + std::to_string(opt.max_evaluations)).c_str() : "",
-                   r.best_fitness, std::chrono::duration<double>(now - start).count());
+                   r.best_fitness, elapsed());
     }
   }
   // The optimizer's own recommendation is reported; the host's best is authoritative (it saw
@@ -106,7 +175,7 @@ DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, c
   } catch (...) {
     r.report = Json{{"unparsed", rep ? rep : ""}};
   }
-  r.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  r.wall_seconds = elapsed();
   if (r.best_x.empty()) throw RunError("no candidate produced a fitness (every evaluation failed)");
   return r;
 }

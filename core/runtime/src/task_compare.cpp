@@ -3,7 +3,9 @@
 //
 // Run r of every method gets the seed DeriveSeed(task seed, r), so the methods meet the same
 // sequence of seeds. Runs are spread over the worker pool; each run is sequential on its worker
-// with that worker's own graph, so the numbers do not depend on the thread count.
+// with that worker's own graph, so the numbers do not depend on the thread count. Each finished
+// run is checkpointed, and `--resume` runs only the missing ones (checkpoint.hpp).
+#include <algorithm>
 #include <chrono>
 #include <cctype>
 #include <cmath>
@@ -16,6 +18,7 @@
 
 #include "cicada/numerics/seed.hpp"
 #include "cicada/numerics/statistics.hpp"
+#include "checkpoint.hpp"
 #include "cicada/runtime/plots.hpp"
 #include "task_support.hpp"
 
@@ -227,104 +230,198 @@ Json BaselineJson(const BaselineSpec& b, const Flight& f, const Json& stats) {
   return j;
 }
 
-}  // namespace
+// --- Checkpoint entries: one finished (method, run), every double exact (hex floats). The JSON
+// the flights carry (outcome, tracking) goes into metrics.json only, which prints a non-finite
+// number as null either way.
 
-Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
-  using Clock = std::chrono::steady_clock;
-  const auto start = Clock::now();
-  const Plan& plan = e.plan;
-  const TaskSpec& t = e.task;
-  const int K = static_cast<int>(t.methods.size()), R = t.runs, E = static_cast<int>(t.also_evaluate.size());
-  std::vector<SearchSpace> spaces;
-  for (auto& m : t.methods) spaces.push_back(MakeSearchSpace(*m.graph.plan));
+Json FlightJson(const Flight& f) {
+  return {{"flown", f.flown}, {"fitness", HexDouble(f.fitness)}, {"diverged", f.diverged}, {"outcome", f.outcome},
+          {"tracking", f.tracking}, {"sae", HexDoubles(f.sae)}, {"ste", HexDouble(f.ste)}};
+}
 
-  WorkerPool pool(t.threads);
-  // Per worker, one instance of each graph it flies, made on first use: graph k < K is method
-  // k's, graph K + j K + k method k's on also_evaluate entry j.
-  std::vector<std::vector<std::unique_ptr<GraphInstance>>> graphs(pool.size());
-  for (auto& g : graphs) g.resize(static_cast<size_t>(K) * (1 + E));
-  // simulation.loop: each method's tuning flights on its graph's loop kernel, made up front.
-  std::vector<std::shared_ptr<const LoopKernel>> kernels(K);
-  for (int k = 0; k < K; ++k) {
-    const Plan& p = *t.methods[k].graph.plan;
-    if (p.loop == "generic") continue;
-    graphs[0][k] = std::make_unique<GraphInstance>(p);
-    kernels[k] = MakeLoopKernel(p, t.methods[k].graph.objective, *graphs[0][k], ro.quiet);
-    if (kernels[k]) graphs[0][k]->UseLoopKernel(kernels[k]);
+Flight FlightFromJson(const Json& j) {
+  Flight f;
+  f.flown = j.at("flown").get<bool>();
+  f.fitness = FromHexDouble(j.at("fitness"));
+  f.diverged = j.at("diverged").get<bool>();
+  f.outcome = j.at("outcome");
+  f.tracking = j.at("tracking");
+  f.sae = FromHexDoubles(j.at("sae"));
+  f.ste = FromHexDouble(j.at("ste"));
+  return f;
+}
+
+Json RecordJson(const RunRecord& r) {
+  Json also = Json::array();
+  for (const Flight& f : r.also) also.push_back(FlightJson(f));
+  return {{"seed", r.seed}, {"result", DriverResultJson(r.result)}, {"evals_to_threshold", r.evals_to_threshold},
+          {"best", FlightJson(r.best)}, {"also", also}};
+}
+
+RunRecord RecordFromJson(const Json& j) {
+  RunRecord r;
+  r.seed = j.at("seed").get<uint64_t>();
+  r.result = DriverResultFromJson(j.at("result"));
+  r.evals_to_threshold = j.at("evals_to_threshold").get<long>();
+  r.best = FlightFromJson(j.at("best"));
+  for (const auto& f : j.at("also")) r.also.push_back(FlightFromJson(f));
+  return r;
+}
+
+std::string EntryName(int k, int r) { return "run-" + std::to_string(k) + "-" + std::to_string(r); }
+
+// The runs a resumed compare finds in its checkpoint; true where runs[j] is one of them.
+std::vector<bool> LoadRecordedRuns(const Checkpoint& checkpoint, int K, int R, std::vector<RunRecord>& runs) {
+  std::vector<bool> done(static_cast<size_t>(K) * R, false);
+  for (int j = 0; j < K * R; ++j) {
+    auto it = checkpoint.loaded().find(EntryName(j / R, j % R));
+    if (it == checkpoint.loaded().end()) continue;
+    try {
+      runs[j] = RecordFromJson(it->second.meta);
+    } catch (const std::exception&) {
+      throw ConfigError({Diagnostic{checkpoint.folder(), 0, 0, "cannot resume: the entry of run " + std::to_string(j % R + 1) +
+                                                                   " of method " + std::to_string(j / R + 1) +
+                                                                   " is damaged; run without --resume to start again"}});
+    }
+    done[j] = true;
   }
-  auto instance = [&](int worker, int id, const Plan& p) -> GraphInstance& {
-    auto& slot = graphs[worker][id];
+  return done;
+}
+
+// --- Running the K x R tunes.
+
+// Per worker, one instance of each graph it flies, made on first use: graph k < K is method k's,
+// graph K + q K + k method k's on also_evaluate entry q. simulation.loop: each method's tuning
+// flights run on its graph's loop kernel, made up front.
+class CompareGraphs {
+ public:
+  CompareGraphs(const TaskSpec& t, int workers, bool quiet) : K_(static_cast<int>(t.methods.size())) {
+    graphs_.resize(workers);
+    for (auto& g : graphs_) g.resize(static_cast<size_t>(K_) * (1 + t.also_evaluate.size()));
+    kernels_.resize(K_);
+    for (int k = 0; k < K_; ++k) {
+      const Plan& p = *t.methods[k].graph.plan;
+      if (p.loop == "generic") continue;
+      graphs_[0][k] = std::make_unique<GraphInstance>(p);
+      kernels_[k] = MakeLoopKernel(p, t.methods[k].graph.objective, *graphs_[0][k], quiet);
+      if (kernels_[k]) graphs_[0][k]->UseLoopKernel(kernels_[k]);
+    }
+  }
+  GraphInstance& Method(int worker, int k, const Plan& p) { return Get(worker, k, p); }
+  GraphInstance& Also(int worker, int q, int k, const Plan& p) { return Get(worker, K_ + q * K_ + k, p); }
+  const std::shared_ptr<const LoopKernel>& kernel(int k) const { return kernels_[k]; }
+
+ private:
+  GraphInstance& Get(int worker, int id, const Plan& p) {
+    auto& slot = graphs_[worker][id];
     if (!slot) {
       slot = std::make_unique<GraphInstance>(p);
-      if (id < K && kernels[id]) slot->UseLoopKernel(kernels[id]);
+      if (id < K_ && kernels_[id]) slot->UseLoopKernel(kernels_[id]);
     }
     return *slot;
-  };
-  std::vector<RunRecord> runs(static_cast<size_t>(K) * R);
-  std::mutex progress_mutex;
-  int finished = 0;
-  auto last_print = start;
+  }
 
-  pool.Run(K * R, [&](int worker, int j) {
-    const int k = j / R;
-    const MethodSpec& m = t.methods[k];
-    RunRecord& rec = runs[j];
-    rec.seed = numerics::DeriveSeed(t.seed, static_cast<uint64_t>(j % R));
-    WorkerPool sequential(1);
-    GraphInstance& g = instance(worker, k, *m.graph.plan);
-    CandidateEvaluator evaluate = [&](int, const double* x) {
-      return EvaluateOn(m.graph.objective, t.divergence_penalty, g, x).candidate;
-    };
-    DriverOptions d;
-    d.seed = rec.seed;
-    d.max_evaluations = t.max_evaluations;
-    d.progress = false;
-    rec.result = RunOptimizer(*m.optimizer, m.params, spaces[k], sequential, evaluate, d);
-    if (t.threshold)
-      for (auto& h : rec.result.history)
-        if (h.second <= *t.threshold) {
-          rec.evals_to_threshold = h.first;
-          break;
-        }
-    // The best once more, for its tracking metrics, then on every also_evaluate graph.
-    if (rec.result.best_x.size() == m.graph.plan->tunables.size()) {
-      const double* x = rec.result.best_x.data();
-      rec.best = Fly(m.graph, g, x, t.divergence_penalty);
-      for (int q = 0; q < E; ++q) {
-        const FlightGraph& fg = t.also_evaluate[q].graphs[k];
-        rec.also.push_back(Fly(fg, instance(worker, K + q * K + k, *fg.plan), x, t.divergence_penalty));
+  int K_;
+  std::vector<std::vector<std::unique_ptr<GraphInstance>>> graphs_;
+  std::vector<std::shared_ptr<const LoopKernel>> kernels_;
+};
+
+// Run r of method k, sequential on its worker: the tune, then its best flown once more for its
+// tracking metrics and on every also_evaluate graph.
+RunRecord RunOne(const TaskSpec& t, const SearchSpace& space, int k, int r, CompareGraphs& graphs, int worker) {
+  const MethodSpec& m = t.methods[k];
+  RunRecord rec;
+  rec.seed = numerics::DeriveSeed(t.seed, static_cast<uint64_t>(r));
+  WorkerPool sequential(1);
+  GraphInstance& g = graphs.Method(worker, k, *m.graph.plan);
+  CandidateEvaluator evaluate = [&](int, const double* x) {
+    return EvaluateOn(m.graph.objective, t.divergence_penalty, g, x).candidate;
+  };
+  DriverOptions d;
+  d.seed = rec.seed;
+  d.max_evaluations = t.max_evaluations;
+  d.progress = false;
+  rec.result = RunOptimizer(*m.optimizer, m.params, space, sequential, evaluate, d);
+  if (t.threshold)
+    for (auto& h : rec.result.history)
+      if (h.second <= *t.threshold) {
+        rec.evals_to_threshold = h.first;
+        break;
       }
+  if (rec.result.best_x.size() == m.graph.plan->tunables.size()) {
+    const double* x = rec.result.best_x.data();
+    rec.best = Fly(m.graph, g, x, t.divergence_penalty);
+    for (size_t q = 0; q < t.also_evaluate.size(); ++q) {
+      const FlightGraph& fg = t.also_evaluate[q].graphs[k];
+      rec.also.push_back(Fly(fg, graphs.Also(worker, static_cast<int>(q), k, *fg.plan), x, t.divergence_penalty));
     }
-    std::lock_guard<std::mutex> lock(progress_mutex);
-    ++finished;
-    auto now = Clock::now();
-    if (!ro.quiet && (now - last_print > std::chrono::seconds(2) || finished == K * R)) {
-      last_print = now;
-      std::fprintf(stderr, "[%s] %d of %d runs done, %.1f s\n", plan.name.c_str(), finished, K * R,
-                   std::chrono::duration<double>(now - start).count());
-    }
+  }
+  return rec;
+}
+
+// "[name] i of n runs done" on stderr, at most every 2 s and once at the end.
+class RunProgress {
+ public:
+  RunProgress(std::string name, int total, int finished, bool quiet)
+      : name_(std::move(name)), total_(total), finished_(finished), quiet_(quiet),
+        start_(std::chrono::steady_clock::now()), last_(start_) {}
+  void Tick() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++finished_;
+    const auto now = std::chrono::steady_clock::now();
+    if (quiet_ || (now - last_ <= std::chrono::seconds(2) && finished_ != total_)) return;
+    last_ = now;
+    std::fprintf(stderr, "[%s] %d of %d runs done, %.1f s\n", name_.c_str(), finished_, total_,
+                 std::chrono::duration<double>(now - start_).count());
+  }
+
+ private:
+  std::string name_;
+  int total_, finished_;
+  bool quiet_;
+  std::chrono::steady_clock::time_point start_, last_;
+  std::mutex mutex_;
+};
+
+// Every (method, run), spread over the pool; each finished one is checkpointed, and a resumed
+// compare runs only those its checkpoint lacks.
+std::vector<RunRecord> RunAll(const TaskSpec& t, const std::string& name, WorkerPool& pool, CompareGraphs& graphs,
+                              Checkpoint& checkpoint, bool quiet) {
+  const int K = static_cast<int>(t.methods.size()), R = t.runs;
+  std::vector<SearchSpace> spaces;
+  for (auto& m : t.methods) spaces.push_back(MakeSearchSpace(*m.graph.plan));
+  std::vector<RunRecord> runs(static_cast<size_t>(K) * R);
+  const std::vector<bool> recorded = LoadRecordedRuns(checkpoint, K, R, runs);
+  const int n_recorded = static_cast<int>(std::count(recorded.begin(), recorded.end(), true));
+  if (checkpoint.resumed() && !quiet)
+    std::fprintf(stderr, "note: resuming: %d of %d runs from %s\n", n_recorded, K * R, checkpoint.folder().c_str());
+  RunProgress progress(name, K * R, n_recorded, quiet);
+  pool.Run(K * R, [&](int worker, int j) {
+    if (recorded[j]) return;
+    runs[j] = RunOne(t, spaces[j / R], j / R, j % R, graphs, worker);
+    checkpoint.Save(EntryName(j / R, j % R), RecordJson(runs[j]));
+    progress.Tick();
   });
   for (auto& r : runs)
-    if (r.also.size() != static_cast<size_t>(E)) r.also.resize(E);  // a run with no best flies nothing
+    if (r.also.size() != t.also_evaluate.size()) r.also.resize(t.also_evaluate.size());  // a run with no best flies nothing
+  return runs;
+}
 
-  // Baselines: each fixed-parameter graph flown once.
-  auto fly_baselines = [&](const std::vector<BaselineSpec>& bs) {
-    std::vector<Flight> out;
-    for (auto& b : bs) {
-      GraphInstance g(*b.graph.plan);
-      out.push_back(Fly(b.graph, g, nullptr, t.divergence_penalty));
-    }
-    return out;
-  };
-  const std::vector<Flight> baseline_flights = fly_baselines(t.baselines);
+// --- The tables and metrics.json.
 
-  int ref = 0;
-  for (int k = 0; k < K; ++k)
-    if (t.methods[k].name == t.reference) ref = k;
-  // The first tracking pair gives the table's SAE / STE columns (its size is the same on every graph).
-  const TrackingPair* pair = t.tracking.empty() ? nullptr : &t.tracking.front();
+// Each fixed-parameter graph flown once.
+std::vector<Flight> FlyBaselines(const std::vector<BaselineSpec>& bs, double penalty) {
+  std::vector<Flight> out;
+  for (auto& b : bs) {
+    GraphInstance g(*b.graph.plan);
+    out.push_back(Fly(b.graph, g, nullptr, penalty));
+  }
+  return out;
+}
 
-  // The main table: each run's final best fitness.
+// The main table's method rows: each run's final best fitness.
+std::vector<Row> MethodRows(const TaskSpec& t, const std::vector<RunRecord>& runs) {
+  const int K = static_cast<int>(t.methods.size()), R = t.runs;
   std::vector<Row> rows;
   for (int k = 0; k < K; ++k) {
     Row row;
@@ -340,63 +437,66 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
     row.mean_evals = row.reached ? evals_sum / row.reached : NAN;
     rows.push_back(row);
   }
-  for (size_t b = 0; b < t.baselines.size(); ++b) rows.push_back(BaselineRow(t.baselines[b].name, baseline_flights[b]));
-  const Table main = MakeTable(rows, ref, pair, t.threshold.has_value(), R);
+  return rows;
+}
 
-  Json methods = Json::array();
-  for (int k = 0; k < K; ++k) {
-    const MethodSpec& m = t.methods[k];
-    long diverged = 0;
-    Json per_run = Json::array();
-    for (int r = 0; r < R; ++r) {
-      const RunRecord& rec = runs[k * R + r];
-      diverged += rec.result.diverged;
-      Json pr = {{"seed", rec.seed}, {"best_fitness", rec.result.best_fitness},
-                 {"evaluations", rec.result.evaluations}, {"diverged", rec.result.diverged},
-                 {"wall_time_s", rec.result.wall_seconds}};
-      if (t.threshold) pr["evaluations_to_threshold"] = rec.evals_to_threshold >= 0 ? Json(rec.evals_to_threshold) : Json();
-      Json best = Json::object();
-      for (size_t i = 0; i < m.graph.plan->tunables.size() && i < rec.result.best_x.size(); ++i)
-        best[m.graph.plan->tunables[i].name] = rec.result.best_x[i];
-      pr["best_parameters"] = best;
-      if (rec.best.flown) {
-        pr["best_run"] = rec.best.outcome;
-        pr["best_run"]["fitness"] = rec.best.fitness;
-        pr["tracking"] = rec.best.tracking;
-      }
-      per_run.push_back(pr);
-    }
-    const Json& st = main.rows[k];
-    Json mj = {{"name", m.name}, {"optimizer", m.optimizer->descriptor.name}, {"params", m.params},
-               {"mean", st["mean"]}, {"std", st["std"]}, {"best", st["best"]}, {"worst", st["worst"]},
-               {"median", st["median"]}, {"diverged_evaluations", diverged}, {"best_runs_diverged", st["diverged"]}};
-    if (!m.components.empty()) mj["components"] = m.components;
-    mj["loop"] = kernels[k] ? "kernel" : "generic";
-    if (kernels[k]) {  // what ran, in the open: the generated loop's source
-      const std::string file = "loop_kernel_" + std::to_string(k + 1) + ".cpp";
-      folder.Write(file, kernels[k]->source());
-      mj["loop_kernel"] = file;
-    }
-    if (!m.components.empty() || m.own_tunables) {
-      Json names = Json::array();
-      for (auto& tu : m.graph.plan->tunables) names.push_back(tu.name);
-      mj["tunables"] = names;
-    }
-    if (t.threshold) {
-      mj["reached_threshold"] = rows[k].reached;
-      mj["mean_evaluations_to_threshold"] = rows[k].reached ? Json(rows[k].mean_evals) : Json();
-    }
-    if (k != ref) mj["student"] = st["student"], mj["welch"] = st["welch"];
-    if (st.contains("tracking_summary")) mj["tracking_summary"] = st["tracking_summary"];
-    mj["runs"] = per_run;
-    methods.push_back(mj);
+Json RunJson(const TaskSpec& t, const MethodSpec& m, const RunRecord& rec) {
+  Json pr = {{"seed", rec.seed}, {"best_fitness", rec.result.best_fitness},
+             {"evaluations", rec.result.evaluations}, {"diverged", rec.result.diverged},
+             {"wall_time_s", rec.result.wall_seconds}};
+  if (t.threshold) pr["evaluations_to_threshold"] = rec.evals_to_threshold >= 0 ? Json(rec.evals_to_threshold) : Json();
+  Json best = Json::object();
+  for (size_t i = 0; i < m.graph.plan->tunables.size() && i < rec.result.best_x.size(); ++i)
+    best[m.graph.plan->tunables[i].name] = rec.result.best_x[i];
+  pr["best_parameters"] = best;
+  if (rec.best.flown) {
+    pr["best_run"] = rec.best.outcome;
+    pr["best_run"]["fitness"] = rec.best.fitness;
+    pr["tracking"] = rec.best.tracking;
   }
-  Json baselines = Json::array();
-  for (size_t b = 0; b < t.baselines.size(); ++b)
-    baselines.push_back(BaselineJson(t.baselines[b], baseline_flights[b], main.rows[K + b]));
+  return pr;
+}
 
-  // Mean best-so-far over runs on a common grid of evaluation counts.
-  const int G = 100;
+// metrics.json's entry for method k (and its loop kernel's source, written beside it).
+Json MethodJson(const TaskSpec& t, int k, int ref, const std::vector<RunRecord>& runs, const Table& main, const Row& row,
+                const CompareGraphs& graphs, RunFolder& folder) {
+  const MethodSpec& m = t.methods[k];
+  const int R = t.runs;
+  long diverged = 0;
+  Json per_run = Json::array();
+  for (int r = 0; r < R; ++r) {
+    diverged += runs[k * R + r].result.diverged;
+    per_run.push_back(RunJson(t, m, runs[k * R + r]));
+  }
+  const Json& st = main.rows[k];
+  Json mj = {{"name", m.name}, {"optimizer", m.optimizer->descriptor.name}, {"params", m.params},
+             {"mean", st["mean"]}, {"std", st["std"]}, {"best", st["best"]}, {"worst", st["worst"]},
+             {"median", st["median"]}, {"diverged_evaluations", diverged}, {"best_runs_diverged", st["diverged"]}};
+  if (!m.components.empty()) mj["components"] = m.components;
+  mj["loop"] = graphs.kernel(k) ? "kernel" : "generic";
+  if (graphs.kernel(k)) {  // what ran, in the open: the generated loop's source
+    const std::string file = "loop_kernel_" + std::to_string(k + 1) + ".cpp";
+    folder.Write(file, graphs.kernel(k)->source());
+    mj["loop_kernel"] = file;
+  }
+  if (!m.components.empty() || m.own_tunables) {
+    Json names = Json::array();
+    for (auto& tu : m.graph.plan->tunables) names.push_back(tu.name);
+    mj["tunables"] = names;
+  }
+  if (t.threshold) {
+    mj["reached_threshold"] = row.reached;
+    mj["mean_evaluations_to_threshold"] = row.reached ? Json(row.mean_evals) : Json();
+  }
+  if (k != ref) mj["student"] = st["student"], mj["welch"] = st["welch"];
+  if (st.contains("tracking_summary")) mj["tracking_summary"] = st["tracking_summary"];
+  mj["runs"] = per_run;
+  return mj;
+}
+
+// convergence.csv (and its plot): mean best-so-far over runs on a grid of 100 evaluation counts.
+void WriteConvergence(RunFolder& folder, const TaskSpec& t, const std::vector<RunRecord>& runs) {
+  const int K = static_cast<int>(t.methods.size()), R = t.runs, G = 100;
   std::string conv = "evaluations";
   std::vector<std::string> titles;
   for (auto& m : t.methods) conv += "," + m.name, titles.push_back(m.name);
@@ -417,108 +517,162 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
   }
   folder.Write("convergence.csv", conv);
   PlotColumns(folder, "convergence.csv", titles, "evaluations", "mean best fitness over runs", "convergence.png");
+}
 
-  // Cooperative optimizers report each swarm's history: the mean over runs of every swarm's best
-  // per generation, one file and plot per such method (as the thesis's Fig. 28).
-  Json swarm_files = Json::array();
-  for (int k = 0; k < K; ++k) {
+// Cooperative optimizers report each swarm's history: the mean over runs of every swarm's best
+// per generation, one file and plot per such method (as the thesis's Fig. 28).
+Json WriteSwarmFiles(RunFolder& folder, const TaskSpec& t, const std::vector<RunRecord>& runs) {
+  const int R = t.runs;
+  Json files = Json::array();
+  for (size_t k = 0; k < t.methods.size(); ++k) {
     std::string slug;
     for (char c : t.methods[k].name) slug += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
     std::vector<const Json*> reports;
     for (int r = 0; r < R; ++r) reports.push_back(&runs[k * R + r].result.report);
     if (!WriteSwarmHistories(folder, reports, t.methods[k].graph.plan->group_names, "swarms_" + slug)) continue;
-    swarm_files.push_back("swarms_" + slug + ".csv");
+    files.push_back("swarms_" + slug + ".csv");
   }
+  return files;
+}
 
+// The prose around the tables: what the objective is, which tests, and the stamp (date, host,
+// threads, wall time: the only part of comparison*.md that differs between identical runs).
+struct TableText {
+  std::string objective, tests, columns, stamp;
+};
+
+TableText DescribeTables(const TaskSpec& t, const TrackingPair* pair, int threads, double wall) {
+  TableText x;
+  x.objective = t.objective.metric == "signal" ? "final value of " + t.objective.signal
+                                               : t.objective.metric + " of " + t.objective.pair.reference + " - " +
+                                                     t.objective.pair.output;
+  bool any_baseline = !t.baselines.empty();
+  for (auto& ev : t.also_evaluate) any_baseline = any_baseline || !ev.baselines.empty();
+  x.tests = "p-values: two-sided two-sample t-tests (Student, Welch) of each method's values against " + t.reference +
+            "'s" +
+            std::string(any_baseline ? "; for a baseline (a fixed-parameter graph flown once) the one-sample t-test of " +
+                                           t.reference + "'s values against its fitness"
+                                     : "") +
+            ".";
+  x.columns = pair ? " SAE[i] and STE: mean ± std over the runs of the first tracking pair (" + pair->reference + " - " +
+                         pair->output + ") when each run's best is flown once more, completed flights only."
+                   : "";
   char host[256] = "unknown";
   gethostname(host, sizeof host - 1);
   std::time_t now = std::time(nullptr);
   char date[64];
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
-  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
-  std::string objective = t.objective.metric == "signal" ? "final value of " + t.objective.signal
-                                                         : t.objective.metric + " of " + t.objective.pair.reference +
-                                                               " - " + t.objective.pair.output;
-  bool any_baseline = !t.baselines.empty();
-  for (auto& ev : t.also_evaluate) any_baseline = any_baseline || !ev.baselines.empty();
-  std::string tests = "p-values: two-sided two-sample t-tests (Student, Welch) of each method's values against " +
-                      t.reference + "'s" +
-                      std::string(any_baseline ? "; for a baseline (a fixed-parameter graph "
-                                                                    "flown once) the one-sample t-test of " +
-                                                                        t.reference + "'s values against its fitness"
-                                                                  : "") +
-                      ".";
-  std::string columns = pair ? " SAE[i] and STE: mean ± std over the runs of the first tracking pair (" + pair->reference +
-                                   " - " + pair->output + ") when each run's best is flown once more, completed flights "
-                                   "only."
-                             : "";
-  std::string stamp = "Produced by `cicada run` on " + std::string(date) + ", host " + host + ", " +
-                      std::to_string(pool.size()) + " thread(s), " + Num(wall) + " s.\n\n";
-  std::string header = "# " + plan.name + ": " + std::to_string(K) + " methods x " + std::to_string(R) + " runs\n\n" +
-                       "Objective: " + objective + " (minimised). Budget: " + std::to_string(t.max_evaluations) +
+  x.stamp = "Produced by `cicada run` on " + std::string(date) + ", host " + host + ", " + std::to_string(threads) +
+            " thread(s), " + Num(wall) + " s.\n\n";
+  return x;
+}
+
+// comparison.md and comparison.csv.
+void WriteMainTable(RunFolder& folder, const std::string& name, const TaskSpec& t, const TableText& x, const Table& main) {
+  const int K = static_cast<int>(t.methods.size());
+  std::string header = "# " + name + ": " + std::to_string(K) + " methods x " + std::to_string(t.runs) + " runs\n\n" +
+                       "Objective: " + x.objective + " (minimised). Budget: " + std::to_string(t.max_evaluations) +
                        " evaluations per run for every method. Master seed " + std::to_string(t.seed) +
                        "; run r uses DeriveSeed(seed, r) for every method. Values: each run's final best fitness. " +
-                       tests + columns + "\n\n" + stamp;
+                       x.tests + x.columns + "\n\n" + x.stamp;
   folder.Write("comparison.md", header + main.md);
   folder.Write("comparison.csv", main.csv);
+}
 
-  // Re-evaluation: every run's best flown on each also_evaluate graph, one table per entry.
-  Json also = Json::array();
-  for (int q = 0; q < E; ++q) {
-    const EvaluationSpec& ev = t.also_evaluate[q];
-    const std::vector<Flight> bflights = fly_baselines(ev.baselines);
-    std::vector<Row> erows;
-    for (int k = 0; k < K; ++k) {
-      Row row;
-      row.name = t.methods[k].name;
-      row.optimizer = t.methods[k].optimizer->descriptor.name;
-      for (int r = 0; r < R; ++r) {
-        const Flight& f = runs[k * R + r].also[q];
-        if (f.flown) row.fitness.push_back(f.fitness);
-        row.flights.push_back(&f);
-      }
-      erows.push_back(row);
+// Re-evaluation entry q: every run's best flown on its graph, one table (comparison_<slug>).
+Json AlsoEvaluate(RunFolder& folder, const std::string& name, const TaskSpec& t, int q, int ref, const TrackingPair* pair,
+                  const TableText& x, const std::vector<RunRecord>& runs) {
+  const int K = static_cast<int>(t.methods.size()), R = t.runs;
+  const EvaluationSpec& ev = t.also_evaluate[q];
+  const std::vector<Flight> bflights = FlyBaselines(ev.baselines, t.divergence_penalty);
+  std::vector<Row> erows;
+  for (int k = 0; k < K; ++k) {
+    Row row;
+    row.name = t.methods[k].name;
+    row.optimizer = t.methods[k].optimizer->descriptor.name;
+    for (int r = 0; r < R; ++r) {
+      const Flight& f = runs[k * R + r].also[q];
+      if (f.flown) row.fitness.push_back(f.fitness);
+      row.flights.push_back(&f);
     }
-    for (size_t b = 0; b < ev.baselines.size(); ++b) erows.push_back(BaselineRow(ev.baselines[b].name, bflights[b]));
-    const Table tb = MakeTable(erows, ref, pair, false, R);
-    const std::string file = "comparison_" + ev.slug;
-    std::string eh = "# " + plan.name + ", re-evaluated: " + ev.name + "\n\n" +
-                     "Each run's best parameters (from the main comparison) flown once on the base graph with each "
-                     "method's own overrides, then " + ev.components.dump() + "; fitness: " + objective +
-                     " (minimised), a diverged flight gets the divergence penalty (" + Num(t.divergence_penalty) +
-                     " x (2 - fraction of the horizon flown)) and is counted. " + tests +
-                     (pair ? " SAE[i] and STE: mean ± std over the completed flights of the first tracking pair." : "") +
-                     "\n\n" + stamp;
-    folder.Write(file + ".md", eh + tb.md);
-    folder.Write(file + ".csv", tb.csv);
-    Json ej = {{"name", ev.name}, {"components", ev.components}, {"table", file + ".md"}};
-    Json em = Json::array();
-    for (int k = 0; k < K; ++k) {
-      Json mj = {{"name", t.methods[k].name}, {"optimizer", t.methods[k].optimizer->descriptor.name}};
-      for (auto it = tb.rows[k].begin(); it != tb.rows[k].end(); ++it) mj[it.key()] = it.value();
-      Json per_run = Json::array();
-      for (int r = 0; r < R; ++r) {
-        const RunRecord& rec = runs[k * R + r];
-        const Flight& f = rec.also[q];
-        Json pr = {{"seed", rec.seed}, {"fitness", f.flown ? Json(f.fitness) : Json()}};
-        if (f.flown) pr["outcome"] = f.outcome, pr["tracking"] = f.tracking;
-        per_run.push_back(pr);
-      }
-      mj["runs"] = per_run;
-      em.push_back(mj);
-    }
-    ej["methods"] = em;
-    Json eb = Json::array();
-    for (size_t b = 0; b < ev.baselines.size(); ++b) eb.push_back(BaselineJson(ev.baselines[b], bflights[b], tb.rows[K + b]));
-    ej["baselines"] = eb;
-    also.push_back(ej);
+    erows.push_back(row);
   }
+  for (size_t b = 0; b < ev.baselines.size(); ++b) erows.push_back(BaselineRow(ev.baselines[b].name, bflights[b]));
+  const Table tb = MakeTable(erows, ref, pair, false, R);
+  const std::string file = "comparison_" + ev.slug;
+  std::string eh = "# " + name + ", re-evaluated: " + ev.name + "\n\n" +
+                   "Each run's best parameters (from the main comparison) flown once on the base graph with each "
+                   "method's own overrides, then " + ev.components.dump() + "; fitness: " + x.objective +
+                   " (minimised), a diverged flight gets the divergence penalty (" + Num(t.divergence_penalty) +
+                   " x (2 - fraction of the horizon flown)) and is counted. " + x.tests +
+                   (pair ? " SAE[i] and STE: mean ± std over the completed flights of the first tracking pair." : "") +
+                   "\n\n" + x.stamp;
+  folder.Write(file + ".md", eh + tb.md);
+  folder.Write(file + ".csv", tb.csv);
+  Json ej = {{"name", ev.name}, {"components", ev.components}, {"table", file + ".md"}};
+  Json em = Json::array();
+  for (int k = 0; k < K; ++k) {
+    Json mj = {{"name", t.methods[k].name}, {"optimizer", t.methods[k].optimizer->descriptor.name}};
+    for (auto it = tb.rows[k].begin(); it != tb.rows[k].end(); ++it) mj[it.key()] = it.value();
+    Json per_run = Json::array();
+    for (int r = 0; r < R; ++r) {
+      const RunRecord& rec = runs[k * R + r];
+      const Flight& f = rec.also[q];
+      Json pr = {{"seed", rec.seed}, {"fitness", f.flown ? Json(f.fitness) : Json()}};
+      if (f.flown) pr["outcome"] = f.outcome, pr["tracking"] = f.tracking;
+      per_run.push_back(pr);
+    }
+    mj["runs"] = per_run;
+    em.push_back(mj);
+  }
+  ej["methods"] = em;
+  Json eb = Json::array();
+  for (size_t b = 0; b < ev.baselines.size(); ++b) eb.push_back(BaselineJson(ev.baselines[b], bflights[b], tb.rows[K + b]));
+  ej["baselines"] = eb;
+  return ej;
+}
+
+}  // namespace
+
+Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro, Checkpoint& checkpoint) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const TaskSpec& t = e.task;
+  const std::string& name = e.plan.name;
+  const int K = static_cast<int>(t.methods.size()), E = static_cast<int>(t.also_evaluate.size());
+
+  WorkerPool pool(t.threads);
+  CompareGraphs graphs(t, pool.size(), ro.quiet);
+  const std::vector<RunRecord> runs = RunAll(t, name, pool, graphs, checkpoint, ro.quiet);
+  const std::vector<Flight> baseline_flights = FlyBaselines(t.baselines, t.divergence_penalty);
+
+  int ref = 0;
+  for (int k = 0; k < K; ++k)
+    if (t.methods[k].name == t.reference) ref = k;
+  // The first tracking pair gives the table's SAE / STE columns (its size is the same on every graph).
+  const TrackingPair* pair = t.tracking.empty() ? nullptr : &t.tracking.front();
+
+  std::vector<Row> rows = MethodRows(t, runs);
+  for (size_t b = 0; b < t.baselines.size(); ++b) rows.push_back(BaselineRow(t.baselines[b].name, baseline_flights[b]));
+  const Table main = MakeTable(rows, ref, pair, t.threshold.has_value(), t.runs);
+  Json methods = Json::array();
+  for (int k = 0; k < K; ++k) methods.push_back(MethodJson(t, k, ref, runs, main, rows[k], graphs, folder));
+  Json baselines = Json::array();
+  for (size_t b = 0; b < t.baselines.size(); ++b)
+    baselines.push_back(BaselineJson(t.baselines[b], baseline_flights[b], main.rows[K + b]));
+
+  WriteConvergence(folder, t, runs);
+  const Json swarm_files = WriteSwarmFiles(folder, t, runs);
+  const TableText text = DescribeTables(t, pair, pool.size(), std::chrono::duration<double>(Clock::now() - start).count());
+  WriteMainTable(folder, name, t, text, main);
+  Json also = Json::array();
+  for (int q = 0; q < E; ++q) also.push_back(AlsoEvaluate(folder, name, t, q, ref, pair, text, runs));
 
   Json out;
   out["task"] = "compare";
-  out["objective"] = objective;
+  out["objective"] = text.objective;
   out["budget"] = t.max_evaluations;
-  out["runs"] = R;
+  out["runs"] = t.runs;
   out["reference"] = t.reference;
   if (t.threshold) out["threshold"] = *t.threshold;
   out["seed"] = t.seed;

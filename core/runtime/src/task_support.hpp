@@ -58,8 +58,9 @@ std::shared_ptr<const LoopKernel> MakeLoopKernel(const Plan& plan, const Objecti
 std::shared_ptr<const LoopKernel> AttachLoopKernel(const Plan& plan, const ObjectiveSpec& objective,
                              const std::vector<std::unique_ptr<GraphInstance>>& graphs, bool quiet);
 
-Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro);
-Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro);
+class Checkpoint;  // checkpoint.hpp
+Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro, Checkpoint& checkpoint);
+Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro, Checkpoint& checkpoint);
 FitSpec ParseFit(const JsonDocument& doc, const RunOptions& ro);
 Json RunFit(const Experiment& e, RunFolder& folder, const RunOptions& ro);
 

@@ -1,11 +1,36 @@
 #include <cstdio>
 
+#include "checkpoint.hpp"
 #include "cicada/runtime/plots.hpp"
 #include "task_support.hpp"
 
 namespace cicada::runtime {
 
-Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
+namespace {
+
+// Checkpointing through the optimizer's saved state, when it can save one; one that cannot
+// (nlopt) is never checkpointed, and a resumed run says that it starts again.
+std::optional<TuneState> SetUpCheckpoint(const TaskSpec& t, Checkpoint& checkpoint, const RunOptions& ro,
+                                         DriverOptions& dopt) {
+  const cicada_optimizer_api* api = t.optimizer->api;
+  if (!OptimizerSavesState(api)) {
+    if (ro.resume && !ro.quiet)
+      std::fprintf(stderr, "note: optimizer '%s' cannot save its state: the tune starts again from the beginning\n",
+                   api->name);
+    return std::nullopt;
+  }
+  dopt.save = [&checkpoint](const TuneState& s) { SaveTuneState(checkpoint, s); };
+  dopt.save_every_batch = Checkpoint::TestHookActive();
+  std::optional<TuneState> saved = LoadTuneState(checkpoint);
+  if (saved && !ro.quiet)
+    std::fprintf(stderr, "note: resuming the tune after %ld evaluations (%ld batches) from %s\n",
+                 saved->progress.evaluations, saved->progress.batches, checkpoint.folder().c_str());
+  return saved;
+}
+
+}  // namespace
+
+Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro, Checkpoint& checkpoint) {
   const Plan& plan = e.plan;
   const TaskSpec& t = e.task;
   SearchSpace space = MakeSearchSpace(plan);
@@ -23,6 +48,8 @@ Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
   dopt.max_evaluations = t.max_evaluations;
   dopt.progress = !ro.quiet;
   dopt.label = plan.name;
+  const std::optional<TuneState> saved = SetUpCheckpoint(t, checkpoint, ro, dopt);
+  dopt.resume_from = saved ? &*saved : nullptr;
   DriverResult r = RunOptimizer(*t.optimizer, t.optimizer_params, space, pool, evaluate, dopt);
 
   Json best_by_group = Json::object();

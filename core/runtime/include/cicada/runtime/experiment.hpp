@@ -108,6 +108,9 @@ struct RunOptions {
   std::optional<int> threads;
   std::optional<uint64_t> seed;
   bool quiet = false;
+  // --resume: a tune or compare task continues from the checkpoint a killed run left beside its
+  // results folder (docs/experiments.md, "Checkpoint and resume"); without one it starts afresh.
+  bool resume = false;
 };
 
 // Loads plugins, compiles and checks everything; throws ConfigError listing every problem.
@@ -115,7 +118,8 @@ struct RunOptions {
 Experiment LoadExperiment(const std::string& config_path, const RunOptions& options, PluginRegistry& registry);
 
 // Runs the task into out_dir (created or replaced only when everything succeeded) and returns
-// metrics.json's content.
+// metrics.json's content. A tune or compare task checkpoints its progress beside out_dir and
+// removes the checkpoint once the results are in place.
 Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& options);
 
 // Fitness of one finished run. Diverged runs get penalty * (2 - fraction of the horizon reached),

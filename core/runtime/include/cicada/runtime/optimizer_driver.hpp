@@ -28,21 +28,39 @@ struct CandidateResult {
 // Evaluates one candidate on one worker; throw to abort the whole run (a failed component).
 using CandidateEvaluator = std::function<CandidateResult(int worker, const double* x)>;
 
-struct DriverOptions {
-  uint64_t seed = 1;
-  int64_t max_evaluations = 0;  // 0 = the optimizer's own stopping rules
-  bool progress = true;         // a status line on stderr now and then
-  std::string label = "tune";
-};
-
 struct DriverResult {
   std::vector<double> best_x;
   double best_fitness = 0;
   long evaluations = 0, diverged = 0, failed = 0, batches = 0;
   std::vector<std::pair<long, double>> history;  // (evaluations so far, best so far) per batch
-  double wall_seconds = 0;
+  double wall_seconds = 0;  // a resumed run: the saved run's wall time included
   Json report;  // the optimizer's own report
 };
+
+// A tune between two batches: the driver's bookkeeping so far and the optimizer's saved state
+// (optimizer.h 1.1, save_state). What a checkpoint holds, and what a resumed run starts from.
+struct TuneState {
+  DriverResult progress;
+  std::string optimizer_state;
+};
+
+struct DriverOptions {
+  uint64_t seed = 1;
+  int64_t max_evaluations = 0;  // 0 = the optimizer's own stopping rules
+  bool progress = true;         // a status line on stderr now and then
+  std::string label = "tune";
+  // Checkpointing (optional). resume_from: continue that saved run (its optimizer's load_state;
+  // ConfigError if the optimizer refuses the state). save: called between batches with the state
+  // so far, when the optimizer can save it, at most every kSaveSeconds and at least 20 times as
+  // long apart as a save takes (every batch with save_every_batch, for tests).
+  const TuneState* resume_from = nullptr;
+  std::function<void(const TuneState&)> save;
+  bool save_every_batch = false;
+};
+inline constexpr double kSaveSeconds = 5.0;
+
+// Does the optimizer implement the optional save_state / load_state pair (optimizer.h 1.1)?
+bool OptimizerSavesState(const cicada_optimizer_api* api);
 
 DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, const SearchSpace& space,
                           WorkerPool& pool, const CandidateEvaluator& evaluate, const DriverOptions& options);
