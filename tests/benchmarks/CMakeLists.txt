@@ -37,3 +37,9 @@ add_executable(bench_host_loop bench_host_loop.cpp)
 target_link_libraries(bench_host_loop PRIVATE cicada::runtime)
 target_compile_definitions(bench_host_loop PRIVATE CICADA_PLUGIN_DIR="${CICADA_PLUGIN_OUTPUT_DIR}")
 add_dependencies(bench_host_loop cicada_plugin_narx cicada_plugin_pid cicada_plugin_sine)
+
+# BSM1, 14 days of dry-weather influent through the runtime (docs/bsm1.md, speed).
+add_executable(bench_bsm1 bench_bsm1.cpp)
+target_link_libraries(bench_bsm1 PRIVATE cicada::runtime)
+target_compile_definitions(bench_bsm1 PRIVATE CICADA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bench_bsm1 cicada_plugin_bsm1 cicada_plugin_table_source)
