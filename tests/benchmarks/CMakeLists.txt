@@ -43,3 +43,11 @@ add_executable(bench_bsm1 bench_bsm1.cpp)
 target_link_libraries(bench_bsm1 PRIVATE cicada::runtime)
 target_compile_definitions(bench_bsm1 PRIVATE CICADA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(bench_bsm1 cicada_plugin_bsm1 cicada_plugin_table_source)
+
+# The linear-solver alternatives for BSM1 with CVODE called directly on the kernel: the figures
+# behind the Jacobian-entry design in docs/bsm1.md.
+add_executable(bench_bsm1_solvers bench_bsm1_solvers.cpp)
+target_link_libraries(bench_bsm1_solvers PRIVATE cicada::numerics SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixsparse_shared
+  SUNDIALS::sunlinsolklu_shared)
+target_compile_definitions(bench_bsm1_solvers PRIVATE CICADA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

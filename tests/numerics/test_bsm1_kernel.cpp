@@ -158,3 +158,17 @@ TEST_CASE("bsm1: an influent below the waste flow or with negative concentration
   CHECK(f.under == 18831);
   CHECK(f.eff == 18061);
 }
+
+TEST_CASE("settler: the smoothed minimum is the minimum for width 0 and below it by at most width/2") {
+  CHECK(SmoothMin(3.0, 5.0, 0.0) == 3.0);
+  CHECK(SmoothMin(5.0, 3.0, 0.0) == 3.0);
+  for (double d : {0.0, 0.5, 3.0, 100.0}) {
+    const double m = SmoothMin(1000.0, 1000.0 + d, 10.0);
+    CHECK(m <= 1000.0);
+    CHECK(m >= 1000.0 - 5.0);
+  }
+  TakacsSettler st;
+  st.flux_smoothing = -1;
+  CHECK_THROWS_WITH_AS(st.Validate(), "settler parameter 'flux_smoothing' must be >= 0, got -1.000000",
+                       std::invalid_argument);
+}

@@ -28,12 +28,20 @@ void TakacsSettler::Validate() const {
   if (!(f_ns >= 0.0 && f_ns < 1.0))
     throw std::invalid_argument("settler parameter 'f_ns' must be in [0, 1), got " + std::to_string(f_ns));
   RequirePositive(X_t, "X_t");
+  if (!(flux_smoothing >= 0.0))
+    throw std::invalid_argument("settler parameter 'flux_smoothing' must be >= 0, got " + std::to_string(flux_smoothing));
 }
 
 double TakacsSettler::Velocity(double X, double X_feed) const {
   const double d = X - f_ns * X_feed;
   const double v = v0 * (std::exp(-r_h * d) - std::exp(-r_p * d));
   return std::max(0.0, std::min(v0_max, v));
+}
+
+double SmoothMin(double a, double b, double eps) {
+  if (eps <= 0.0) return std::min(a, b);
+  const double d = a - b;
+  return 0.5 * (a + b - std::sqrt(d * d + eps * eps));
 }
 
 // Bulk transport of a concentration c through the layers, in g/(m3 d) times the layer height:
@@ -58,7 +66,7 @@ void SettlerTssDerivatives(const TakacsSettler& s, const double* tss, double tss
     double down = 0.0;  // gravity flux from layer j to j + 1
     if (j + 1 < kSettlerLayers) {
       const bool clarifying = j < m && tss[j + 1] <= s.X_t;
-      down = clarifying ? vsx[j] : std::min(vsx[j], vsx[j + 1]);
+      down = clarifying ? vsx[j] : SmoothMin(vsx[j], vsx[j + 1], s.flux_smoothing);
     }
     dtss[j] = (bulk[j] + from_above - down) * inv_h;
     from_above = down;

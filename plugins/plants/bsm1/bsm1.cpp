@@ -74,7 +74,7 @@ class Bsm1 : public cicada::Plant {
     l.so_sat = so_sat_, l.q_a = q_a_, l.q_r = q_r_, l.q_w = q_w_;
     l.settler.area = area_, l.settler.height = height_, l.settler.feed_layer = feed_layer_;
     l.settler.v0_max = v0_max_, l.settler.v0 = v0_, l.settler.r_h = r_h_, l.settler.r_p = r_p_;
-    l.settler.f_ns = f_ns_, l.settler.X_t = X_t_;
+    l.settler.f_ns = f_ns_, l.settler.X_t = X_t_, l.settler.flux_smoothing = flux_smoothing_;
     return l;
   }
 
@@ -129,7 +129,7 @@ class Bsm1 : public cicada::Plant {
   static constexpr double Bsm1::*kVolumes[5] = {&Bsm1::vol1_, &Bsm1::vol2_, &Bsm1::vol3_, &Bsm1::vol4_, &Bsm1::vol5_};
   static constexpr double Bsm1::*kKlas[5] = {&Bsm1::kla1_, &Bsm1::kla2_, &Bsm1::kla3_, &Bsm1::kla4_, &Bsm1::kla5_};
   double so_sat_, q_a_, q_r_, q_w_;
-  double area_, height_, v0_max_, v0_, r_h_, r_p_, f_ns_, X_t_;
+  double area_, height_, v0_max_, v0_, r_h_, r_p_, f_ns_, X_t_, flux_smoothing_;
   int feed_layer_;
   int n_sensors_;
   std::string sensors_text_;
@@ -214,6 +214,8 @@ void Bsm1::Declare(cicada::Spec<Bsm1>& s) {
   s.Real("r_p", &Bsm1::r_p_, 0.00286).Bounds(1e-12, 1).Unit("m3/g SS").Doc("flocculant-zone settling parameter");
   s.Real("f_ns", &Bsm1::f_ns_, 0.00228).Bounds(0, 0.999).Doc("non-settleable fraction of the feed TSS");
   s.Real("X_t", &Bsm1::X_t_, 3000).Bounds(1e-9, 1e6).Unit("g SS/m3").Doc("threshold TSS of the clarification rule");
+  s.Real("flux_smoothing", &Bsm1::flux_smoothing_, 0).Bounds(0, 1e6).Unit("g SS/(m2 d)")
+      .Doc("width of a smoothed minimum of the layers' settling fluxes; 0 = BSM1's exact minimum (docs/bsm1.md)");
   s.Integer("n_sensors", &Bsm1::n_sensors_, 2).Bounds(0, 98).Structural().Doc("size of the 'sensors' port");
   s.String("sensors", &Bsm1::sensors_text_, "reactor_5.S_NH, reactor_5.S_O")
       .Doc("comma-separated LOCATION.COMPONENT list, e.g. 'reactor_5.S_NH, effluent.TSS' (n_sensors of them)");

@@ -19,6 +19,11 @@ struct TakacsSettler {
   double r_p = 0.00286;      // flocculant-zone settling parameter [m3/g SS]
   double f_ns = 0.00228;     // non-settleable fraction of the feed TSS [-]
   double X_t = 3000.0;       // threshold concentration of the clarification rule [g SS/m3]
+  // Width of the smoothed minimum of two layers' fluxes [g SS/(m2 d)]; 0 = the exact minimum of
+  // BSM1. The exact minimum makes the thickening zone's steady state a sliding mode (the layers
+  // below the feed are equal, right on the kink), where CVODE's Newton iteration fails step after
+  // step; docs/bsm1.md gives the figures.
+  double flux_smoothing = 0.0;
 
   // Throws std::invalid_argument naming the parameter (area, height, feed_layer, ...).
   void Validate() const;
@@ -26,6 +31,10 @@ struct TakacsSettler {
   // Settling velocity [m/d] of a layer at TSS X when the feed carries X_feed.
   double Velocity(double X, double X_feed) const;
 };
+
+// min(a, b), or with width eps > 0 the smooth (a + b - sqrt((a - b)^2 + eps^2)) / 2, which is
+// below min(a, b) by at most eps / 2.
+double SmoothMin(double a, double b, double eps);
 
 // Flows through the settler [m3/d]: feed, effluent (up, out of layer 1), underflow (down, out
 // of layer 10). q_feed = q_eff + q_under.
