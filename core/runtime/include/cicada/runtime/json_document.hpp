@@ -1,10 +1,12 @@
 // A JSON file parsed with the positions of its values, so that errors about the config can say
-// "file:line:col". nlohmann_json checks the syntax; a light second pass over the (now known to be
-// valid) text records where each value starts, keyed by JSON pointer.
+// "file:line:col". One pass of nlohmann_json's SAX parser builds the value and records where each
+// value starts; the same pass refuses what the library would take silently: a key twice in one
+// object (the last one would win) and nesting deeper than kMaxDepth.
 #pragma once
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -16,7 +18,12 @@ using Json = nlohmann::ordered_json;  // keeps the file's key order: graph order
 
 class JsonDocument {
  public:
-  // Throws ConfigError with line and column on a syntax error or an unreadable file.
+  // Arrays and objects nest at most this deep (a config needs fewer than ten levels). Deeper
+  // input is refused at the bracket that goes too deep.
+  static constexpr int kMaxDepth = 256;
+
+  // Throw ConfigError with line and column on a syntax error, a duplicate key (both positions),
+  // nesting beyond kMaxDepth, a number beyond a double's range, or an unreadable file.
   static JsonDocument Load(const std::string& path);
   static JsonDocument Parse(const std::string& text, const std::string& name);
 
@@ -28,10 +35,18 @@ class JsonDocument {
   // at its nearest located ancestor.
   Diagnostic At(const std::string& pointer, const std::string& message) const;
 
+  // Where a value starts: one node per value of the parsed text, children by key or index.
+  struct Position {
+    int line = 0, column = 0;          // of the value
+    int key_line = 0, key_column = 0;  // of its key, for an object member
+    std::map<std::string, size_t> members;
+    std::vector<size_t> items;
+  };
+
  private:
   std::string file_;
   Json root_;
-  std::map<std::string, std::pair<int, int>> positions_;
+  std::vector<Position> positions_;  // [0] is the root's, when the text held a value
 };
 
 // "/a/b" + "c" -> "/a/b/c", escaping per RFC 6901.
