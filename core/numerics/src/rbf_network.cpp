@@ -181,16 +181,21 @@ RbfNetwork RbfNetwork::FromJson(const std::string& text) {
   try {
     j = json::parse(text);
   } catch (const json::exception& e) {
-    throw std::invalid_argument(std::string("RbfNetwork JSON: ") + e.what());
+    // The library's text without its "[json.exception.parse_error.101] " tag.
+    std::string what = e.what();
+    const size_t tag = what.find("] ");
+    throw std::invalid_argument("RbfNetwork JSON: " + (tag == std::string::npos ? what : what.substr(tag + 2)));
   }
-  if (!j.is_object() || j.value("format", "") != "cicada.rbf")
-    throw std::invalid_argument("RbfNetwork JSON: not a cicada.rbf document");
-  if (j.value("version", 0) != 1)
-    throw std::invalid_argument("RbfNetwork JSON: unsupported version");
-  if (j.value("activation", "") != "thin_plate_log1p")
-    throw std::invalid_argument("RbfNetwork JSON: unknown activation");
+  auto is = [&](const char* key, const json& v) { return j.is_object() && j.contains(key) && j[key] == v; };
+  if (!is("format", "cicada.rbf")) throw std::invalid_argument("RbfNetwork JSON: not a cicada.rbf document");
+  if (!is("version", 1)) throw std::invalid_argument("RbfNetwork JSON: unsupported version");
+  if (!is("activation", "thin_plate_log1p")) throw std::invalid_argument("RbfNetwork JSON: unknown activation");
   for (const char* key : {"input_min", "input_max", "centres", "weights", "outputs"})
     if (!j.contains(key)) throw std::invalid_argument(std::string("RbfNetwork JSON: missing ") + key);
+  if (!j["outputs"].is_number_unsigned() || j["outputs"].get<uint64_t>() < 1 || j["outputs"].get<uint64_t>() > 1000000)
+    throw std::invalid_argument("RbfNetwork JSON: outputs must be a whole number >= 1");
+  if (j.contains("fuzzy_sets") && !j["fuzzy_sets"].is_number_integer())
+    throw std::invalid_argument("RbfNetwork JSON: fuzzy_sets must be a whole number");
   InputScaling s;
   s.min = VectorFromJson(j["input_min"], "input_min");
   s.max = VectorFromJson(j["input_max"], "input_max");

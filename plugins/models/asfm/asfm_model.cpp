@@ -3,6 +3,7 @@
 #include <cicada/plugin.hpp>
 
 #include "cicada/numerics/asfm.hpp"
+#include "common/model_file.hpp"
 
 class AsfmModel : public cicada::Model {
  public:
@@ -29,7 +30,7 @@ class AsfmModel : public cicada::Model {
   void DoConfigure() override {
     for (int i = 0; i < inputs_; ++i)
       if (!(input_min_[i] < input_max_[i])) throw std::invalid_argument("input_min must be below input_max");
-    if (!initial_.empty()) initial_model_ = cicada::numerics::RbfNetwork::Load(initial_);
+    if (!initial_.empty()) initial_model_ = cicada_models::LoadModelFile("initial_model", initial_, inputs_, outputs_);
   }
   void DoInit(double, double*) override {
     cicada::numerics::AsfmOptions o;

@@ -2,6 +2,7 @@
 #include <cicada/plugin.hpp>
 
 #include "cicada/numerics/rbf_network.hpp"
+#include "common/model_file.hpp"
 
 class RbfModel : public cicada::Model {
  public:
@@ -14,14 +15,7 @@ class RbfModel : public cicada::Model {
     s.Input("x", "inputs").Doc("network inputs, in the units of the training data");
     s.Output("y", "outputs").DependsOn({"x"}).Doc("network prediction");
   }
-  void DoConfigure() override {
-    if (file_.empty()) throw std::invalid_argument("parameter 'file' is empty: name a model.json");
-    net_ = cicada::numerics::RbfNetwork::Load(file_);
-    if (net_.inputs() != inputs_ || net_.outputs() != outputs_)
-      throw std::invalid_argument(file_ + " has " + std::to_string(net_.inputs()) + " inputs and " +
-                                  std::to_string(net_.outputs()) + " outputs; the parameters say " +
-                                  std::to_string(inputs_) + " and " + std::to_string(outputs_));
-  }
+  void DoConfigure() override { net_ = cicada_models::LoadModelFile("file", file_, inputs_, outputs_); }
   void DoOutput(double, const double*, const double* u, double* y) override {
     Eigen::Map<const Eigen::RowVectorXd> x(u, inputs_);
     Eigen::Map<Eigen::RowVectorXd>(y, outputs_) = net_.Predict(x);
