@@ -53,7 +53,11 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "results folder (default runs/<name>)");
   run->add_option("--set", ro.overrides, "override a config value: path.to.key=value (JSON or bare string)");
   auto* threads_opt = run->add_option("--threads", threads, "worker threads for tuning (0 = all cores)");
-  auto* seed_opt = run->add_option("--seed", seed, "master seed (overrides task.seed)");
+  // As task.seed: a whole number >= 0 (unchecked, "-1" would wrap to 2^64 - 1).
+  const CLI::Validator non_negative(
+      [](std::string& v) { return v.find('-') == std::string::npos ? std::string() : "must be a non-negative whole number, got " + v; },
+      "NON-NEGATIVE");
+  auto* seed_opt = run->add_option("--seed", seed, "master seed (overrides task.seed)")->check(non_negative);
   run->add_flag("--quiet", ro.quiet, "no progress on stderr");
 
   auto* validate = app.add_subcommand("validate", "check an experiment without running it");
@@ -165,12 +169,7 @@ int main(int argc, char** argv) {
     }
     if (*simp) {
       if (!params_json.empty()) {
-        try {
-          sp.params = Json::parse(params_json);
-        } catch (const std::exception& e) {
-          std::cerr << "--params: malformed JSON: " << e.what() << "\n";
-          return kBadInput;
-        }
+        sp.params = JsonDocument::Parse(params_json, "--params").root();  // a ConfigError at --params:line:col
       }
       if (*dt_opt) sp.dt = dt;
       if (*tend_opt) sp.t_end = t_end;

@@ -72,9 +72,11 @@ struct CommandResult {
   std::string output;  // stdout and stderr together
 };
 
-// Runs the cicada CLI with arguments (a shell fragment), capturing output and exit status.
-inline CommandResult Cli(const std::string& args) {
-  std::string cmd = std::string("CICADA_PLUGIN_PATH=") + CICADA_TEST_PLUGIN_DIR + " '" + CICADA_CLI + "' " + args + " 2>&1";
+// Runs the cicada CLI with arguments (a shell fragment), capturing output and exit status; in
+// `cwd` when given (model files named relative to the working directory).
+inline CommandResult Cli(const std::string& args, const std::string& cwd = "") {
+  std::string cmd = (cwd.empty() ? std::string() : "cd '" + cwd + "' && ") + "CICADA_PLUGIN_PATH=" + CICADA_TEST_PLUGIN_DIR +
+                    " '" + CICADA_CLI + "' " + args + " 2>&1";
   CommandResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;

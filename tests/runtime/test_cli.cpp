@@ -81,7 +81,9 @@ TEST_CASE("cli: validate of a compare task says what each method tunes and what 
   CHECK(r.output.find("method GA: ga, 28 tunables") != std::string::npos);
   CHECK(r.output.find("baseline PID: quadrotor_pid_cascade_spiral_rk4.json") != std::string::npos);
   CHECK(r.output.find("also evaluated on complex_helical (1 baseline(s))") != std::string::npos);
-  r = Cli("validate '" + std::string(CICADA_SOURCE_DIR) + "/configs/compare_rbf_backstepping_spiral_reduced.json'");
+  // Its controller's model files are named from the repository root, and validate loads them.
+  r = Cli("validate configs/compare_rbf_backstepping_spiral_reduced.json", CICADA_SOURCE_DIR);
+  CHECK_MESSAGE(r.status == 0, r.output);
   CHECK(r.output.find("method RBF-backstepping: pso, 12 tunables in 1 group(s), controller = rbf_backstepping") !=
         std::string::npos);
 }

@@ -12,6 +12,8 @@
 
 #include <boost/filesystem.hpp>
 
+#include "config_access.hpp"
+#include "configure_check.hpp"
 #include "task_support.hpp"
 #include "cicada/runtime/graph_instance.hpp"
 #include "cicada/runtime/optimizer_driver.hpp"
@@ -244,6 +246,10 @@ bool LoadBaseline(const JsonDocument& doc, PluginRegistry& registry, const Plan&
     LoadPluginsFor(bdoc, registry);
     StripCompareOnly(bdoc.root());
     out.graph.plan = std::make_shared<const Plan>(GraphBuilder(bdoc, registry).Build());
+    std::set<std::string> seen;
+    std::vector<Diagnostic> refused;
+    CheckBlocksConfigure(bdoc, *out.graph.plan, "", seen, refused);
+    if (!refused.empty()) throw ConfigError(refused);
   } catch (const ConfigError& e) {
     AppendPrefixed(errs, e.diagnostics(), who);
     return false;
@@ -387,155 +393,211 @@ void ParseCompareGraphs(const JsonDocument& doc, const Plan& plan, PluginRegistr
   }
 }
 
+// task.seed, task.threads, the budget and the penalty, with --seed and --threads over them.
+void ParseRunKeys(const JsonDocument& doc, const Json& task, const RunOptions& ro, TaskSpec& t,
+                  std::vector<Diagnostic>& errs) {
+  ConfigAccess ca(doc, errs);
+  if (const Json* s = ConfigAccess::Find(task, "seed")) {
+    if (s->is_number_unsigned() || (s->is_number_integer() && s->get<int64_t>() >= 0))
+      t.seed = s->get<uint64_t>();
+    else
+      errs.push_back(doc.At("/task/seed", "task.seed must be a non-negative whole number, got " + Quoted(*s)));
+  }
+  if (const Json* n = ConfigAccess::Find(task, "threads")) {
+    if (!n->is_number_integer())
+      errs.push_back(doc.At("/task/threads", "task.threads must be a whole number (0 = every core), got " + Quoted(*n)));
+    else
+      t.threads = static_cast<int>(std::clamp<int64_t>(n->get<int64_t>(), -1, 1 << 20));
+  }
+  const int64_t budget = ca.Integer("/task", task, "max_evaluations", 0);
+  if (budget < 0)
+    errs.push_back(doc.At("/task/max_evaluations", "task.max_evaluations must not be negative (0 = the optimizer's own "
+                                                   "stopping rules)"));
+  else
+    t.max_evaluations = budget;
+  t.divergence_penalty = ca.Number("/task", task, "divergence_penalty", 1e6);
+  if (t.divergence_penalty < 0)
+    errs.push_back(doc.At("/task/divergence_penalty", "task.divergence_penalty must not be negative: a diverged "
+                                                      "candidate must rank below a complete one"));
+  if (ro.seed) t.seed = *ro.seed;
+  const bool from_cli = ro.threads.has_value();
+  if (from_cli) t.threads = *ro.threads;
+  t.threads = WorkerThreads(t.threads, from_cli ? "--threads" : "task.threads");
+}
+
+// task.tracking: the pairs whose metrics are reported.
+void ParseTracking(const JsonDocument& doc, const Plan& plan, const Json& task, TaskSpec& t,
+                   std::vector<Diagnostic>& errs) {
+  const Json* tr = ConfigAccess::Find(task, "tracking");
+  if (!tr) return;
+  if (!tr->is_array()) {
+    errs.push_back(doc.At("/task/tracking", "task.tracking must be an array of {reference, output}"));
+    return;
+  }
+  for (size_t i = 0; i < tr->size(); ++i) {
+    try {
+      t.tracking.push_back(ResolveTracking(plan, doc, "/task/tracking/" + std::to_string(i), (*tr)[i]));
+    } catch (const ConfigError& e) {
+      errs.insert(errs.end(), e.diagnostics().begin(), e.diagnostics().end());
+    }
+  }
+}
+
+// task.objective of a tune or compare task: a tracking metric or a signal's final value.
+void ParseObjective(const JsonDocument& doc, const Plan& plan, const Json& task, TaskSpec& t,
+                    std::vector<Diagnostic>& errs) {
+  const Json* ob = ConfigAccess::Find(task, "objective");
+  if (!ob || !ob->is_object()) {
+    errs.push_back(doc.At(ob ? "/task/objective" : "/task",
+                          "a " + t.kind + " task needs an \"objective\": {\"metric\": \"sae\", \"reference\": ..., "
+                                          "\"output\": ...} or {\"signal\": \"block.port\"}"));
+    return;
+  }
+  ConfigAccess ca(doc, errs);
+  if (ob->contains("signal")) {
+    t.objective.metric = "signal";
+    if (!(*ob)["signal"].is_string()) {
+      ca.Wrong("/task/objective/signal", "a signal name \"block.port\"", (*ob)["signal"]);
+      return;
+    }
+    t.objective.signal = (*ob)["signal"].get<std::string>();
+    auto it = plan.signals.find(t.objective.signal);
+    if (it == plan.signals.end())
+      errs.push_back(doc.At("/task/objective/signal", "unknown signal '" + t.objective.signal + "'" +
+                                                          NearestHint(t.objective.signal, plan.signal_names)));
+    else
+      t.objective.signal_offset = it->second.offset, t.objective.signal_size = it->second.size;
+    return;
+  }
+  const size_t before = errs.size();
+  t.objective.metric = ca.String("/task/objective", *ob, "metric", "sae");
+  const auto& names = TrackingMetrics::MetricNames();
+  if (errs.size() == before && std::find(names.begin(), names.end(), t.objective.metric) == names.end())
+    errs.push_back(doc.At("/task/objective/metric", "unknown metric '" + t.objective.metric + "'" +
+                                                        NearestHint(t.objective.metric, names)));
+  try {
+    t.objective.pair = ResolveTracking(plan, doc, "/task/objective", *ob);
+  } catch (const ConfigError& e) {
+    errs.insert(errs.end(), e.diagnostics().begin(), e.diagnostics().end());
+  }
+}
+
+// An optimizer {"type": ..., "params": {...}} at ptr: its parameters checked against its
+// descriptor, then by the optimizer itself.
+void ParseOptimizer(const JsonDocument& doc, const PluginRegistry& registry, const std::string& ptr, const Json& oj,
+                    const OptimizerFactory*& factory, Json& params, std::vector<Diagnostic>& errs) {
+  if (oj.is_object() && oj.contains("type") && !oj["type"].is_string()) {
+    ConfigAccess(doc, errs).Wrong(ptr + "/type", "an optimizer's name", oj["type"]);
+    return;
+  }
+  if (!oj.is_object() || !oj.contains("type")) {
+    errs.push_back(doc.At(ptr, "an optimizer is {\"type\": ..., \"params\": {...}}" +
+                                   NearestHint("", registry.OptimizerNames())));
+    return;
+  }
+  std::string type = oj["type"].get<std::string>();
+  factory = registry.FindOptimizer(type);
+  if (!factory) {
+    std::string hint = NearestHint(type, registry.OptimizerNames());
+    if (registry.FindBlock(type)) hint = " ('" + type + "' is a block, not an optimizer)";
+    errs.push_back(doc.At(ptr + "/type", "unknown optimizer '" + type + "'" + hint));
+    return;
+  }
+  for (auto k = oj.begin(); k != oj.end(); ++k)
+    if (k.key() != "type" && k.key() != "params")
+      errs.push_back(doc.At(PointerJoin(ptr, k.key()), "unknown key '" + k.key() + "' in an optimizer (expected type, params)"));
+  const size_t before = errs.size();
+  params = ResolveParameters(doc, ptr + "/params", factory->descriptor, oj.value("params", Json()), errs);
+  if (errs.size() == before) CheckOptimizerConfigure(doc, ptr + "/params", *factory, params, errs);
+}
+
+// task.methods of a compare task: each a named optimizer, with component overrides and tunables.
+void ParseMethods(const JsonDocument& doc, const PluginRegistry& registry, const Json& task, TaskSpec& t,
+                  std::vector<Diagnostic>& errs) {
+  const Json* methods = ConfigAccess::Find(task, "methods");
+  if (!methods || !methods->is_array() || methods->empty()) {
+    errs.push_back(doc.At(methods ? "/task/methods" : "/task",
+                          "a compare task needs \"methods\": [{\"name\": ..., \"optimizer\": {...}}, ...]"));
+    return;
+  }
+  ConfigAccess ca(doc, errs);
+  for (size_t i = 0; i < methods->size(); ++i) {
+    const std::string mp = "/task/methods/" + std::to_string(i);
+    const Json& mj = (*methods)[i];
+    MethodSpec m;
+    if (!mj.is_object() || !mj.contains("optimizer")) {
+      errs.push_back(doc.At(mp, "a method is {\"name\": ..., \"optimizer\": {\"type\": ..., \"params\": {...}}}"));
+      continue;
+    }
+    for (auto k = mj.begin(); k != mj.end(); ++k)
+      if (std::find(kMethodKeys.begin(), kMethodKeys.end(), k.key()) == kMethodKeys.end())
+        errs.push_back(doc.At(PointerJoin(mp, k.key()), "unknown key '" + k.key() + "' in a method" +
+                                                           NearestHint(k.key(), kMethodKeys)));
+    ParseOptimizer(doc, registry, mp + "/optimizer", mj["optimizer"], m.optimizer, m.params, errs);
+    std::vector<Diagnostic> ignored;  // a wrong optimizer type is reported above
+    const std::string type = ConfigAccess(doc, ignored).String(mp + "/optimizer", mj["optimizer"], "type", "");
+    m.name = ca.String(mp, mj, "name", type.empty() ? "method " + std::to_string(i + 1) : type);
+    if (mj.contains("components")) {
+      if (mj["components"].is_object()) m.components = mj["components"];
+      else ca.Wrong(mp + "/components", "an object: component name -> {\"type\": ..., \"params\": {...}}", mj["components"]);
+    }
+    m.own_tunables = mj.contains("tunables");
+    for (auto& other : t.methods)
+      if (other.name == m.name) errs.push_back(doc.At(mp, "two methods are called '" + m.name + "'"));
+    t.methods.push_back(m);
+  }
+}
+
+// What a compare task adds: methods, runs, the reference method, the threshold; the budget is required.
+void ParseCompareKeys(const JsonDocument& doc, const PluginRegistry& registry, const Json& task, TaskSpec& t,
+                      std::vector<Diagnostic>& errs) {
+  ParseMethods(doc, registry, task, t, errs);
+  ConfigAccess ca(doc, errs);
+  if (const Json* r = ConfigAccess::Find(task, "runs")) {
+    if (!r->is_number_integer() || r->get<int64_t>() < 2 || r->get<int64_t>() > 1000000)
+      errs.push_back(doc.At("/task/runs", "task.runs must be a whole number >= 2, got " + Quoted(*r)));
+    else
+      t.runs = r->get<int>();
+  }
+  if (t.max_evaluations <= 0)
+    errs.push_back(doc.At("/task", "a compare task needs task.max_evaluations > 0: every method gets that same budget"));
+  const size_t before = errs.size();
+  t.reference = ca.String("/task", task, "reference", t.methods.empty() ? std::string() : t.methods.front().name);
+  bool found = false;
+  std::vector<std::string> names;
+  for (auto& m : t.methods) found = found || m.name == t.reference, names.push_back(m.name);
+  if (!found && !t.methods.empty() && errs.size() == before)
+    errs.push_back(doc.At("/task/reference", "unknown reference method '" + t.reference + "'" + NearestHint(t.reference, names)));
+  if (task.contains("threshold")) t.threshold = ca.Number("/task", task, "threshold", 0.0);
+}
+
 TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, PluginRegistry& registry, const RunOptions& ro) {
   std::vector<Diagnostic> errs;
   TaskSpec t;
-  const Json& root = doc.root();
-  Json task = root.value("task", Json::object());
-  t.kind = task.value("kind", "simulate");
-  if (t.kind != "simulate" && t.kind != "tune" && t.kind != "compare") {
+  const Json task = doc.root().value("task", Json::object());  // an object: the graph builder checked it
+  t.kind = ConfigAccess(doc, errs).String("/task", task, "kind", "simulate");
+  if (errs.empty() && t.kind != "simulate" && t.kind != "tune" && t.kind != "compare")
     errs.push_back(doc.At("/task/kind", "unknown task kind '" + t.kind + "'" + NearestHint(t.kind, {"simulate", "tune", "compare", "fit"})));
-    throw ConfigError(errs);
-  }
-  auto number = [&](const char* key, double def) {
-    if (!task.contains(key)) return def;
-    if (!task[key].is_number()) {
-      errs.push_back(doc.At(PointerJoin("/task", key), std::string("task.") + key + " must be a number"));
-      return def;
-    }
-    return task[key].get<double>();
-  };
-  if (task.contains("seed")) {
-    if (task["seed"].is_number_unsigned() || (task["seed"].is_number_integer() && task["seed"].get<int64_t>() >= 0))
-      t.seed = task["seed"].get<uint64_t>();
-    else
-      errs.push_back(doc.At("/task/seed", "task.seed must be a non-negative whole number"));
-  }
-  if (task.contains("threads") && !task["threads"].is_number_integer())
-    errs.push_back(doc.At("/task/threads", "task.threads must be a whole number (0 = every core)"));
-  else
-    t.threads = task.value("threads", 1);
-  t.max_evaluations = static_cast<int64_t>(number("max_evaluations", 0));
-  t.divergence_penalty = number("divergence_penalty", 1e6);
-  if (ro.seed) t.seed = *ro.seed;
-  if (ro.threads) t.threads = *ro.threads;
-  if (t.threads < 1) t.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-
+  if (!errs.empty()) throw ConfigError(errs);
+  ParseRunKeys(doc, task, ro, t, errs);
   const size_t errors_before_signals = errs.size();
-  if (task.contains("tracking")) {
-    const Json& tr = task["tracking"];
-    if (!tr.is_array()) errs.push_back(doc.At("/task/tracking", "task.tracking must be an array of {reference, output}"));
-    else
-      for (size_t i = 0; i < tr.size(); ++i) {
-        try {
-          t.tracking.push_back(ResolveTracking(plan, doc, "/task/tracking/" + std::to_string(i), tr[i]));
-        } catch (const ConfigError& e) {
-          errs.insert(errs.end(), e.diagnostics().begin(), e.diagnostics().end());
-        }
-      }
-  }
-
+  ParseTracking(doc, plan, task, t, errs);
   if (t.kind == "tune" || t.kind == "compare") {
-    // Objective.
-    if (!task.contains("objective") || !task["objective"].is_object()) {
-      errs.push_back(doc.At("/task", "a " + t.kind + " task needs an \"objective\": {\"metric\": \"sae\", \"reference\": ..., "
-                                     "\"output\": ...} or {\"signal\": \"block.port\"}"));
-    } else {
-      const Json& ob = task["objective"];
-      if (ob.contains("signal")) {
-        t.objective.metric = "signal";
-        t.objective.signal = ob["signal"].is_string() ? ob["signal"].get<std::string>() : "";
-        auto it = plan.signals.find(t.objective.signal);
-        if (it == plan.signals.end())
-          errs.push_back(doc.At("/task/objective/signal", "unknown signal '" + t.objective.signal + "'" +
-                                                              NearestHint(t.objective.signal, plan.signal_names)));
-        else
-          t.objective.signal_offset = it->second.offset, t.objective.signal_size = it->second.size;
-      } else {
-        t.objective.metric = ob.value("metric", "sae");
-        const auto& names = TrackingMetrics::MetricNames();
-        if (std::find(names.begin(), names.end(), t.objective.metric) == names.end())
-          errs.push_back(doc.At("/task/objective/metric", "unknown metric '" + t.objective.metric + "'" +
-                                                              NearestHint(t.objective.metric, names)));
-        try {
-          t.objective.pair = ResolveTracking(plan, doc, "/task/objective", ob);
-        } catch (const ConfigError& e) {
-          errs.insert(errs.end(), e.diagnostics().begin(), e.diagnostics().end());
-        }
-      }
-    }
+    ParseObjective(doc, plan, task, t, errs);
     // The graphs of a compare task re-resolve the objective and tracking: only once those are valid.
     const bool signals_ok = errs.size() == errors_before_signals;
-    // Optimizer(s).
-    auto parse_optimizer = [&](const std::string& ptr, const Json& oj, const OptimizerFactory*& factory, Json& params) {
-      if (!oj.is_object() || !oj.contains("type") || !oj["type"].is_string()) {
-        errs.push_back(doc.At(ptr, "an optimizer is {\"type\": ..., \"params\": {...}}" +
-                                       NearestHint("", registry.OptimizerNames())));
-        return;
-      }
-      std::string type = oj["type"].get<std::string>();
-      factory = registry.FindOptimizer(type);
-      if (!factory) {
-        std::string hint = NearestHint(type, registry.OptimizerNames());
-        if (registry.FindBlock(type)) hint = " ('" + type + "' is a block, not an optimizer)";
-        errs.push_back(doc.At(ptr + "/type", "unknown optimizer '" + type + "'" + hint));
-        return;
-      }
-      for (auto k = oj.begin(); k != oj.end(); ++k)
-        if (k.key() != "type" && k.key() != "params")
-          errs.push_back(doc.At(PointerJoin(ptr, k.key()), "unknown key '" + k.key() + "' in an optimizer (expected type, params)"));
-      params = ResolveParameters(doc, ptr + "/params", factory->descriptor, oj.value("params", Json()), errs);
-    };
     if (t.kind == "tune") {
       if (!task.contains("optimizer"))
         errs.push_back(doc.At("/task", "a tune task needs an \"optimizer\": {\"type\": ..., \"params\": {...}}" +
                                            NearestHint("", registry.OptimizerNames())));
       else
-        parse_optimizer("/task/optimizer", task["optimizer"], t.optimizer, t.optimizer_params);
-    } else {  // compare
-      const Json methods = task.value("methods", Json());
-      if (!methods.is_array() || methods.empty())
-        errs.push_back(doc.At("/task", "a compare task needs \"methods\": [{\"name\": ..., \"optimizer\": {...}}, ...]"));
-      else
-        for (size_t i = 0; i < methods.size(); ++i) {
-          const std::string mp = "/task/methods/" + std::to_string(i);
-          MethodSpec m;
-          if (!methods[i].is_object() || !methods[i].contains("optimizer")) {
-            errs.push_back(doc.At(mp, "a method is {\"name\": ..., \"optimizer\": {\"type\": ..., \"params\": {...}}}"));
-            continue;
-          }
-          for (auto k = methods[i].begin(); k != methods[i].end(); ++k)
-            if (std::find(kMethodKeys.begin(), kMethodKeys.end(), k.key()) == kMethodKeys.end())
-              errs.push_back(doc.At(PointerJoin(mp, k.key()), "unknown key '" + k.key() + "' in a method" +
-                                                                 NearestHint(k.key(), kMethodKeys)));
-          parse_optimizer(mp + "/optimizer", methods[i]["optimizer"], m.optimizer, m.params);
-          m.name = methods[i].value("name", methods[i]["optimizer"].value("type", "method " + std::to_string(i + 1)));
-          if (methods[i].contains("components")) m.components = methods[i]["components"];
-          m.own_tunables = methods[i].contains("tunables");
-          for (auto& other : t.methods)
-            if (other.name == m.name) errs.push_back(doc.At(mp, "two methods are called '" + m.name + "'"));
-          t.methods.push_back(m);
-        }
-      if (task.contains("runs") && (!task["runs"].is_number_integer() || task["runs"].get<int>() < 2))
-        errs.push_back(doc.At("/task/runs", "task.runs must be a whole number >= 2"));
-      else
-        t.runs = task.value("runs", 20);
-      if (t.max_evaluations <= 0)
-        errs.push_back(doc.At("/task", "a compare task needs task.max_evaluations > 0: every method gets that same budget"));
-      t.reference = task.value("reference", t.methods.empty() ? std::string() : t.methods.front().name);
-      bool found = false;
-      std::vector<std::string> names;
-      for (auto& m : t.methods) found = found || m.name == t.reference, names.push_back(m.name);
-      if (!found && !t.methods.empty())
-        errs.push_back(doc.At("/task/reference", "unknown reference method '" + t.reference + "'" + NearestHint(t.reference, names)));
-      if (task.contains("threshold")) {
-        if (!task["threshold"].is_number()) errs.push_back(doc.At("/task/threshold", "task.threshold must be a number"));
-        else t.threshold = task["threshold"].get<double>();
-      }
+        ParseOptimizer(doc, registry, "/task/optimizer", task["optimizer"], t.optimizer, t.optimizer_params, errs);
+      if (plan.tunables.empty())
+        errs.push_back(doc.At("/task", "nothing to tune: no component declares a tunable parameter (or task.tunables "
+                                       "excluded them all)"));
+    } else {
+      ParseCompareKeys(doc, registry, task, t, errs);
     }
-    if (plan.tunables.empty() && t.kind == "tune")
-      errs.push_back(doc.At("/task", "nothing to tune: no component declares a tunable parameter (or task.tunables "
-                                     "excluded them all)"));
     // (Each method's graph is looked up by its index in task.methods: only when every method parsed.)
     const bool methods_ok = t.kind == "compare" && task.contains("methods") && task["methods"].is_array() &&
                             t.methods.size() == task["methods"].size();
@@ -560,31 +622,54 @@ double PenalisedFitness(const Outcome& o, double fitness, const Plan& plan, doub
   return penalty * (2.0 - frac);
 }
 
-Experiment LoadExperiment(const std::string& path, const RunOptions& ro, PluginRegistry& registry) {
-  Experiment e{JsonDocument::Load(path), Plan{}, TaskSpec{}, FitSpec{}};
+namespace {
+
+// The plugins' own checks of every graph the task flies (the baselines' are made where they load).
+void CheckConfigures(const Experiment& e, std::vector<Diagnostic>& errs) {
+  std::set<std::string> seen;
+  CheckBlocksConfigure(e.doc, e.plan, "", seen, errs);
+  for (const MethodSpec& m : e.task.methods)
+    if (m.graph.plan) CheckBlocksConfigure(e.doc, *m.graph.plan, "method '" + m.name + "'", seen, errs);
+  for (const EvaluationSpec& ev : e.task.also_evaluate)
+    for (const FlightGraph& g : ev.graphs) CheckBlocksConfigure(e.doc, *g.plan, "also_evaluate '" + ev.name + "'", seen, errs);
+}
+
+void LoadInto(Experiment& e, const std::string& path, const RunOptions& ro, PluginRegistry& registry) {
   for (auto& s : ro.overrides) ApplyOverride(e.doc.root(), s);
   const Json& root = e.doc.root();
-  if (root.is_object() && root.contains("task") && root["task"].is_object() && root["task"].value("kind", "") == "fit") {
+  std::vector<Diagnostic> errs;
+  const Json* task = ConfigAccess::Find(root, "task");
+  const Json* kind = task ? ConfigAccess::Find(*task, "kind") : nullptr;
+  if (kind && kind->is_string() && kind->get<std::string>() == "fit") {
     e.task.kind = "fit";
     e.fit = ParseFit(e.doc, ro);
-    e.plan.name = root.value("name", boost::filesystem::path(path).stem().string());
+    e.plan.name = ConfigAccess(e.doc, errs).String("", root, "name", boost::filesystem::path(path).stem().string());
+    if (!errs.empty()) throw ConfigError(errs);
     e.plan.resolved = root;
-    return e;
+    return;
   }
   LoadPluginsFor(e.doc, registry);
+  JsonDocument graph_doc = e.doc;  // the graph builder checks every task key but the compare-only ones
+  const Json compare_only = StripCompareOnly(graph_doc.root());
+  e.plan = GraphBuilder(graph_doc, registry).Build();
+  for (auto it = compare_only.begin(); it != compare_only.end(); ++it) e.plan.resolved["task"][it.key()] = it.value();
+  e.task = ParseTask(e.doc, e.plan, registry, ro);
+  CheckConfigures(e, errs);
+  if (!errs.empty()) throw ConfigError(errs);
+}
+
+}  // namespace
+
+Experiment LoadExperiment(const std::string& path, const RunOptions& ro, PluginRegistry& registry) {
+  Experiment e{JsonDocument::Load(path), Plan{}, TaskSpec{}, FitSpec{}};
   try {
-    JsonDocument graph_doc = e.doc;  // the graph builder checks every task key but the compare-only ones
-    const Json compare_only = StripCompareOnly(graph_doc.root());
-    e.plan = GraphBuilder(graph_doc, registry).Build();
-    for (auto it = compare_only.begin(); it != compare_only.end(); ++it) e.plan.resolved["task"][it.key()] = it.value();
-    e.task = ParseTask(e.doc, e.plan, registry, ro);
-  } catch (const nlohmann::json::exception& err) {
-    // A value of the wrong JSON type where the checks above expect another.
-    std::string what = err.what();
-    auto pos = what.find("] ");
-    throw ConfigError({Diagnostic{e.doc.file(), 0, 0, "a value has the wrong type: " +
-                                                          (pos == std::string::npos ? what : what.substr(pos + 2))}});
+    LoadInto(e, path, ro, registry);
+  } catch (const nlohmann::json::exception&) {
+    // Every value is read through a type check; this is the net under a check still missing.
+    throw ConfigError({Diagnostic{e.doc.file(), 0, 0, "a value has the wrong type (no check names it yet: please "
+                                                      "report this config)"}});
   }
+  if (e.task.kind == "fit") return e;
   Json& task = e.plan.resolved["task"];
   task["kind"] = e.task.kind;
   task["seed"] = e.task.seed;

@@ -9,6 +9,8 @@
 #include <boost/graph/strong_components.hpp>
 #include <boost/graph/topological_sort.hpp>
 
+#include "config_access.hpp"
+
 namespace cicada::runtime {
 
 namespace {
@@ -142,7 +144,10 @@ Json GraphBuilder::ResolveParams(const std::string& ptr, const Descriptor& d, co
 void GraphBuilder::BuildComponents(Plan& plan) {
   const Json& root = doc_.root();
   if (!root.contains("components") || !root["components"].is_object() || root["components"].empty()) {
-    Error("", "the config needs a non-empty \"components\" object");
+    Error(root.contains("components") ? "/components" : "",
+          "the config needs a non-empty \"components\" object: component name -> {\"type\": ..., \"params\": {...}}" +
+              (root.contains("components") && !root["components"].is_object() ? ", got " + Quoted(root["components"])
+                                                                                : std::string()));
     return;
   }
   for (auto it = root["components"].begin(); it != root["components"].end(); ++it) {
@@ -160,6 +165,7 @@ void GraphBuilder::BuildComponents(Plan& plan) {
       if (std::find(kComponentKeys.begin(), kComponentKeys.end(), k.key()) == kComponentKeys.end())
         Error(PointerJoin(cptr, k.key()), "unknown key '" + k.key() + "' in component '" + it.key() +
                                               "'" + NearestHint(k.key(), kComponentKeys));
+    ConfigAccess(doc_, errors_).String(cptr, c, "doc", "");
     const std::string type = c["type"].get<std::string>();
     const BlockFactory* f = registry_.FindBlock(type);
     if (!f) {
@@ -259,8 +265,11 @@ void GraphBuilder::BuildConnections(Plan& plan) {
       from_s = Trim(s.substr(0, arrow));
       to_s = Trim(s.substr(arrow + 2));
     } else if (conns[ci].is_object() && conns[ci].contains("from") && conns[ci].contains("to")) {
-      from_s = conns[ci]["from"].get<std::string>();
-      to_s = conns[ci]["to"].get<std::string>();
+      ConfigAccess ca(doc_, errors_);
+      const size_t before = errors_.size();
+      from_s = ca.String(ptr, conns[ci], "from", "");
+      to_s = ca.String(ptr, conns[ci], "to", "");
+      if (errors_.size() != before) continue;
     } else {
       Error(ptr, "a connection is a string \"a.out -> b.in\" or an object {\"from\", \"to\"}");
       continue;
@@ -397,6 +406,9 @@ void GraphBuilder::BuildSimulation(Plan& plan) {
   plan.rtol = num("rtol", 1e-6, false);
   plan.atol = num("atol", 1e-8, false);
   plan.max_step = num("max_step", 0.0, false);
+  if (plan.rtol < 0) Error("/simulation/rtol", "simulation.rtol must not be negative");
+  if (plan.atol < 0) Error("/simulation/atol", "simulation.atol must not be negative");
+  if (plan.max_step < 0) Error("/simulation/max_step", "simulation.max_step must not be negative (0 = no limit)");
   if (!(plan.dt > 0)) Error("/simulation/dt", "simulation.dt must be positive");
   if (!(plan.t_end > plan.t0)) Error("/simulation/t_end", "simulation.t_end must be after t0");
   if (plan.dt > 0 && plan.t_end > plan.t0) {
@@ -418,7 +430,7 @@ void GraphBuilder::BuildSimulation(Plan& plan) {
       b.period_steps = static_cast<int>(m);
   }
   // The integrator: asked for, or the stiffest any continuous block prefers.
-  std::string integ = sim.value("integrator", "auto");
+  std::string integ = ConfigAccess(doc_, errors_).String("/simulation", sim, "integrator", "auto");
   const std::vector<std::string> known = {"auto", "cvode", "arkode", "rk4"};
   if (std::find(known.begin(), known.end(), integ) == known.end()) {
     Error("/simulation/integrator", "unknown integrator '" + integ + "'" + NearestHint(integ, known));
@@ -448,7 +460,12 @@ void GraphBuilder::BuildSimulation(Plan& plan) {
     if (!sim["log"].is_array()) Error("/simulation/log", "simulation.log must be an array of \"block.port\"");
     else
       for (size_t i = 0; i < sim["log"].size(); ++i) {
-        std::string s = sim["log"][i].is_string() ? sim["log"][i].get<std::string>() : "";
+        if (!sim["log"][i].is_string()) {
+          ConfigAccess(doc_, errors_).Wrong("/simulation/log/" + std::to_string(i), "a signal name \"block.port\"",
+                                            sim["log"][i]);
+          continue;
+        }
+        std::string s = sim["log"][i].get<std::string>();
         if (!plan.signals.count(s))
           Error("/simulation/log/" + std::to_string(i), "unknown signal '" + s + "'" + NearestHint(s, plan.signal_names));
         else plan.logged.push_back(s);
@@ -535,26 +552,34 @@ void GraphBuilder::BuildTunables(Plan& plan) {
       Error(ptr, "unknown tunable '" + n + "'" + NearestHint(n, all_names));
     return -1;
   };
-  std::vector<bool> keep(all.size(), true);
-  if (spec.contains("only")) {
-    std::fill(keep.begin(), keep.end(), false);
-    for (size_t i = 0; i < spec["only"].size(); ++i) {
-      int k = check_name(tptr + "/only/" + std::to_string(i), spec["only"][i].get<std::string>());
-      if (k >= 0) keep[k] = true;
+  ConfigAccess ca(doc_, errors_);
+  // The names listed in only / exclude, each checked; -1 for those that name no tunable.
+  auto listed = [&](const char* key) {
+    std::vector<int> ks;
+    const Json& list = ca.Array(tptr, spec, key);
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string ip = PointerJoin(tptr, key) + "/" + std::to_string(i);
+      if (!list[i].is_string()) ca.Wrong(ip, "a tunable's name", list[i]);
+      else ks.push_back(check_name(ip, list[i].get<std::string>()));
     }
+    return ks;
+  };
+  std::vector<bool> keep(all.size(), !spec.contains("only"));
+  for (int k : listed("only"))
+    if (k >= 0) keep[k] = true;
+  for (int k : listed("exclude"))
+    if (k >= 0) keep[k] = false;
+  const Json& groups = ca.Object(tptr, spec, "groups");
+  for (auto it = groups.begin(); it != groups.end(); ++it) {
+    const std::string gp = PointerJoin(tptr + "/groups", it.key());
+    int k = check_name(gp, it.key());
+    if (k < 0) continue;
+    if (!it.value().is_string()) ca.Wrong(gp, "a group name", it.value());
+    else all[k].group_name = it.value().get<std::string>();
   }
-  if (spec.contains("exclude"))
-    for (size_t i = 0; i < spec["exclude"].size(); ++i) {
-      int k = check_name(tptr + "/exclude/" + std::to_string(i), spec["exclude"][i].get<std::string>());
-      if (k >= 0) keep[k] = false;
-    }
-  if (spec.contains("groups"))
-    for (auto it = spec["groups"].begin(); it != spec["groups"].end(); ++it) {
-      int k = check_name(PointerJoin(tptr + "/groups", it.key()), it.key());
-      if (k >= 0) all[k].group_name = it.value().get<std::string>();
-    }
-  if (spec.contains("bounds"))
-    for (auto it = spec["bounds"].begin(); it != spec["bounds"].end(); ++it) {
+  std::vector<std::string> bounds_at(all.size(), tptr);
+  const Json& bounds = ca.Object(tptr, spec, "bounds");
+  for (auto it = bounds.begin(); it != bounds.end(); ++it) {
       const std::string bp = PointerJoin(tptr + "/bounds", it.key());
       int k = check_name(bp, it.key());
       if (k < 0) continue;
@@ -571,13 +596,21 @@ void GraphBuilder::BuildTunables(Plan& plan) {
       }
       all[k].lo = lo;
       all[k].hi = hi;
-    }
+      bounds_at[k] = bp;
+  }
+  // Only a tuning task searches the space; a simulation has no use for the bounds.
+  std::vector<Diagnostic> ignored;  // task.kind's type is ParseTask's to report
+  const std::string kind = ConfigAccess(doc_, ignored).String("/task", task, "kind", "simulate");
+  const bool searched = kind == "tune" || kind == "compare";
   for (size_t i = 0; i < all.size(); ++i) {
     if (!keep[i]) continue;
     if (!std::isfinite(all[i].lo) || !std::isfinite(all[i].hi)) {
-      // Only a tuning task searches the space; a simulation has no use for the bounds.
-      if (task.is_object() && (task.value("kind", "simulate") == "tune" || task.value("kind", "simulate") == "compare"))
-        Error(tptr, "tunable '" + all[i].name + "' has unbounded limits; give task.tunables.bounds for it");
+      if (searched) Error(tptr, "tunable '" + all[i].name + "' has unbounded limits; give task.tunables.bounds for it");
+      continue;
+    }
+    if (searched && all[i].integer && std::ceil(all[i].lo) > std::floor(all[i].hi)) {
+      Error(bounds_at[i], "tunable '" + all[i].name + "' takes whole numbers, but its bounds [" + Json(all[i].lo).dump() +
+                              ", " + Json(all[i].hi).dump() + "] hold none");
       continue;
     }
     auto g = std::find(plan.group_names.begin(), plan.group_names.end(), all[i].group_name);
@@ -601,7 +634,9 @@ Plan GraphBuilder::Build() {
         if (std::find(kTaskKeys.begin(), kTaskKeys.end(), k.key()) == kTaskKeys.end())
           Error(PointerJoin("/task", k.key()), "unknown key '" + k.key() + "' in task" + NearestHint(k.key(), kTaskKeys));
   }
-  plan.name = root.value("name", boost::filesystem::path(doc_.file()).stem().string());
+  ConfigAccess ca(doc_, errors_);
+  plan.name = ca.String("", root, "name", boost::filesystem::path(doc_.file()).stem().string());
+  ca.String("", root, "description", "");
   BuildComponents(plan);
   BuildConnections(plan);
   if (errors_.empty()) BuildOrder(plan);
@@ -649,7 +684,8 @@ void LoadPluginsFor(const JsonDocument& doc, PluginRegistry& registry) {
 static size_t ParseIndex(const std::string& key, const std::string& path) {
   if (key.empty() || key.find_first_not_of("0123456789") != std::string::npos)
     throw ConfigError("--set: '" + key + "' in '" + path + "' indexes an array, so it must be a number");
-  return std::stoul(key);
+  if (key.size() > 9) throw ConfigError("--set: index " + key + " out of range in '" + path + "'");
+  return std::stoul(key);  // digits only, fewer than ten: cannot throw
 }
 
 void ApplyOverride(Json& root, const std::string& assignment) {
@@ -657,12 +693,8 @@ void ApplyOverride(Json& root, const std::string& assignment) {
   if (eq == std::string::npos || eq == 0)
     throw ConfigError("--set expects path=value (e.g. components.pid.params.kp=0.5), got '" + assignment + "'");
   std::string path = assignment.substr(0, eq), value = assignment.substr(eq + 1);
-  Json v;
-  try {
-    v = Json::parse(value);
-  } catch (...) {
-    v = value;  // a bare word is a string
-  }
+  // JSON, held to the config's rules (no duplicate keys, the depth limit); else a bare word: a string.
+  const Json v = Json::accept(value) ? JsonDocument::Parse(value, "--set " + path).root() : Json(value);
   Json* node = &root;
   size_t start = 0;
   while (true) {
@@ -674,8 +706,10 @@ void ApplyOverride(Json& root, const std::string& assignment) {
         size_t idx = ParseIndex(key, path);
         if (idx >= node->size()) throw ConfigError("--set: index " + key + " out of range in '" + path + "'");
         (*node)[idx] = v;
-      } else {
+      } else if (node->is_object() || node->is_null()) {
         (*node)[key] = v;
+      } else {
+        throw ConfigError("--set: '" + path + "' sets a key in a " + std::string(node->type_name()) + ", not an object");
       }
       return;
     }

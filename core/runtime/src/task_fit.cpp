@@ -15,6 +15,7 @@
 #include "cicada/numerics/fuzzy_means.hpp"
 #include "cicada/runtime/csv.hpp"
 #include "cicada/runtime/plots.hpp"
+#include "config_access.hpp"
 #include "task_support.hpp"
 
 namespace cicada::runtime {
@@ -32,7 +33,11 @@ std::vector<int> Columns(const JsonDocument& doc, const std::string& ptr, const 
     return cols;
   }
   for (size_t i = 0; i < names.size(); ++i) {
-    std::string n = names[i].is_string() ? names[i].get<std::string>() : names[i].dump();
+    if (!names[i].is_string()) {
+      ConfigAccess(doc, errs).Wrong(ptr + "/" + std::to_string(i), "a column name of " + data, names[i]);
+      continue;
+    }
+    const std::string n = names[i].get<std::string>();
     auto it = std::find(t.header.begin(), t.header.end(), n);
     if (it == t.header.end())
       errs.push_back(doc.At(ptr + "/" + std::to_string(i), "no column '" + n + "' in " + data + NearestHint(n, t.header)));
@@ -59,7 +64,9 @@ Json Vec(const Eigen::VectorXd& v) {
 
 FitSpec ParseFit(const JsonDocument& doc, const RunOptions& ro) {
   std::vector<Diagnostic> errs;
+  ConfigAccess ca(doc, errs);
   const Json& root = doc.root();
+  ca.String("", root, "description", "");
   for (auto k = root.begin(); k != root.end(); ++k)
     if (k.key() != "name" && k.key() != "description" && k.key() != "task")
       errs.push_back(doc.At(PointerJoin("", k.key()), "a fit experiment has only name, description and task; unknown key '" +
@@ -87,30 +94,37 @@ FitSpec ParseFit(const JsonDocument& doc, const RunOptions& ro) {
   f.output_columns = Columns(doc, "/task/outputs", task.value("outputs", Json()), table, f.data, errs);
   for (int c : f.input_columns) f.input_names.push_back(table.header[c]);
   for (int c : f.output_columns) f.output_names.push_back(table.header[c]);
-  Json range = task.value("s_range", Json::array({4, 50}));
+  const Json* given_range = ConfigAccess::Find(task, "s_range");
+  const Json range = given_range ? *given_range : Json::array({4, 50});
   if (!range.is_array() || range.size() != 2 || !range[0].is_number_integer() || !range[1].is_number_integer() ||
       range[0].get<int>() < 2 || range[1].get<int>() < range[0].get<int>())
     errs.push_back(doc.At("/task/s_range", "s_range is [s_min, s_max] with 2 <= s_min <= s_max"));
   else
     f.options.s_min = range[0].get<int>(), f.options.s_max = range[1].get<int>();
-  Json split = task.value("split", Json::object());
+  const Json& split = ca.Object("/task", task, "split");
   for (auto k = split.begin(); k != split.end(); ++k)
     if (std::find(kSplitKeys.begin(), kSplitKeys.end(), k.key()) == kSplitKeys.end())
       errs.push_back(doc.At(PointerJoin("/task/split", k.key()), "unknown key '" + k.key() + "' in task.split" + NearestHint(k.key(), kSplitKeys)));
-  f.options.train_fraction = split.value("train", 0.5);
-  f.options.validation_fraction = split.value("validation", 0.25);
-  if (!(f.options.train_fraction > 0 && f.options.validation_fraction > 0 &&
+  const size_t before_split = errs.size();
+  f.options.train_fraction = ca.Number("/task/split", split, "train", 0.5);
+  f.options.validation_fraction = ca.Number("/task/split", split, "validation", 0.25);
+  if (errs.size() == before_split && !(f.options.train_fraction > 0 && f.options.validation_fraction > 0 &&
         f.options.train_fraction + f.options.validation_fraction <= 1))
     errs.push_back(doc.At("/task/split", "train and validation fractions must be positive and add up to at most 1"));
-  std::string mode = split.value("mode", "shuffled");
-  if (mode != "shuffled" && mode != "contiguous")
+  const size_t before_mode = errs.size();
+  std::string mode = ca.String("/task/split", split, "mode", "shuffled");
+  if (errs.size() == before_mode && mode != "shuffled" && mode != "contiguous")
     errs.push_back(doc.At("/task/split/mode", "split mode is \"shuffled\" or \"contiguous\""));
   f.options.split = mode == "contiguous" ? numerics::SplitMode::Contiguous : numerics::SplitMode::Shuffled;
-  f.options.seed = split.value("seed", 1);
-  std::string metric = task.value("metric", "rmse");
-  if (metric != "rmse" && metric != "mae") errs.push_back(doc.At("/task/metric", "metric is \"rmse\" or \"mae\""));
+  const int64_t seed = ca.Integer("/task/split", split, "seed", 1);
+  if (seed < 0) errs.push_back(doc.At("/task/split/seed", "task.split.seed must be a non-negative whole number"));
+  f.options.seed = static_cast<uint64_t>(std::max<int64_t>(seed, 0));
+  const size_t before_metric = errs.size();
+  std::string metric = ca.String("/task", task, "metric", "rmse");
+  if (errs.size() == before_metric && metric != "rmse" && metric != "mae") errs.push_back(doc.At("/task/metric", "metric is \"rmse\" or \"mae\""));
   f.options.metric = metric == "mae" ? numerics::SelectionMetric::Mae : numerics::SelectionMetric::Rmse;
-  f.options.threads = ro.threads ? std::max(1, *ro.threads) : task.value("threads", 1);
+  const int64_t threads = ca.Integer("/task", task, "threads", 1);
+  f.options.threads = WorkerThreads(ro.threads ? *ro.threads : threads, ro.threads ? "--threads" : "task.threads");
   if (!errs.empty()) throw ConfigError(errs);
   f.x = Take(table, f.input_columns);
   f.y = Take(table, f.output_columns);

@@ -1,6 +1,7 @@
 // Private: pieces the tasks share (recording a run, writing it, evaluating a candidate).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +15,11 @@
 namespace cicada::runtime {
 
 Json OutcomeJson(const Outcome& o);
+
+// The worker threads for `requested` (named `source` in the message): < 1 = every core; more than
+// the hardware has = the hardware's count, with a one-line warning on stderr (threads beyond the
+// cores only contend: 10000 on 2 cores ran 25 times longer than 2).
+int WorkerThreads(int64_t requested, const std::string& source);
 
 // One simulation with given tunable values (or the configured ones), recording the logged
 // signals and the tracking metrics (the task's pairs, plus the objective's).

@@ -1,0 +1,110 @@
+#include "config_access.hpp"
+
+#include <cmath>
+
+namespace cicada::runtime {
+
+std::string KeyName(const std::string& pointer) {
+  std::string name;
+  size_t start = 1;
+  while (start <= pointer.size() && !pointer.empty()) {
+    const size_t slash = pointer.find('/', start);
+    std::string token = pointer.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
+    std::string raw;
+    for (size_t i = 0; i < token.size(); ++i) {
+      if (token[i] == '~' && i + 1 < token.size()) raw += token[++i] == '1' ? '/' : '~';
+      else raw += token[i];
+    }
+    const bool index = !raw.empty() && raw.find_first_not_of("0123456789") == std::string::npos;
+    name += index ? "[" + raw + "]" : (name.empty() ? "" : ".") + raw;
+    if (slash == std::string::npos) break;
+    start = slash + 1;
+  }
+  return name.empty() ? "the config" : name;
+}
+
+std::string Quoted(const Json& v) {
+  if (v.is_object()) return "an object";
+  if (v.is_array()) return "an array";
+  std::string s = v.dump(-1, ' ', false, Json::error_handler_t::replace);
+  return s.size() > 40 ? s.substr(0, 37) + "..." : s;
+}
+
+const Json* ConfigAccess::Find(const Json& obj, const std::string& key) {
+  if (!obj.is_object()) return nullptr;
+  auto it = obj.find(key);
+  return it == obj.end() ? nullptr : &*it;
+}
+
+void ConfigAccess::Wrong(const std::string& ptr, const std::string& what, const Json& got) {
+  Error(ptr, KeyName(ptr) + " must be " + what + ", got " + Quoted(got));
+}
+
+std::string ConfigAccess::String(const std::string& ptr, const Json& obj, const std::string& key,
+                                 const std::string& def) {
+  const Json* v = Find(obj, key);
+  if (!v) return def;
+  if (!v->is_string()) {
+    Wrong(PointerJoin(ptr, key), "a string", *v);
+    return def;
+  }
+  return v->get<std::string>();
+}
+
+double ConfigAccess::Number(const std::string& ptr, const Json& obj, const std::string& key, double def) {
+  const Json* v = Find(obj, key);
+  if (!v) return def;
+  if (!v->is_number()) {
+    Wrong(PointerJoin(ptr, key), "a number", *v);
+    return def;
+  }
+  return v->get<double>();
+}
+
+int64_t ConfigAccess::Integer(const std::string& ptr, const Json& obj, const std::string& key, int64_t def) {
+  const Json* v = Find(obj, key);
+  if (!v) return def;
+  // 3.0 is a whole number too; beyond int64 is not a count anyone means.
+  const bool whole = v->is_number_integer() ||
+                     (v->is_number_float() && std::floor(v->get<double>()) == v->get<double>() &&
+                      std::fabs(v->get<double>()) < 9.2e18);
+  if (!whole || (v->is_number_unsigned() && v->get<uint64_t>() > static_cast<uint64_t>(INT64_MAX))) {
+    Wrong(PointerJoin(ptr, key), "a whole number", *v);
+    return def;
+  }
+  return v->is_number_float() ? static_cast<int64_t>(v->get<double>()) : v->get<int64_t>();
+}
+
+bool ConfigAccess::Boolean(const std::string& ptr, const Json& obj, const std::string& key, bool def) {
+  const Json* v = Find(obj, key);
+  if (!v) return def;
+  if (!v->is_boolean()) {
+    Wrong(PointerJoin(ptr, key), "true or false", *v);
+    return def;
+  }
+  return v->get<bool>();
+}
+
+const Json& ConfigAccess::Object(const std::string& ptr, const Json& obj, const std::string& key) {
+  static const Json empty = Json::object();
+  const Json* v = Find(obj, key);
+  if (!v) return empty;
+  if (!v->is_object()) {
+    Wrong(PointerJoin(ptr, key), "an object", *v);
+    return empty;
+  }
+  return *v;
+}
+
+const Json& ConfigAccess::Array(const std::string& ptr, const Json& obj, const std::string& key) {
+  static const Json empty = Json::array();
+  const Json* v = Find(obj, key);
+  if (!v) return empty;
+  if (!v->is_array()) {
+    Wrong(PointerJoin(ptr, key), "an array", *v);
+    return empty;
+  }
+  return *v;
+}
+
+}  // namespace cicada::runtime
