@@ -182,6 +182,11 @@ int main(int argc, char** argv) {
   } catch (const RunError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kRunFailed;
+  } catch (const nlohmann::json::exception&) {
+    // Values are type-checked where they are read; this is the net under a check still missing,
+    // so that the library's own text never reaches the user.
+    std::cerr << "error: a value has the wrong type (no check names it yet: please report the command)\n";
+    return kBadInput;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kRunFailed;

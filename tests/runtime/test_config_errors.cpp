@@ -433,4 +433,8 @@ TEST_CASE("cli: malformed --params of simulate-plant gives a position, not the l
     CHECK(r.output.find("--params:1:") != std::string::npos);
     CHECK_FALSE(HasLibraryText(r.output));
   }
+  // A value of the wrong type that no check names yet still shows no library text.
+  CommandResult r = Cli("simulate-plant narx --input '" + dir + "/u.csv' --out '" + dir + "/y.csv' --params '{\"dt\": \"x\"}'");
+  CHECK(r.status == 2);
+  CHECK_FALSE(HasLibraryText(r.output));
 }
