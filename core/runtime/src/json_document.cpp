@@ -135,7 +135,10 @@ class Reader {
   // Puts a value in its place; returns it, or null after a duplicate key.
   Json* Insert(Json v, const Place& p) {
     const size_t node = positions.size();
-    positions.push_back(Position{p.line, p.col});
+    Position at;
+    at.line = p.line;
+    at.column = p.col;
+    positions.push_back(std::move(at));
     if (stack_.empty()) {
       root = std::move(v);
       return &root;
