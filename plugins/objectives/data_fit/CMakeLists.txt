@@ -1,0 +1,1 @@
+cicada_add_plugin(data_fit SOURCES data_fit.cpp LIBRARIES cicada::numerics)

@@ -1,0 +1,142 @@
+// Fit to recorded data, thesis eq. (23), as an objective block: input y (a plant's measured
+// signals), data read from a CSV at configure. At every major step whose time equals a data row's
+// time stamp (within time_tolerance) it adds sum_i w_i (d_i - y_i)^2; output J is that sum over
+// the matched rows divided by the number of values compared (rows x signals). A tune minimises
+// it with objective {"signal": "<block>.J"}. docs/data-fit.md.
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <cicada/plugin.hpp>
+
+#include "cicada/numerics/table.hpp"
+
+namespace num = cicada::numerics;
+
+class DataFit : public cicada::Objective {
+ public:
+  static constexpr const char* kName = "data_fit";
+
+  static void Declare(cicada::Spec<DataFit>& s) {
+    s.Summary("Mean squared error between an input and columns of a CSV, at the data's time stamps (eq. 23)");
+    s.Input("y", "n_signals").Doc("the simulated signals, in the order of 'columns'");
+    s.Output("J").DependsOn({"y"}).Doc("sum_k sum_i w_i (d_ki - y_ki)^2 / (matched rows x n_signals); 0 before any match");
+    s.Output("matched").DependsOn({"y"}).Doc("number of data rows matched so far");
+    s.String("file", &DataFit::file_, "").Doc("CSV: a header row of column names, then rows of numbers");
+    s.String("time_column", &DataFit::time_column_, "").Doc("name of the time column; empty = the first column");
+    s.String("columns", &DataFit::columns_text_, "")
+        .Doc("comma-separated data column names compared with y[0], y[1], ...; empty = every column except the time");
+    s.Integer("n_signals", &DataFit::n_signals_, 1).Bounds(1, 100000).Structural()
+        .Doc("size of y: the number of columns compared");
+    s.String("normalisation", &DataFit::normalisation_, "none").Choices({"none", "weights", "range", "variance"})
+        .Doc("w_i: none = 1; weights = the 'weights' vector; range = 1/(max-min)^2 and variance = 1/var "
+             "of data column i over all its rows");
+    s.RealVector("weights", &DataFit::weights_, "n_signals", 1.0).Bounds(0, 1e300)
+        .Doc("per-signal weights, used with normalisation = weights");
+    s.Real("time_tolerance", &DataFit::tolerance_, 1e-9).Bounds(0, 1e300)
+        .Doc("a major step at t matches a data row when |t - t_row| <= this (time unit of the simulation)");
+    s.Real("sample_time", &DataFit::sample_time_, 1.0).Bounds(1e-300, 1e300)
+        .Doc("period at which the block looks for a matching row: the simulation's dt (or a multiple of it)");
+    s.SampleTime("sample_time");
+  }
+
+  void DoConfigure() override {
+    if (file_.empty()) throw std::invalid_argument("parameter 'file' is empty: name a CSV file");
+    const num::NumericTable table = num::ReadNumericTable(file_);
+    if (table.header.empty() || table.rows.empty()) throw std::invalid_argument(file_ + ": no data rows");
+    const std::string time = time_column_.empty() ? table.header.front() : time_column_;
+    std::vector<std::string> cols = Names();
+    if (cols.empty())
+      for (auto& h : table.header)
+        if (h != time) cols.push_back(h);
+    if (static_cast<int>(cols.size()) != n_signals_)
+      throw std::invalid_argument("parameters 'columns' and 'n_signals': " + std::to_string(cols.size()) +
+                                  " column(s) chosen from " + file_ + ", but n_signals = " + std::to_string(n_signals_));
+    // The player checks what we need too: the columns exist, the time increases (file, row, column).
+    num::TablePlayer(table, time, cols, num::Interpolation::kZeroOrderHold, false);
+    time_.clear();
+    data_.clear();
+    const int tc = table.Find(time);
+    std::vector<int> ci;
+    for (auto& c : cols) ci.push_back(table.Find(c));
+    for (auto& row : table.rows) {
+      time_.push_back(row[tc]);
+      for (int c : ci) data_.push_back(row[c]);
+    }
+    w_ = Weights(cols);
+  }
+
+  void DoInit(double, double*) override { DoReset(); }
+  void DoReset() override {
+    next_ = 0;
+    sum_ = 0;
+    rows_ = 0;
+  }
+
+  void DoOutput(double t, const double*, const double* u, double* y) override {
+    size_t next = next_;
+    double sum = sum_;
+    long rows = rows_;
+    Match(t, u, &next, &sum, &rows);
+    y[0] = rows ? sum / (static_cast<double>(rows) * n_signals_) : 0.0;
+    y[1] = static_cast<double>(rows);
+  }
+  void DoUpdate(double t, const double* u) override { Match(t, u, &next_, &sum_, &rows_); }
+
+ private:
+  // Skips rows before t, and adds row k's weighted squared error when t matches its time stamp.
+  void Match(double t, const double* u, size_t* next, double* sum, long* rows) const {
+    while (*next < time_.size() && time_[*next] < t - tolerance_) ++*next;
+    if (*next >= time_.size() || std::fabs(time_[*next] - t) > tolerance_) return;
+    const double* d = data_.data() + *next * n_signals_;
+    for (int i = 0; i < n_signals_; ++i) *sum += w_[i] * (d[i] - u[i]) * (d[i] - u[i]);
+    ++*rows;
+    ++*next;
+  }
+
+  std::vector<double> Weights(const std::vector<std::string>& cols) const {
+    std::vector<double> w(n_signals_, 1.0);
+    if (normalisation_ == "weights") return weights_;
+    if (normalisation_ == "none") return w;
+    const size_t n = time_.size();
+    for (int i = 0; i < n_signals_; ++i) {
+      double lo = data_[i], hi = data_[i], mean = 0, var = 0;
+      for (size_t k = 0; k < n; ++k) {
+        const double v = data_[k * n_signals_ + i];
+        lo = std::min(lo, v), hi = std::max(hi, v), mean += v / n;
+      }
+      for (size_t k = 0; k < n; ++k) var += (data_[k * n_signals_ + i] - mean) * (data_[k * n_signals_ + i] - mean) / n;
+      const double scale = normalisation_ == "range" ? (hi - lo) * (hi - lo) : var;
+      if (!(scale > 0))
+        throw std::invalid_argument("normalisation = " + normalisation_ + ": column '" + cols[i] + "' of " + file_ +
+                                    " is constant, so it cannot be normalised (use weights)");
+      w[i] = 1.0 / scale;
+    }
+    return w;
+  }
+
+  std::vector<std::string> Names() const {
+    std::vector<std::string> out;
+    std::stringstream in(columns_text_);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+      const auto b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \t");
+      if (b != std::string::npos) out.push_back(item.substr(b, e - b + 1));
+    }
+    return out;
+  }
+
+  std::string file_, time_column_, columns_text_, normalisation_;
+  int n_signals_ = 1;
+  std::vector<double> weights_, w_;
+  double tolerance_ = 1e-9, sample_time_ = 1.0;
+  std::vector<double> time_, data_;  // data_ row-major, n_signals_ per row
+  size_t next_ = 0;                  // first row not yet passed
+  double sum_ = 0;
+  long rows_ = 0;
+};
+
+CICADA_PLUGIN("data_fit", DataFit)
