@@ -2,6 +2,8 @@
 // recovering a parameter, the normalisation variants on a hand-computed case, time matching, and
 // bad data files refused with file, row and column.
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <doctest/doctest.h>
 
 #include "support.hpp"
@@ -135,4 +137,23 @@ TEST_CASE("data_fit: a bad data file is refused naming file, row and column") {
   CHECK(error("t,a\n0,1\n1,1\n", R"(, "normalisation": "variance")").find("column 'a' of FILE is constant") !=
         std::string::npos);
   CHECK(error("t,a\n0,1\n1,2\n", "").empty());
+}
+
+TEST_CASE("data_fit: the reduced BSM1 identification config fits its committed data at the nominal parameters") {
+  std::string cfg;
+  {
+    std::ifstream in(std::string(CICADA_SOURCE_DIR) + "/configs/bsm1_identify_reduced.json");
+    cfg.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  Compiled c = Compile(cfg);
+  CHECK(c.plan.tunables.size() == 4);
+  CHECK(c.plan.group_names.size() == 2);  // heterotrophic, autotrophic: two CPSO swarms
+  // Paths are relative to the repository root; 0.125 d (12 steps, 13 rows) at the nominal values.
+  for (const std::string rel : {"configs/data/bsm1/dryinfluent.csv", "configs/data/bsm1/identify_reduced_data.csv"})
+    cfg.replace(cfg.find(rel), rel.size(), std::string(CICADA_SOURCE_DIR) + "/" + rel);
+  cfg.replace(cfg.find("\"t_end\": 1"), 10, "\"t_end\": 0.125");
+  Ran r = Simulate(cfg);
+  REQUIRE(r.outcome.reason == Outcome::Completed);
+  CHECK(r.ts->Column("fit.matched").back() == 13.0);
+  CHECK(r.ts->Column("fit.J").back() < 1e-8);
 }
