@@ -6,6 +6,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "child.hpp"
@@ -188,4 +189,26 @@ TEST_CASE("signals: a long simulation notices a stop request within its step loo
     CHECK_THROWS_AS(Simulate(cfg), Interrupted);
   }
   CHECK(Simulate(cfg).outcome.reason == Outcome::Completed);
+}
+
+TEST_CASE("signals: SIGINT during a loop kernel's first compile stops the run and leaves no library") {
+  // The compiler ran through system(), which ignored SIGINT until it ended (here: 100 s).
+  const std::string dir = TempDir("sig-kernel-compile");
+  const std::string cc = dir + "/slow-cxx";
+  WriteFile(cc, "#!/bin/sh\necho $$ > '" + dir + "/cxx.pid'\nexec sleep 100\n");
+  REQUIRE(chmod(cc.c_str(), 0755) == 0);
+  GnuplotGuard compiler{dir + "/cxx.pid"};  // kills the stand-in whatever happens
+  std::vector<std::string> args = LongTune(dir + "/out");
+  std::replace(args.begin(), args.end(), std::string("simulation.loop=generic"), std::string("simulation.loop=kernel"));
+  Child c = StartCli(args, dir, dir + "/log", {"CICADA_CXX=" + cc, "CICADA_KERNEL_DIR=" + dir + "/kernels"});
+  REQUIRE(c.pid > 0);
+  ChildGuard guard{c};
+  REQUIRE(WaitFor([&] { return ReadPid(dir + "/cxx.pid") > 0; }));
+  ::kill(c.pid, SIGINT);
+  WaitChild(c, 30);
+  REQUIRE(c.exited);
+  CHECK(c.exit_code() == 130);
+  CHECK_FALSE(AnyPartial(dir));
+  CHECK_FALSE(AnyPartial(dir + "/kernels"));
+  CHECK(std::system(("ls '" + dir + "/kernels' | grep -q '\\.so$'").c_str()) != 0);
 }

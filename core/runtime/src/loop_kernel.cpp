@@ -10,6 +10,7 @@
 #include <boost/dll/shared_library.hpp>
 #include <boost/filesystem.hpp>
 
+#include "cicada/runtime/child_process.hpp"
 #include "cicada/runtime/diagnostics.hpp"
 
 // The compiler and flags that built cicada (core/runtime/CMakeLists.txt): a kernel is compiled
@@ -93,14 +94,25 @@ std::shared_ptr<const LoopKernel> LoopKernel::Compile(const LoopKernelSpec& spec
       if (!out) throw RunError("loop kernel: cannot write " + src_tmp.string());
     }
     fs::rename(src_tmp, src, ec);
-    const std::string command = compile + " -o " + Quoted(so_tmp.string()) + " " + Quoted(src.string()) + " > " +
+    const std::string command = "exec " + compile + " -o " + Quoted(so_tmp.string()) + " " + Quoted(src.string()) + " > " +
                                 Quoted(log.string()) + " 2>&1";
-    const int rc = std::system(command.c_str());
+    // Through RunChild, not system(): system() ignores SIGINT while the compiler runs, so a
+    // Ctrl-C during a first-use compile was lost. The shell is there for the redirection and the
+    // flags, which come as one string; `exec` makes the compiler the child itself, so the stop
+    // request RunChild forwards reaches it.
+    ChildResult rc;
+    try {
+      rc = RunChild({"/bin/sh", "-c", command}, dir);
+    } catch (...) {  // interrupted: no half-built library, no log left behind
+      fs::remove(so_tmp, ec);
+      fs::remove(log, ec);
+      throw;
+    }
     const std::string output = ReadAll(log);
     fs::remove(log, ec);
-    if (rc != 0) {
+    if (!rc.started || rc.exit_code != 0) {
       fs::remove(so_tmp, ec);
-      throw RunError("loop kernel: the compiler failed (" + command + "):\n" + output);
+      throw RunError("loop kernel: the compiler failed (" + command + "):\n" + (rc.started ? output : rc.error));
     }
     fs::rename(so_tmp, so, ec);
     if (ec) throw RunError("loop kernel: cannot move the library to " + so.string() + ": " + ec.message());
