@@ -47,7 +47,7 @@ void ThrowIfStopRequested() {
 void RequestStop(int sig) {
   int none = 0;
   g_signal.compare_exchange_strong(none, sig);  // the first signal decides the exit code
-  if (const int child = g_child.load()) ::kill(child, SIGTERM);
+  if (const int child = g_child.load()) ::kill(-child, SIGTERM);  // its process group: a shell's children too
 }
 
 void ClearStopRequest() { g_signal.store(0); }

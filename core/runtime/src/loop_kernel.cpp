@@ -94,12 +94,11 @@ std::shared_ptr<const LoopKernel> LoopKernel::Compile(const LoopKernelSpec& spec
       if (!out) throw RunError("loop kernel: cannot write " + src_tmp.string());
     }
     fs::rename(src_tmp, src, ec);
-    const std::string command = "exec " + compile + " -o " + Quoted(so_tmp.string()) + " " + Quoted(src.string()) + " > " +
+    const std::string command = compile + " -o " + Quoted(so_tmp.string()) + " " + Quoted(src.string()) + " > " +
                                 Quoted(log.string()) + " 2>&1";
     // Through RunChild, not system(): system() ignores SIGINT while the compiler runs, so a
     // Ctrl-C during a first-use compile was lost. The shell is there for the redirection and the
-    // flags, which come as one string; `exec` makes the compiler the child itself, so the stop
-    // request RunChild forwards reaches it.
+    // flags, which come as one string; RunChild's stop reaches the shell's whole process group.
     ChildResult rc;
     try {
       rc = RunChild({"/bin/sh", "-c", command}, dir);
