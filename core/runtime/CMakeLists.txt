@@ -6,7 +6,11 @@ target_include_directories(cicada_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(cicada_runtime
   PUBLIC cicada::sdk cicada::numerics nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE Boost::filesystem Boost::headers SUNDIALS::cvode_shared SUNDIALS::arkode_shared
-          SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared ${CMAKE_DL_LIBS})
+          SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+          SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared ${CMAKE_DL_LIBS})
+# sunlinsol_klu.h includes <klu.h>, which Debian's libsuitesparse-dev puts under suitesparse/.
+find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
+target_include_directories(cicada_runtime PRIVATE ${KLU_INCLUDE_DIR})
 
 # Loop kernels (loop_kernel.cpp) are compiled at run time with the compiler and optimisation
 # flags of this build, so that their floating-point code is the generic loop's.

@@ -72,8 +72,8 @@ using namespace block_table_test;
 TEST_CASE("sdk block table: 1.2 layout, with step and advance filled in") {
   const cicada_block_api* api = cicada::BlockTable<Recorder>::Api();
   CHECK(api->abi_version == CICADA_ABI_VERSION);
-  CHECK(CICADA_ABI_MINOR_OF(api->abi_version) == 2);
-  CHECK(api->struct_size >= offsetof(cicada_block_api, advance) + sizeof(api->advance));
+  CHECK(CICADA_ABI_MINOR_OF(api->abi_version) == 3);
+  CHECK(api->struct_size >= offsetof(cicada_block_api, jacobian_pattern) + sizeof(api->jacobian_pattern));
   CHECK(static_cast<bool>(api->step));
   CHECK(static_cast<bool>(api->advance));
 }

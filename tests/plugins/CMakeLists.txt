@@ -4,10 +4,12 @@ set(test_plugin_dir ${CMAKE_CURRENT_BINARY_DIR})
 cicada_add_plugin(test_probe SOURCES probe/probe.cpp OUTPUT_DIRECTORY ${test_plugin_dir} NO_INSTALL)
 # A discrete lag exported twice, with the ABI 1.2 table and cut back to 1.1 (no advance).
 cicada_add_plugin(test_lag SOURCES lag/lag.cpp OUTPUT_DIRECTORY ${test_plugin_dir} NO_INSTALL)
+# A stiff chain that gives its Jacobian pattern (ABI 1.3), for the sparse linear solver.
+cicada_add_plugin(test_chain SOURCES chain/chain.cpp OUTPUT_DIRECTORY ${test_plugin_dir} NO_INSTALL)
 # The refused ones go to refused/, so that loading the test folder itself succeeds.
 # A plain C99 plugin that claims a future major ABI version.
 cicada_add_plugin(test_bad_abi SOURCES bad_abi/bad_abi.c OUTPUT_DIRECTORY ${test_plugin_dir}/refused NO_INSTALL)
 # A shared library without the entry symbol.
 add_library(cicada_test_no_entry MODULE no_entry/no_entry.c)
 set_target_properties(cicada_test_no_entry PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${test_plugin_dir}/refused)
-add_custom_target(cicada_test_plugins DEPENDS cicada_plugin_test_probe cicada_plugin_test_lag cicada_plugin_test_bad_abi cicada_test_no_entry)
+add_custom_target(cicada_test_plugins DEPENDS cicada_plugin_test_probe cicada_plugin_test_lag cicada_plugin_test_chain cicada_plugin_test_bad_abi cicada_test_no_entry)

@@ -220,4 +220,34 @@ void Bsm1ConstantInfluent(double* u) {
   for (int i = 0; i < kBsm1InfluentSize; ++i) u[i] = kIn[i];
 }
 
+void Bsm1JacobianPattern(std::vector<int32_t>& col_ptr, std::vector<int32_t>& rows) {
+  constexpr int N = kBsm1States, C = kAsm1Components, L = kSettlerLayers;
+  std::vector<std::vector<bool>> nz(N, std::vector<bool>(N, false));  // nz[col][row]
+  auto reads = [&](int row, int col) { nz[col][row] = true; };
+  for (int k = 0; k < kBsm1Reactors; ++k)
+    for (int c = 0; c < C; ++c)
+      for (int d = 0; d < C; ++d) {
+        reads(k * C + c, k * C + d);                  // ASM1 couples a reactor's components
+        reads(k * C + c, (k > 0 ? k - 1 : 4) * C + d); // upstream reactor; reactor 1: recycle
+      }
+  for (int c = 0; c < C; ++c) {  // the return sludge: bottom layer TSS and solubles
+    reads(c, kBsm1TssOffset + L - 1);
+    for (int s = 0; s < kBsm1SettlerSolubles; ++s) reads(c, kBsm1SolubleOffset + L * s + L - 1);
+  }
+  for (int q = 0; q <= kBsm1SettlerSolubles; ++q) {  // q = 0: TSS, else soluble q - 1
+    const int off = q == 0 ? kBsm1TssOffset : kBsm1SolubleOffset + L * (q - 1);
+    for (int j = 0; j < L; ++j) {
+      for (int n = std::max(0, j - 1); n <= std::min(L - 1, j + 1); ++n) reads(off + j, off + n);
+      for (int d = 0; d < C; ++d) reads(off + j, 4 * C + d);
+    }
+  }
+  col_ptr.assign(1, 0);
+  rows.clear();
+  for (int j = 0; j < N; ++j) {
+    for (int i = 0; i < N; ++i)
+      if (nz[j][i]) rows.push_back(i);
+    col_ptr.push_back(static_cast<int32_t>(rows.size()));
+  }
+}
+
 }  // namespace cicada::numerics

@@ -642,6 +642,7 @@ Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOpt
     RecordedRun r = Record(e, nullptr);
     m["task"] = "simulate";
     m["outcome"] = OutcomeJson(r.outcome);
+    if (!r.linear_solver.empty()) m["linear_solver"] = r.linear_solver;
     WriteRecorded(folder, r, m);
   }
   m["total_wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

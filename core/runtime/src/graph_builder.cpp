@@ -17,7 +17,7 @@ const std::vector<std::string> kTopKeys = {"name", "description", "plugin_paths"
                                            "connections", "simulation", "task"};
 const std::vector<std::string> kComponentKeys = {"type", "params", "doc"};
 const std::vector<std::string> kSimulationKeys = {"t0", "t_end", "dt", "integrator", "loop", "rtol",
-                                                  "atol", "max_step", "log"};
+                                                  "atol", "max_step", "log", "linear_solver"};
 const std::vector<std::string> kTaskKeys = {"kind", "objective", "optimizer", "tunables", "seed",
                                             "threads", "max_evaluations", "divergence_penalty",
                                             "tracking", "methods", "runs", "reference", "threshold"};
@@ -435,6 +435,16 @@ void GraphBuilder::BuildSimulation(Plan& plan) {
     }
   }
   plan.integrator = integ;
+  // CVODE's linear solver: sparse (KLU, coloured Jacobian) when every stateful block gives its
+  // Jacobian pattern, decided when the graph is instantiated; dense or sparse when asked.
+  const std::vector<std::string> solvers = {"auto", "dense", "sparse"};
+  const Json ls = sim.value("linear_solver", Json("auto"));
+  const std::string ls_name = ls.is_string() ? ls.get<std::string>() : ls.dump();
+  if (std::find(solvers.begin(), solvers.end(), ls_name) == solvers.end())
+    Error("/simulation/linear_solver",
+          "unknown linear_solver '" + ls_name + "'" + NearestHint(ls_name, solvers));
+  else
+    plan.linear_solver = ls_name;
   // The major-step loop: the generic one, or the loop kernel generated for this graph.
   const std::vector<std::string> loops = {"generic", "kernel", "auto"};
   if (sim.contains("loop")) {
@@ -615,7 +625,7 @@ Plan GraphBuilder::Build() {
   for (auto& b : plan.blocks) plan.resolved["components"][b.name]["params"] = b.params;
   Json& sim = plan.resolved["simulation"];
   sim["t0"] = plan.t0; sim["t_end"] = plan.t_end; sim["dt"] = plan.dt;
-  sim["integrator"] = plan.integrator; sim["loop"] = plan.loop; sim["rtol"] = plan.rtol; sim["atol"] = plan.atol;
+  sim["integrator"] = plan.integrator; sim["linear_solver"] = plan.linear_solver; sim["loop"] = plan.loop; sim["rtol"] = plan.rtol; sim["atol"] = plan.atol;
   sim["max_step"] = plan.max_step; sim["log"] = plan.logged;
   Json order = Json::array();
   for (int i : plan.order) order.push_back(plan.blocks[i].name);

@@ -7,6 +7,7 @@
 
 #include "cicada/runtime/diagnostics.hpp"
 #include "cicada/runtime/interrupt.hpp"
+#include "jacobian_pattern.hpp"
 
 namespace cicada::runtime {
 
@@ -102,8 +103,37 @@ GraphInstance::GraphInstance(const Plan& plan) : plan_(plan) {
     o.rtol = plan.rtol;
     o.atol = plan.atol;
     o.max_step = plan.max_step;
+    ChooseLinearSolver(o);
     integrator_ = MakeIntegrator(plan.integrator, plan.n_states, &GraphInstance::RhsThunk, this, o, plan.dt);
   }
+}
+
+// CVODE's linear solver (plan.linear_solver): sparse when every stateful block gives its
+// Jacobian pattern (auto) or when asked (then a block without one is an error), else dense.
+void GraphInstance::ChooseLinearSolver(IntegratorOptions& o) {
+  if (plan_.integrator != "cvode") return;
+  linear_solver_ = "dense";
+  if (plan_.linear_solver == "dense") return;
+  std::vector<const cicada_block_api*> apis;
+  std::vector<cicada_block> handles;
+  for (const Live& l : live_) apis.push_back(l.api), handles.push_back(l.handle);
+  JacobianPattern p;
+  std::string why_not;
+  try {
+    if (!GraphJacobianPattern(plan_, apis, handles, &p, &why_not)) {
+      if (plan_.linear_solver == "sparse")
+        throw RunError("simulation.linear_solver = \"sparse\" needs a Jacobian pattern from every block with "
+                       "continuous states: " + why_not);
+      return;
+    }
+  } catch (...) {
+    for (auto& l : live_)
+      if (l.handle) l.api->destroy(l.handle), l.handle = nullptr;
+    throw;
+  }
+  o.jacobian_col_ptr = std::move(p.col_ptr);
+  o.jacobian_rows = std::move(p.rows);
+  linear_solver_ = "sparse";
 }
 
 GraphInstance::~GraphInstance() {

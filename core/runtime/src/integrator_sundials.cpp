@@ -1,14 +1,19 @@
-// SUNDIALS integrators: CVODE with BDF and a dense direct solver for stiff plants (CSTR, BSM1),
-// ARKODE's ERKStep (explicit adaptive RK) for non-stiff ones (the quadrotor).
+// SUNDIALS integrators: CVODE with BDF and a direct solver for stiff plants (CSTR, BSM1): dense
+// LU, or KLU with a coloured difference-quotient Jacobian when the graph's sparsity pattern is
+// known; ARKODE's ERKStep (explicit adaptive RK) for non-stiff ones (the quadrotor).
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <vector>
 
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
 
 #include "integrators.hpp"
 
@@ -19,6 +24,7 @@ namespace {
 struct Rhs {
   RhsFn fn;
   void* ctx;
+  void* owner;  // the integrator: CVODE's one user pointer is the Rhs, the Jacobian needs more
 };
 
 int SundialsRhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
@@ -34,7 +40,7 @@ void KeepMessage(int, const char* module, const char* function, char* msg, void*
 
 class SundialsBase : public Integrator {
  public:
-  SundialsBase(int n, RhsFn rhs, void* ctx, const IntegratorOptions& o) : n_(n), rhs_{rhs, ctx}, o_(o) {
+  SundialsBase(int n, RhsFn rhs, void* ctx, const IntegratorOptions& o) : n_(n), rhs_{rhs, ctx, this}, o_(o) {
     SUNContext_Create(nullptr, &sunctx_);
     y_ = N_VNew_Serial(n, sunctx_);
   }
@@ -58,8 +64,14 @@ class CvodeIntegrator : public SundialsBase {
  public:
   CvodeIntegrator(int n, RhsFn rhs, void* ctx, const IntegratorOptions& o) : SundialsBase(n, rhs, ctx, o) {
     mem_ = CVodeCreate(CV_BDF, sunctx_);
-    A_ = SUNDenseMatrix(n, n, sunctx_);
-    ls_ = SUNLinSol_Dense(y_, A_, sunctx_);
+    if (o.jacobian_col_ptr.empty()) {
+      A_ = SUNDenseMatrix(n, n, sunctx_);
+      ls_ = SUNLinSol_Dense(y_, A_, sunctx_);
+    } else {
+      A_ = SUNSparseMatrix(n, n, (sunindextype)o.jacobian_rows.size(), CSC_MAT, sunctx_);
+      ls_ = SUNLinSol_KLU(y_, A_, sunctx_);
+      ColourColumns();
+    }
   }
   ~CvodeIntegrator() override {
     CVodeFree(&mem_);
@@ -73,6 +85,7 @@ class CvodeIntegrator : public SundialsBase {
       CVodeSetUserData(mem_, &rhs_);
       CVodeSStolerances(mem_, o_.rtol, o_.atol);
       CVodeSetLinearSolver(mem_, ls_, A_);
+      if (!o_.jacobian_col_ptr.empty()) CVodeSetJacFn(mem_, &CvodeIntegrator::ColouredJacobian);
       CVodeSetMaxNumSteps(mem_, o_.max_internal_steps);
       CVodeSetErrHandlerFn(mem_, KeepMessage, &message_);
       if (o_.max_step > 0) CVodeSetMaxStep(mem_, o_.max_step);
@@ -94,9 +107,70 @@ class CvodeIntegrator : public SundialsBase {
   }
 
  private:
+  // Greedy colouring of the columns: a column joins the first colour none of whose columns shares
+  // a row with it, so that one RHS evaluation per colour gives all of that colour's columns.
+  void ColourColumns() {
+    const std::vector<int>& cp = o_.jacobian_col_ptr;
+    const std::vector<int>& rows = o_.jacobian_rows;
+    std::vector<std::vector<bool>> used;  // used[c][row]: a column of colour c has that row
+    colour_.assign(n_, -1);
+    for (int j = 0; j < n_; ++j) {
+      int c = 0;
+      for (;; ++c) {
+        if (c == (int)used.size()) used.emplace_back(n_, false);
+        bool clash = false;
+        for (int k = cp[j]; k < cp[j + 1] && !clash; ++k) clash = used[c][rows[k]];
+        if (!clash) break;
+      }
+      for (int k = cp[j]; k < cp[j + 1]; ++k) used[c][rows[k]] = true;
+      colour_[j] = c;
+    }
+    colours_ = (int)used.size();
+    f1_.assign(n_, 0.0);
+    h_.assign(n_, 0.0);
+    keep_.assign(n_, 0.0);
+  }
+
+  // J by difference quotients, one RHS per colour, with CVODE's increments
+  // sqrt(unit roundoff) max(|y_j|, 1/w_j) (w: the error weights).
+  static int ColouredJacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector ewt,
+                              N_Vector, N_Vector) {
+    auto* self = static_cast<CvodeIntegrator*>(static_cast<SundialsBase*>(static_cast<Rhs*>(user)->owner));
+    const std::vector<int>& cp = self->o_.jacobian_col_ptr;
+    const std::vector<int>& rows = self->o_.jacobian_rows;
+    const int n = self->n_;
+    std::copy(cp.begin(), cp.end(), SUNSparseMatrix_IndexPointers(J));
+    std::copy(rows.begin(), rows.end(), SUNSparseMatrix_IndexValues(J));
+    realtype* data = SUNSparseMatrix_Data(J);
+    realtype* x = N_VGetArrayPointer(y);
+    const realtype* f0 = N_VGetArrayPointer(fy);
+    CVodeGetErrWeights(self->mem_, ewt);
+    const realtype* w = N_VGetArrayPointer(ewt);
+    const double srur = std::sqrt(UNIT_ROUNDOFF);
+    for (int c = 0; c < self->colours_; ++c) {
+      for (int j = 0; j < n; ++j)
+        if (self->colour_[j] == c) {
+          self->keep_[j] = x[j];
+          x[j] += srur * std::max(std::abs(x[j]), 1.0 / w[j]);
+          self->h_[j] = x[j] - self->keep_[j];
+        }
+      const int r = self->rhs_.fn(self->rhs_.ctx, t, x, self->f1_.data());
+      for (int j = 0; j < n; ++j)
+        if (self->colour_[j] == c) x[j] = self->keep_[j];
+      if (r != 0) return r;
+      for (int j = 0; j < n; ++j)
+        if (self->colour_[j] == c)
+          for (int k = cp[j]; k < cp[j + 1]; ++k) data[k] = (self->f1_[rows[k]] - f0[rows[k]]) / self->h_[j];
+    }
+    return 0;
+  }
+
   void* mem_ = nullptr;
   SUNMatrix A_ = nullptr;
   SUNLinearSolver ls_ = nullptr;
+  std::vector<int> colour_;
+  int colours_ = 0;
+  std::vector<double> f1_, h_, keep_;
 };
 
 class ArkodeIntegrator : public SundialsBase {

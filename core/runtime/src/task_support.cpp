@@ -46,6 +46,7 @@ Json OutcomeJson(const Outcome& o) {
 RecordedRun Record(const Experiment& e, const std::vector<double>* tunables) {
   RecordedRun r;
   GraphInstance g(e.plan);
+  r.linear_solver = g.linear_solver();
   if (tunables) g.SetTunables(tunables->data());
   r.series = std::make_unique<TimeSeries>(e.plan, e.plan.logged);
   ObserverList obs;

@@ -21,6 +21,7 @@ struct RecordedRun {
   Outcome outcome;
   std::unique_ptr<TimeSeries> series;
   std::vector<std::unique_ptr<TrackingMetrics>> metrics;
+  std::string linear_solver;  // CVODE's: "dense" or "sparse"; "" for other integrators
 };
 RecordedRun Record(const Experiment& e, const std::vector<double>* tunables);
 // timeseries.csv, its plot, and metrics["tracking"].

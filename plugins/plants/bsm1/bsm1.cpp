@@ -47,6 +47,12 @@ class Bsm1 : public cicada::Plant {
     for (const Sensor& s : sensors_) *out++ = loc[s.location * num::kBsm1CompositionSize + s.component];
   }
 
+  // The plant's structure fixes the pattern (145 states, about 600 non-zeros): the host can use
+  // a sparse solver with a coloured Jacobian instead of dense LU.
+  bool DoJacobianPattern(std::vector<int32_t>& col_ptr, std::vector<int32_t>& rows) const override {
+    num::Bsm1JacobianPattern(col_ptr, rows);
+    return true;
+  }
   void DoDerivatives(double, const double* x, const double* u, double* xdot) override {
     for (int i = 0; i < num::kBsm1States; ++i)
       if (x[i] < kNegativeLimit) throw cicada::Discard("state " + StateName(i) + " = " + std::to_string(x[i]) + " < 0");

@@ -4,6 +4,7 @@
  *   1.0  first stable ABI: entry negotiation, block and optimizer tables.
  *   1.1  cicada_block_api.step appended.
  *   1.2  cicada_block_api.advance appended.
+ *   1.3  cicada_block_api.jacobian_pattern appended.
  *
  * Rules every table and struct here follows (the headers are the spec):
  *   - Plain C99; nothing of C++ crosses. Fixed-width integers and double only.
@@ -25,7 +26,7 @@ extern "C" {
 
 /* [abi-version] */
 #define CICADA_ABI_MAJOR 1
-#define CICADA_ABI_MINOR 2
+#define CICADA_ABI_MINOR 3
 #define CICADA_ABI_VERSION ((uint32_t)((CICADA_ABI_MAJOR << 16) | CICADA_ABI_MINOR))
 #define CICADA_ABI_MAJOR_OF(v) ((uint32_t)(v) >> 16)
 #define CICADA_ABI_MINOR_OF(v) ((uint32_t)(v) & 0xFFFFu)

@@ -5,6 +5,7 @@
  *   1.1  appended `step` (output and update in one call) and `tunable_groups`, both optional.
  *        set_parameters indexes tunable slots (a vector parameter has one per element).
  *   1.2  appended `advance` (update, then the output of the next sample hit), optional.
+ *   1.3  appended `jacobian_pattern` (sparsity of d(xdot)/dx in compressed columns), optional.
  *
  * A block has input ports, output ports, an optional continuous state (integrated by the host),
  * optional discrete state (kept inside the instance) and parameters. Its JSON descriptor (see
@@ -103,6 +104,20 @@ typedef struct cicada_block_api {
  * reported at t (the host cannot tell which half failed). */
   cicada_status (*advance)(cicada_block b, double t, const double* u, int32_t nu, double t_next,
                            double* y, int32_t ny);
+
+  /* ---- 1.3: optional; check struct_size before use, may be NULL ---- */
+
+  /* CONFIGURED or RUNNING, continuous blocks. The sparsity pattern of d(xdot)/dx at fixed t and
+   * u, in compressed columns: *col_ptr gets nx + 1 offsets (col_ptr[0] = 0, non-decreasing) and
+   * *row_idx col_ptr[nx] rows, each in [0, nx): column j may be non-zero only in rows
+   * row_idx[col_ptr[j] .. col_ptr[j+1]). It must hold for every state, input, time and value of
+   * set_parameters (a superset is fine; a missing entry makes the host's Jacobian wrong). The
+   * arrays are the instance's, valid until its next jacobian_pattern, configure, reset or destroy.
+   * Returns OK with both pointers NULL when the block has no pattern; ERROR with last_error when
+   * it cannot give one. The host uses it for a sparse direct solver with a coloured
+   * difference-quotient Jacobian, and refuses a malformed pattern naming the component. */
+  cicada_status (*jacobian_pattern)(cicada_block b, int32_t nx, const int32_t** col_ptr,
+                                    const int32_t** row_idx);
 } cicada_block_api;
 /* [block-api] */
 

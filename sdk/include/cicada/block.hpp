@@ -17,6 +17,7 @@
 
 #include <new>
 #include <type_traits>
+#include <vector>
 
 #include "cicada/block.h"
 #include "cicada/component.hpp"
@@ -50,6 +51,14 @@ class Block : public Component {
   // Optional, after configure: groups of tunable elements that depend on the configuration, as
   // JSON {"param": ["group of element 0", ...]}; "" keeps the descriptor's group for all.
   virtual std::string DoTunableGroups() const { return ""; }
+  // Optional, continuous blocks, after configure: the sparsity pattern of d(xdot)/dx in
+  // compressed columns (col_ptr: StateCount() + 1 offsets; rows: the rows of column j at
+  // rows[col_ptr[j] .. col_ptr[j+1])). It must hold for every state, input and tunable value.
+  // Return false (the default) for none: the host then uses a dense Jacobian.
+  virtual bool DoJacobianPattern(std::vector<int32_t>& col_ptr, std::vector<int32_t>& rows) const {
+    (void)col_ptr; (void)rows;
+    return false;
+  }
 
   int StateCount() const { return nx_; }
   int InputCount() const { return nu_; }
@@ -58,6 +67,7 @@ class Block : public Component {
  private:
   template <class T> friend struct BlockTable;
   int nx_ = 0, nu_ = 0, ny_ = 0;
+  std::vector<int32_t> pattern_cols_, pattern_rows_;  // the last DoJacobianPattern, for the C table
 };
 
 // Kind bases: derive from the one that says what the block is.
@@ -222,6 +232,23 @@ struct BlockTable {
     return s == CICADA_OK && !in->groups.empty() ? in->groups.c_str() : nullptr;
   }
 
+  static cicada_status JacobianPattern(cicada_block b, int32_t nx, const int32_t** col_ptr,
+                                       const int32_t** row_idx) {
+    Inst* in = Get(b);
+    if (!in || !col_ptr || !row_idx) return CICADA_ERROR;
+    *col_ptr = *row_idx = nullptr;
+    if (in->state != State::Configured && in->state != State::Running) return in->CallOrder("jacobian_pattern");
+    if (nx != in->nx) return LengthError(in, "jacobian_pattern");
+    Block& blk = in->obj;
+    bool has = false;
+    cicada_status s = in->Guard([&] {
+      blk.pattern_cols_.clear(), blk.pattern_rows_.clear();
+      has = in->obj.T::DoJacobianPattern(blk.pattern_cols_, blk.pattern_rows_);
+    });
+    if (s == CICADA_OK && has) *col_ptr = blk.pattern_cols_.data(), *row_idx = blk.pattern_rows_.data();
+    return s;
+  }
+
   static cicada_status Reset(cicada_block b) {
     if (!b) return CICADA_ERROR;
     Inst* in = Get(b);
@@ -244,7 +271,8 @@ struct BlockTable {
     static const cicada_block_api api = {
         sizeof(cicada_block_api), CICADA_ABI_VERSION, T::kName, T::kKind, 0,
         &Describe, &Create, &Destroy, &LastError, &Configure, &SetParameters, &Init,
-        &Output, &Derivatives, &Update, &Reset, &Step, &TunableGroups, &Advance};
+        &Output, &Derivatives, &Update, &Reset, &Step, &TunableGroups, &Advance,
+        &JacobianPattern};
     return &api;
   }
 };

@@ -8,6 +8,9 @@
 // sum (TSS) is a state.
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include "cicada/numerics/asm1.hpp"
 #include "cicada/numerics/bsm1_settler.hpp"
 
@@ -101,6 +104,13 @@ class Bsm1Plant {
   Asm1Stoichiometry asm1_;
   Bsm1Layout layout_;
 };
+
+// The structural sparsity of d(xdot)/dx, in compressed columns (col_ptr: kBsm1States + 1
+// offsets, rows ascending within a column), for any parameters and influent: each reactor reads
+// itself and the one before; reactor 1 also reactor 5 (recycle) and the settler's bottom layer
+// (return sludge); a settler layer reads its neighbours of the same quantity and, through the
+// feed and X_min, all of reactor 5.
+void Bsm1JacobianPattern(std::vector<int32_t>& col_ptr, std::vector<int32_t>& rows);
 
 // The published BSM1 open-loop steady state under the constant influent (reactors from the IWA
 // MATLAB toolbox as quoted by EXPOsan, settler layers from bsm2-python's MATLAB reference; see

@@ -71,6 +71,8 @@ class GraphInstance {
 
   const Plan& plan() const { return plan_; }
   long rhs_evaluations() const { return rhs_evals_; }
+  // The linear solver CVODE uses: "dense" or "sparse" (KLU); "" for the other integrators.
+  const std::string& linear_solver() const { return linear_solver_; }
 
   // The major-step loop of this instance's program generated as C++ (loop_kernel.hpp,
   // docs/loop-kernels.md). fused: the tracking pair to accumulate, or null for a kernel that
@@ -86,6 +88,7 @@ class GraphInstance {
   struct Live;
   static int RhsThunk(void* ctx, double t, const double* x, double* xdot);
   int Rhs(double t, const double* x, double* xdot);
+  void ChooseLinearSolver(IntegratorOptions& o);
   void Gather(int block);
   [[gnu::cold, gnu::noinline]] Outcome Fail(Outcome::Reason r, double t, int block, const std::string& what);
   [[gnu::cold, gnu::noinline]] Outcome CheckSignals(double t);  // names what diverged, if anything
@@ -111,6 +114,7 @@ class GraphInstance {
   std::unique_ptr<Integrator> integrator_;
   bool running_ = false;
   long rhs_evals_ = 0;
+  std::string linear_solver_;
   // Set by Rhs when a block refuses, so Run can name it.
   int rhs_block_ = -1;
   int rhs_status_ = 0;

@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace cicada::runtime {
 
@@ -15,6 +16,9 @@ struct IntegratorOptions {
   double rtol = 1e-6, atol = 1e-8;
   double max_step = 0;  // 0 = no limit (adaptive) / one RK4 step per major step
   long max_internal_steps = 100000;
+  // CVODE only: with a pattern (compressed columns of d(xdot)/dx over the whole state), a sparse
+  // LU (KLU) with a Jacobian by coloured difference quotients; without one, dense LU.
+  std::vector<int> jacobian_col_ptr, jacobian_rows;
 };
 
 class Integrator {

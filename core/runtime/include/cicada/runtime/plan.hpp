@@ -70,6 +70,7 @@ struct Plan {
   double t0 = 0, dt = 1, t_end = 1;
   long steps = 1;                 // major steps: t_k = t0 + k dt, k = 0..steps
   std::string integrator = "rk4"; // resolved: cvode | arkode | rk4
+  std::string linear_solver = "auto";  // cvode: auto | dense | sparse (docs/experiments.md)
   std::string loop = "generic";   // generic | kernel | auto: the loop a tuning run uses (docs/loop-kernels.md)
   double rtol = 1e-6, atol = 1e-8, max_step = 0;
   std::vector<std::string> logged;  // signals written to the time series
