@@ -13,6 +13,7 @@ add_subdirectory(plugins)  # plugins that exist only to be refused or to fail on
 file(GLOB numerics_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/numerics/*.cpp)
 add_executable(numerics_tests doctest_main.cpp ${numerics_test_sources})
 target_link_libraries(numerics_tests PRIVATE cicada::numerics doctest::doctest)
+target_compile_definitions(numerics_tests PRIVATE CICADA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # fuzzing reproducers
 doctest_discover_tests(numerics_tests TEST_PREFIX "numerics/")
 
 file(GLOB abi_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/abi/*.cpp)
@@ -24,15 +25,29 @@ if(abi_test_sources)
   doctest_discover_tests(abi_tests TEST_PREFIX "abi/")
 endif()
 
-file(GLOB runtime_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.cpp)
-if(runtime_test_sources)
-  add_executable(runtime_tests doctest_main.cpp ${runtime_test_sources})
-  target_link_libraries(runtime_tests PRIVATE cicada::runtime doctest::doctest)
-  target_compile_definitions(runtime_tests PRIVATE
+# The definitions and dependencies every runtime test executable needs.
+function(cicada_runtime_test_target target)
+  target_link_libraries(${target} PRIVATE cicada::runtime doctest::doctest)
+  target_compile_definitions(${target} PRIVATE
     CICADA_PLUGIN_DIR="${CICADA_PLUGIN_OUTPUT_DIR}"
     CICADA_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins"
     CICADA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CICADA_CLI="$<TARGET_FILE:cicada>")
-  add_dependencies(runtime_tests ${all_plugins} cicada cicada_test_plugins)
+  add_dependencies(${target} ${all_plugins} cicada cicada_test_plugins)
+endfunction()
+
+file(GLOB runtime_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.cpp)
+if(runtime_test_sources)
+  add_executable(runtime_tests doctest_main.cpp ${runtime_test_sources})
+  cicada_runtime_test_target(runtime_tests)
   doctest_discover_tests(runtime_tests TEST_PREFIX "runtime/")
+endif()
+
+# The TSan stage (.ci/sanitize tsan) builds only the runtime test files that run work on several
+# threads, not the whole runtime suite: a file with such tests belongs in this list.
+if(CICADA_TSAN)
+  add_executable(thread_tests doctest_main.cpp runtime/test_worker_pool.cpp runtime/test_tune.cpp
+                              runtime/test_compare.cpp runtime/test_loop_kernel.cpp)
+  cicada_runtime_test_target(thread_tests)
+  doctest_discover_tests(thread_tests TEST_PREFIX "threads/")
 endif()

@@ -15,6 +15,8 @@ set(_cicada_kernel_flags "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_cicada_build_t
 if(CICADA_NATIVE)
   string(APPEND _cicada_kernel_flags " -march=native")
 endif()
+string(JOIN " " _cicada_sanitizer_flags ${CICADA_SANITIZER_FLAGS})
+string(APPEND _cicada_kernel_flags " ${_cicada_sanitizer_flags}")
 string(STRIP "${_cicada_kernel_flags}" _cicada_kernel_flags)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/loop_kernel.cpp PROPERTIES COMPILE_DEFINITIONS
   "CICADA_LOOP_KERNEL_CXX=\"${CMAKE_CXX_COMPILER}\";CICADA_LOOP_KERNEL_FLAGS=\"${_cicada_kernel_flags}\"")
