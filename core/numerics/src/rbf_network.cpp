@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -146,12 +147,15 @@ Eigen::VectorXd VectorFromJson(const json& a, const char* what) {
 template <typename M>
 M MatrixFromJson(const json& a, Eigen::Index cols, const char* what) {
   if (!a.is_array()) throw std::invalid_argument(std::string("RbfNetwork JSON: ") + what + " is not an array");
+  // Every row's length is checked before the matrix is allocated: a width the file does not
+  // hold ("outputs": 2147483647) is refused, not allocated.
+  for (size_t r = 0; r < a.size(); ++r)
+    if (!a[r].is_array() || static_cast<Eigen::Index>(a[r].size()) != cols)
+      throw std::invalid_argument(std::string("RbfNetwork JSON: ") + what + " row " +
+                                  std::to_string(r) + " has the wrong length");
   M m(static_cast<Eigen::Index>(a.size()), cols);
   for (size_t r = 0; r < a.size(); ++r) {
     const json& row = a[r];
-    if (!row.is_array() || static_cast<Eigen::Index>(row.size()) != cols)
-      throw std::invalid_argument(std::string("RbfNetwork JSON: ") + what + " row " +
-                                  std::to_string(r) + " has the wrong length");
     for (Eigen::Index c = 0; c < cols; ++c) {
       if (!row[c].is_number()) throw std::invalid_argument(std::string("RbfNetwork JSON: ") + what + " holds a non-number");
       m(static_cast<Eigen::Index>(r), c) = row[c].get<double>();
@@ -176,6 +180,33 @@ std::string RbfNetwork::ToJson(int indent) const {
   return j.dump(indent);
 }
 
+namespace {
+
+[[noreturn]] void Refuse(const std::string& what) { throw std::invalid_argument("RbfNetwork JSON: " + what); }
+
+// Members are type-checked here, not by the library: its type errors carry no key and would
+// reach the user as raw library text (and a float out of int's range is undefined behaviour).
+const json& Member(const json& j, const char* key) {
+  if (!j.contains(key)) Refuse(std::string("missing ") + key);
+  return j[key];
+}
+
+std::string StringMember(const json& j, const char* key) {
+  const json& v = Member(j, key);
+  if (!v.is_string()) Refuse(std::string(key) + " must be a string");
+  return v.get<std::string>();
+}
+
+// A whole number in [lo, hi], 0 <= lo. (The parser stores every non-negative integer as unsigned.)
+int IntegerMember(const json& j, const char* key, int lo, int hi) {
+  const json& v = Member(j, key);
+  if (!v.is_number_unsigned() || v.get<uint64_t>() < static_cast<uint64_t>(lo) || v.get<uint64_t>() > static_cast<uint64_t>(hi))
+    Refuse(std::string(key) + " must be a whole number from " + std::to_string(lo) + " to " + std::to_string(hi));
+  return static_cast<int>(v.get<uint64_t>());
+}
+
+}  // namespace
+
 RbfNetwork RbfNetwork::FromJson(const std::string& text) {
   json j;
   try {
@@ -183,22 +214,21 @@ RbfNetwork RbfNetwork::FromJson(const std::string& text) {
   } catch (const json::exception& e) {
     throw std::invalid_argument(std::string("RbfNetwork JSON: ") + e.what());
   }
-  if (!j.is_object() || j.value("format", "") != "cicada.rbf")
-    throw std::invalid_argument("RbfNetwork JSON: not a cicada.rbf document");
-  if (j.value("version", 0) != 1)
-    throw std::invalid_argument("RbfNetwork JSON: unsupported version");
-  if (j.value("activation", "") != "thin_plate_log1p")
-    throw std::invalid_argument("RbfNetwork JSON: unknown activation");
-  for (const char* key : {"input_min", "input_max", "centres", "weights", "outputs"})
-    if (!j.contains(key)) throw std::invalid_argument(std::string("RbfNetwork JSON: missing ") + key);
+  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j["format"] != "cicada.rbf")
+    Refuse("not a cicada.rbf document");
+  if (IntegerMember(j, "version", 0, std::numeric_limits<int>::max()) != 1) Refuse("unsupported version");
+  if (StringMember(j, "activation") != "thin_plate_log1p") Refuse("unknown activation");
+  for (const char* key : {"input_min", "input_max", "centres", "weights", "outputs"}) (void)Member(j, key);
   InputScaling s;
   s.min = VectorFromJson(j["input_min"], "input_min");
   s.max = VectorFromJson(j["input_max"], "input_max");
-  const Eigen::Index m = j["outputs"].get<Eigen::Index>();
+  const int m = IntegerMember(j, "outputs", 1, std::numeric_limits<int>::max());
   Matrix centres = MatrixFromJson<Matrix>(j["centres"], s.min.size(), "centres");
+  // Without a centre nothing in the file bounds the sizes (and no fit writes such a network).
+  if (s.min.size() == 0 || centres.rows() == 0) Refuse("a network needs at least one input and one centre");
   Eigen::MatrixXd weights = MatrixFromJson<Eigen::MatrixXd>(j["weights"], m, "weights");
-  return RbfNetwork(std::move(s), std::move(centres), std::move(weights),
-                    j.value("fuzzy_sets", 0));
+  const int fuzzy_sets = j.contains("fuzzy_sets") ? IntegerMember(j, "fuzzy_sets", 0, std::numeric_limits<int>::max()) : 0;
+  return RbfNetwork(std::move(s), std::move(centres), std::move(weights), fuzzy_sets);
 }
 
 void RbfNetwork::Save(const std::string& path) const {
