@@ -3,6 +3,9 @@
 // twice, or a result read before its writer finished, is also reported as a data race.
 #include <doctest/doctest.h>
 
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -49,4 +52,22 @@ TEST_CASE("worker pool: a task's exception reaches the caller, and the pool runs
   std::vector<int> runs(20, 0);
   pool.Run(20, [&](int, int i) { ++runs[i]; });
   CHECK(runs == std::vector<int>(20, 1));
+}
+
+TEST_CASE("worker pool: with two threads, two tasks of a batch run at the same time") {
+  // Tasks 0 and 1 each wait for the other: both workers must be inside a task together. This is
+  // also what lets TSan see the pool's own bookkeeping from two threads in every run.
+  WorkerPool pool(2);
+  std::mutex m;
+  std::condition_variable cv;
+  int arrived = 0;
+  bool both = true;
+  pool.Run(2, [&](int, int) {
+    std::unique_lock<std::mutex> lock(m);
+    ++arrived;
+    cv.notify_all();
+    // A generous bound rather than a hang if the pool ran tasks one at a time.
+    if (!cv.wait_for(lock, std::chrono::seconds(60), [&] { return arrived == 2; })) both = false;
+  });
+  CHECK(both);
 }
