@@ -6,19 +6,9 @@ namespace cicada::runtime {
 
 std::string KeyName(const std::string& pointer) {
   std::string name;
-  size_t start = 1;
-  while (start <= pointer.size() && !pointer.empty()) {
-    const size_t slash = pointer.find('/', start);
-    std::string token = pointer.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
-    std::string raw;
-    for (size_t i = 0; i < token.size(); ++i) {
-      if (token[i] == '~' && i + 1 < token.size()) raw += token[++i] == '1' ? '/' : '~';
-      else raw += token[i];
-    }
+  for (const std::string& raw : PointerTokens(pointer)) {
     const bool index = !raw.empty() && raw.find_first_not_of("0123456789") == std::string::npos;
     name += index ? "[" + raw + "]" : (name.empty() ? "" : ".") + raw;
-    if (slash == std::string::npos) break;
-    start = slash + 1;
   }
   return name.empty() ? "the config" : name;
 }

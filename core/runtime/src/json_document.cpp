@@ -224,19 +224,28 @@ JsonDocument JsonDocument::Load(const std::string& path) {
   return Parse(ss.str(), path);
 }
 
-Diagnostic JsonDocument::At(const std::string& pointer, const std::string& message) const {
-  if (positions_.empty()) return Diagnostic{file_, 0, 0, message};
-  // Down the tree token by token, as far as the text had values.
-  size_t node = 0;
+std::vector<std::string> PointerTokens(const std::string& pointer) {
+  std::vector<std::string> tokens;
   size_t start = pointer.empty() ? std::string::npos : 1;
   while (start != std::string::npos && start <= pointer.size()) {
     const size_t slash = pointer.find('/', start);
-    std::string token = pointer.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
+    const std::string token = pointer.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
     std::string raw;
     for (size_t i = 0; i < token.size(); ++i) {
       if (token[i] == '~' && i + 1 < token.size()) raw += token[++i] == '1' ? '/' : '~';
       else raw += token[i];
     }
+    tokens.push_back(std::move(raw));
+    start = slash == std::string::npos ? std::string::npos : slash + 1;
+  }
+  return tokens;
+}
+
+Diagnostic JsonDocument::At(const std::string& pointer, const std::string& message) const {
+  if (positions_.empty()) return Diagnostic{file_, 0, 0, message};
+  // Down the tree token by token, as far as the text had values.
+  size_t node = 0;
+  for (const std::string& raw : PointerTokens(pointer)) {
     const Position& p = positions_[node];
     if (auto it = p.members.find(raw); it != p.members.end()) {
       node = it->second;
@@ -246,7 +255,6 @@ Diagnostic JsonDocument::At(const std::string& pointer, const std::string& messa
     } else {
       break;
     }
-    start = slash == std::string::npos ? std::string::npos : slash + 1;
   }
   return Diagnostic{file_, positions_[node].line, positions_[node].column, message};
 }

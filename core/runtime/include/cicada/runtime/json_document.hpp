@@ -52,4 +52,7 @@ class JsonDocument {
 // "/a/b" + "c" -> "/a/b/c", escaping per RFC 6901.
 std::string PointerJoin(const std::string& base, const std::string& token);
 
+// "/a~1b/0" -> {"a/b", "0"}: the unescaped tokens of a JSON pointer (RFC 6901); "" -> {}.
+std::vector<std::string> PointerTokens(const std::string& pointer);
+
 }  // namespace cicada::runtime
