@@ -1,11 +1,11 @@
 # libFuzzer harnesses, one per reader of user files (docs/testing.md). Built only with
 # CICADA_FUZZ=ON (clang); .ci/fuzz runs each from its committed corpus under corpus/<target>/.
 # The harnesses compile the readers' own sources rather than link the whole runtime and
-# numerics libraries: the fuzz stage builds four files, not sixty.
+# numerics libraries: the fuzz stage builds five files, not sixty.
 set(rt ${PROJECT_SOURCE_DIR}/core/runtime)
 set(nu ${PROJECT_SOURCE_DIR}/core/numerics)
 add_library(cicada_fuzz_readers STATIC
-  ${rt}/src/diagnostics.cpp ${rt}/src/json_document.cpp ${rt}/src/csv.cpp ${nu}/src/rbf_network.cpp)
+  ${rt}/src/diagnostics.cpp ${rt}/src/json_document.cpp ${rt}/src/csv.cpp ${nu}/src/table.cpp ${nu}/src/rbf_network.cpp)
 target_include_directories(cicada_fuzz_readers PUBLIC ${rt}/include ${nu}/include)
 target_link_libraries(cicada_fuzz_readers PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen)
 foreach(target config csv rbf_model)

@@ -9,9 +9,7 @@
 
 namespace cicada::numerics {
 
-namespace {
-// Splits one CSV line; a quoted cell (RFC 4180, quotes doubled inside) may hold commas.
-std::vector<std::string> Split(const std::string& line) {
+std::vector<std::string> SplitCsvLine(const std::string& line) {
   std::vector<std::string> out;
   std::string cur;
   bool quoted = false;
@@ -33,6 +31,7 @@ std::vector<std::string> Split(const std::string& line) {
   return out;
 }
 
+namespace {
 std::string Trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
   return b == std::string::npos ? "" : s.substr(b, e - b + 1);
@@ -60,7 +59,7 @@ NumericTable ReadNumericTable(const std::string& path) {
   while (std::getline(in, line)) {
     ++ln;
     if (Trim(line).empty() || line[0] == '#') continue;
-    std::vector<std::string> cells = Split(line);
+    std::vector<std::string> cells = SplitCsvLine(line);
     for (auto& c : cells) c = Trim(c);
     if (t.header.empty()) {
       t.header = std::move(cells);

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "cicada/numerics/table.hpp"
 #include "cicada/runtime/diagnostics.hpp"
 
 namespace cicada::runtime {
@@ -13,31 +14,6 @@ std::vector<double> CsvTable::Column(size_t c) const {
   return v;
 }
 
-namespace {
-// Splits one CSV line; a quoted cell (RFC 4180, quotes doubled inside) may hold commas.
-std::vector<std::string> Split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  bool quoted = false;
-  for (size_t i = 0; i < line.size(); ++i) {
-    const char ch = line[i];
-    if (quoted) {
-      if (ch == '"' && i + 1 < line.size() && line[i + 1] == '"') cur += '"', ++i;
-      else if (ch == '"') quoted = false;
-      else cur += ch;
-    } else if (ch == '"') {
-      quoted = true;
-    } else if (ch == ',') {
-      out.push_back(cur), cur.clear();
-    } else if (ch != '\r') {
-      cur += ch;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-}  // namespace
-
 CsvTable ReadCsv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ConfigError({Diagnostic{path, 0, 0, "cannot read the file"}});
@@ -47,7 +23,7 @@ CsvTable ReadCsv(const std::string& path) {
   while (std::getline(in, line)) {
     ++ln;
     if (line.empty() || line[0] == '#') continue;
-    auto cells = Split(line);
+    auto cells = numerics::SplitCsvLine(line);
     if (t.header.empty()) {
       t.header = cells;
       continue;

@@ -20,6 +20,10 @@ struct NumericTable {
   int Find(const std::string& name) const;
 };
 
+// Splits one CSV line into its cells; a quoted cell (RFC 4180, quotes doubled inside) may hold
+// commas, and '\r' is dropped. The runtime's reader (core/runtime csv.cpp) uses it too.
+std::vector<std::string> SplitCsvLine(const std::string& line);
+
 // Reads a comma-separated file: blank lines and lines starting with '#' are skipped, a quoted
 // cell may hold commas. Throws std::invalid_argument "PATH:LINE: column C ('name'): ..." for a
 // row of the wrong length or a cell that is not a number, "PATH: ..." for an unreadable or
