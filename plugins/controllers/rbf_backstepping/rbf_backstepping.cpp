@@ -9,7 +9,6 @@
 // docs/rbf-backstepping.md.
 #include <array>
 #include <cmath>
-#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -17,6 +16,7 @@
 
 #include "backstepping_block.hpp"
 #include "cicada/numerics/rbf_network.hpp"
+#include "models/common/model_file.hpp"
 
 namespace q = cicada::numerics::quadrotor;
 namespace qc = cicada_quadrotor;
@@ -100,26 +100,9 @@ class RbfBackstepping : public cicada_backstepping::BacksteppingBlock {
   }
 
   static cicada::numerics::RbfNetwork Load(const std::string& param, const std::string& path) {
-    if (path.empty()) throw std::invalid_argument("parameter '" + param + "' is empty: name a model.json");
-    std::error_code ec;
-    std::string where = "parameter '" + param + "' = '" + path + "'";
-    if (std::filesystem::path(path).is_relative())
-      where += " (" + std::filesystem::absolute(path, ec).lexically_normal().string() + ")";
-    if (!std::filesystem::is_regular_file(path, ec))
-      throw std::invalid_argument(where + ": no such model file (relative paths are taken from the "
-                                          "working directory)");
-    cicada::numerics::RbfNetwork net;
-    try {
-      net = cicada::numerics::RbfNetwork::Load(path);
-    } catch (const std::exception& e) {
-      throw std::invalid_argument(where + ": not a valid RBF model: " + e.what());
-    }
-    if (net.inputs() != 2 || net.outputs() != 1)
-      throw std::invalid_argument(where + ": the network has " + std::to_string(net.inputs()) +
-                                  " inputs and " + std::to_string(net.outputs()) +
-                                  " outputs; an uncertainty network needs 2 inputs (the axis' "
-                                  "position or angle, then its rate) and 1 output");
-    return net;
+    return cicada_models::LoadModelFile(param, path, 2, 1,
+                                        "an uncertainty network needs 2 inputs (the axis' position or angle, then "
+                                        "its rate) and 1 output");
   }
 
   std::string file_hx_, file_hy_, file_hz_, file_hphi_, file_htheta_, file_hpsi_;

@@ -1,6 +1,8 @@
 // A model file (the model.json a fit task writes) loaded for a model block's parameter, every
 // refusal naming the parameter and the file: missing, unreadable, not an RBF model, or of
 // another size than the block's ports. Called from configure, which `cicada validate` runs too.
+// `size_rule` says what size the caller needs, when a wrong size needs more than the numbers
+// (default: "the parameters inputs and outputs say I and O").
 #pragma once
 
 #include <filesystem>
@@ -12,7 +14,7 @@
 namespace cicada_models {
 
 inline cicada::numerics::RbfNetwork LoadModelFile(const std::string& param, const std::string& path, int inputs,
-                                                  int outputs) {
+                                                  int outputs, std::string size_rule = "") {
   if (path.empty()) throw std::invalid_argument("parameter '" + param + "' is empty: name a model.json");
   std::error_code ec;
   std::string where = "parameter '" + param + "' = '" + path + "'";
@@ -26,10 +28,11 @@ inline cicada::numerics::RbfNetwork LoadModelFile(const std::string& param, cons
   } catch (const std::exception& e) {
     throw std::invalid_argument(where + ": not a valid RBF model: " + e.what());
   }
+  if (size_rule.empty())
+    size_rule = "the parameters inputs and outputs say " + std::to_string(inputs) + " and " + std::to_string(outputs);
   if (net.inputs() != inputs || net.outputs() != outputs)
     throw std::invalid_argument(where + ": the network has " + std::to_string(net.inputs()) + " inputs and " +
-                                std::to_string(net.outputs()) + " outputs; the parameters inputs and outputs say " +
-                                std::to_string(inputs) + " and " + std::to_string(outputs));
+                                std::to_string(net.outputs()) + " outputs; " + size_rule);
   return net;
 }
 
