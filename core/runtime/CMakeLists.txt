@@ -1,8 +1,11 @@
 # The host runtime: plugin loading, experiment graphs, simulation, tuning, results.
-file(GLOB runtime_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# src/ has one folder per concept: config, plugins, graph, simulation, tasks, results
+# (src/README.md maps them). Private headers are included by their folder: "tasks/checkpoint.hpp".
+file(GLOB_RECURSE runtime_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(cicada_runtime STATIC ${runtime_sources})
 add_library(cicada::runtime ALIAS cicada_runtime)
-target_include_directories(cicada_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(cicada_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cicada_runtime
   PUBLIC cicada::sdk cicada::numerics nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE Boost::filesystem Boost::headers SUNDIALS::cvode_shared SUNDIALS::arkode_shared
@@ -22,5 +25,5 @@ endif()
 string(JOIN " " _cicada_sanitizer_flags ${CICADA_SANITIZER_FLAGS})
 string(APPEND _cicada_kernel_flags " ${_cicada_sanitizer_flags}")
 string(STRIP "${_cicada_kernel_flags}" _cicada_kernel_flags)
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/loop_kernel.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/graph/loop_kernel.cpp PROPERTIES COMPILE_DEFINITIONS
   "CICADA_LOOP_KERNEL_CXX=\"${CMAKE_CXX_COMPILER}\";CICADA_LOOP_KERNEL_FLAGS=\"${_cicada_kernel_flags}\"")

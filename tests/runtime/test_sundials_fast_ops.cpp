@@ -1,4 +1,4 @@
-// The optimised N_Vector and sparse SUNMatrix operations (core/runtime/src/sundials_fast_ops.*)
+// The optimised N_Vector and sparse SUNMatrix operations (core/runtime/src/simulation/sundials_fast_ops.*)
 // against SUNDIALS' own: the same bits for every operation CVODE calls, including the special
 // cases of N_VLinearSum (a or b = +-1, a = +-b, the result aliasing an operand), and SUNDIALS'
 // own code where a case needs reallocation.
@@ -13,7 +13,7 @@
 #include <sundials/sundials_context.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
-#include "../../core/runtime/src/sundials_fast_ops.hpp"
+#include "../../core/runtime/src/simulation/sundials_fast_ops.hpp"
 
 using cicada::runtime::UseFastSparseOps;
 using cicada::runtime::UseFastVectorOps;

@@ -10,8 +10,8 @@
 #include <boost/graph/strong_components.hpp>
 #include <boost/graph/topological_sort.hpp>
 
-#include "config_access.hpp"
-#include "model_service.hpp"
+#include "config/config_access.hpp"
+#include "graph/model_service.hpp"
 
 namespace cicada::runtime {
 

@@ -1,4 +1,4 @@
-#include "jacobian_pattern.hpp"
+#include "simulation/jacobian_pattern.hpp"
 
 #include <algorithm>
 #include <cstddef>

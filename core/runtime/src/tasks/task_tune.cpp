@@ -1,9 +1,9 @@
 #include <cstdio>
 
-#include "best_signals.hpp"
-#include "checkpoint.hpp"
+#include "tasks/best_signals.hpp"
+#include "tasks/checkpoint.hpp"
 #include "cicada/runtime/plots.hpp"
-#include "task_support.hpp"
+#include "tasks/task_support.hpp"
 
 namespace cicada::runtime {
 

@@ -1,4 +1,4 @@
-#include "checkpoint.hpp"
+#include "tasks/checkpoint.hpp"
 
 #include <atomic>
 #include <cerrno>

@@ -1,4 +1,4 @@
-#include "best_signals.hpp"
+#include "tasks/best_signals.hpp"
 
 #include <cstdio>
 

@@ -1,4 +1,4 @@
-#include "task_support.hpp"
+#include "tasks/task_support.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "config_access.hpp"
+#include "config/config_access.hpp"
 
 #include <cmath>
 

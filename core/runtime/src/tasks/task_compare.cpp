@@ -18,10 +18,10 @@
 
 #include "cicada/numerics/seed.hpp"
 #include "cicada/numerics/statistics.hpp"
-#include "best_signals.hpp"
-#include "checkpoint.hpp"
+#include "tasks/best_signals.hpp"
+#include "tasks/checkpoint.hpp"
 #include "cicada/runtime/plots.hpp"
-#include "task_support.hpp"
+#include "tasks/task_support.hpp"
 
 namespace cicada::runtime {
 

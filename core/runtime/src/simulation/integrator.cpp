@@ -1,6 +1,6 @@
 #include <stdexcept>
 
-#include "integrators.hpp"
+#include "simulation/integrators.hpp"
 
 namespace cicada::runtime {
 

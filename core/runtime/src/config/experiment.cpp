@@ -12,10 +12,10 @@
 
 #include <boost/filesystem.hpp>
 
-#include "checkpoint.hpp"
-#include "config_access.hpp"
-#include "configure_check.hpp"
-#include "task_support.hpp"
+#include "tasks/checkpoint.hpp"
+#include "config/config_access.hpp"
+#include "plugins/configure_check.hpp"
+#include "tasks/task_support.hpp"
 #include "cicada/runtime/graph_instance.hpp"
 #include "cicada/runtime/optimizer_driver.hpp"
 #include "cicada/runtime/plots.hpp"

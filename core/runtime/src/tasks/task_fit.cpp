@@ -15,8 +15,8 @@
 #include "cicada/numerics/fuzzy_means.hpp"
 #include "cicada/runtime/csv.hpp"
 #include "cicada/runtime/plots.hpp"
-#include "config_access.hpp"
-#include "task_support.hpp"
+#include "config/config_access.hpp"
+#include "tasks/task_support.hpp"
 
 namespace cicada::runtime {
 

@@ -7,8 +7,8 @@
 
 #include "cicada/runtime/diagnostics.hpp"
 #include "cicada/runtime/interrupt.hpp"
-#include "jacobian_pattern.hpp"
-#include "model_service.hpp"
+#include "simulation/jacobian_pattern.hpp"
+#include "graph/model_service.hpp"
 
 namespace cicada::runtime {
 

@@ -1,8 +1,8 @@
-#include "configure_check.hpp"
+#include "plugins/configure_check.hpp"
 
 #include <memory>
 
-#include "model_service.hpp"
+#include "graph/model_service.hpp"
 
 namespace cicada::runtime {
 

@@ -15,8 +15,8 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
-#include "integrators.hpp"
-#include "sundials_fast_ops.hpp"
+#include "simulation/integrators.hpp"
+#include "simulation/sundials_fast_ops.hpp"
 
 namespace cicada::runtime {
 

@@ -1,5 +1,5 @@
 // docs/bsm1.md (speed) gives the measurements behind these replacements.
-#include "sundials_fast_ops.hpp"
+#include "simulation/sundials_fast_ops.hpp"
 
 #include <cmath>
 #include <cstring>

@@ -1,4 +1,4 @@
-#include "model_service.hpp"
+#include "graph/model_service.hpp"
 
 #include <cmath>
 #include <stdexcept>

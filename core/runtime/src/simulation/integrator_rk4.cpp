@@ -3,7 +3,7 @@
 #include <cmath>
 #include <vector>
 
-#include "integrators.hpp"
+#include "simulation/integrators.hpp"
 
 namespace cicada::runtime {
 
