@@ -87,4 +87,12 @@ TEST_CASE("signal history: the target regressor of the newest output follows the
   CHECK(x[4] == 1);
   CHECK(h.output(0, 0) == 40);
   CHECK(h.input(0, 0) == 3);
+  // The u(3) just pushed was in fact 7 (an excitation added to it): only the newest input changes.
+  const double applied = 7;
+  h.ReplaceNewestInput(&applied);
+  h.TargetRegressor(narx, 0, x);
+  CHECK(x[2] == 7);
+  CHECK(x[3] == 2);
+  CHECK(x[4] == 1);
+  CHECK(h.input(0, 0) == 7);
 }

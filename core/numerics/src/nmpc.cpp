@@ -188,6 +188,11 @@ void Nmpc::RecordInput(const double* u) {
   cache_valid_ = false;
 }
 
+void Nmpc::ReplaceAppliedInput(const double* u) {
+  history_.ReplaceNewestInput(u);
+  cache_valid_ = false;
+}
+
 // Predictions yhat(k+1..k+Hp) of the scaled moves z; with `sensitivities`, also d yhat / dz.
 bool Nmpc::Rollout(const double* z, bool sensitivities) {
   for (int n = 0; n < nu_; ++n) {

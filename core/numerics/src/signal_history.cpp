@@ -28,6 +28,10 @@ void SignalHistory::PushInput(const double* u) {
   u_next_ = (u_next_ + 1) % u_depth_;
 }
 
+void SignalHistory::ReplaceNewestInput(const double* u) {
+  std::copy(u, u + nu_, u_.begin() + Slot(u_next_, 0, u_depth_) * nu_);
+}
+
 void SignalHistory::TargetRegressor(const RegressorLayout& layout, int m, double* x) const {
   const auto& reg = layout.model(m).regressor;
   for (size_t e = 0; e < reg.size(); ++e)

@@ -124,6 +124,10 @@ class Nmpc {
   // Instead of Solve: record u(k) applied by someone else (an open-loop or manual phase). The
   // plan is cleared, so the next warm start is "no move".
   void RecordInput(const double* u);
+  // After Solve: the plant got u instead of the u(k) Solve wrote (a test signal added outside the
+  // optimisation, e.g. the plugin's excitation). The history records u; the plan is kept, so
+  // the next warm start shifts it from the u actually applied.
+  void ReplaceAppliedInput(const double* u);
 
   // J (eq. 159, scaled) of the raw move sequence du (Hu x nu, row-major) from the current
   // history, and its gradient in raw du units when grad is not null (always by the model

@@ -18,6 +18,7 @@ class SignalHistory {
   void Fill(const double* y0, const double* u0);
   void PushOutput(const double* y);  // y(k), the newest measurement
   void PushInput(const double* u);   // u(k), the input just applied
+  void ReplaceNewestInput(const double* u);  // the u(k) just pushed was in fact u (nu values)
 
   // y_j(k - age) for age in [0, output_depth()); u_i(k - 1 - age) for age in [0, input_depth())
   // (between PushOutput(y(k)) and PushInput(u(k))).
