@@ -1,7 +1,9 @@
 // Model services (ABI 1.4, docs/model-services.md): a controller predicts through a model slot
 // the config fills; the model type is a JSON edit; each graph instance has its own models; the
 // host records each slot's centres and a-priori RMSE; validation names component, slot and key.
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include <doctest/doctest.h>
 
@@ -218,4 +220,44 @@ TEST_CASE("model services: asfm_model starts from initial data, learned in order
                                   "initial_bad");
   CHECK(e.find("slot 'm': model 'ctrl.m' (asfm_model) refuses its parameters: parameter 'initial_data'") != std::string::npos);
   CHECK(e.find("has 1 columns; inputs + outputs = 2 expected") != std::string::npos);
+}
+
+TEST_CASE("model services: clip_inputs evaluates rbf_model and asfm_model at the regressor clipped to the box") {
+  // The sine runs over [-2, 2], the networks' box is [-1, 1]: outside it the clipped model is flat.
+  const std::string dir = TempDir("clip");
+  auto wide = [](std::string cfg) {
+    const std::string from = "\"params\": {\"period\": 40}";
+    return cfg.replace(cfg.find(from), from.size(), "\"params\": {\"period\": 40, \"amplitude\": 2}");
+  };
+  const std::string rbf = "{\"type\": \"rbf_model\", \"params\": {\"file\": \"" + OneCentreModel(dir) + "\"";
+  Ran c = Simulate(wide(Config(rbf + ", \"clip_inputs\": true}}"))), p = Simulate(wide(Config(rbf + "}}")));
+  REQUIRE(c.outcome.reason == Outcome::Completed);
+  REQUIRE(p.outcome.reason == Outcome::Completed);
+  const auto r = c.ts->Column("src.r"), y = c.ts->Column("ctrl.yhat"), d = c.ts->Column("ctrl.dydx");
+  const auto yp = p.ts->Column("ctrl.yhat");
+  int outside = 0;
+  for (size_t k = 0; k < r.size(); ++k) {
+    const double mu = std::fabs(std::clamp(r[k], -1.0, 1.0)) / 2;
+    CHECK(y[k] == doctest::Approx(mu * mu * std::log1p(mu)).epsilon(1e-13));
+    if (std::fabs(r[k]) > 1) {
+      ++outside;
+      CHECK(d[k] == 0.0);
+      CHECK(yp[k] > y[k]);  // unclipped, the thin plate keeps growing
+    }
+  }
+  CHECK(outside > 50);
+  // An asfm_model over [-1, 1] that learns y = 2 r: its Jacobian is 0 outside the box when clipped.
+  const std::string asfm = "{\"type\": \"asfm_model\", \"params\": {\"fuzzy_sets\": 12, \"n_s\": 50, \"clip_inputs\": true}}";
+  Ran a = Simulate(wide(Config(asfm)));
+  REQUIRE(a.outcome.reason == Outcome::Completed);
+  const auto ra = a.ts->Column("src.r"), da = a.ts->Column("ctrl.dydx");
+  int beyond = 0, flat = 0, inside = 0, sloped = 0;
+  for (size_t k = 20; k < ra.size(); ++k) {
+    if (std::fabs(ra[k]) > 1) ++beyond, flat += da[k] == 0.0;
+    if (std::fabs(ra[k]) < 0.9) ++inside, sloped += da[k] != 0.0;
+  }
+  CHECK(beyond > 50);
+  CHECK(flat == beyond);
+  CHECK(inside > 30);
+  CHECK(sloped == inside);
 }

@@ -7,6 +7,7 @@
 #include "cicada/numerics/asfm.hpp"
 #include "cicada/numerics/rbf_evaluate.hpp"
 #include "cicada/numerics/table.hpp"
+#include "common/clip_to_box.hpp"
 #include "common/model_file.hpp"
 
 class AsfmModel : public cicada::Model {
@@ -28,6 +29,9 @@ class AsfmModel : public cicada::Model {
              "they fill the moving window (the model's weights kept), without it the model learns them in order at init");
     s.Real("dt", &AsfmModel::dt_, 1.0).Bounds(1e-9, 1e9).Unit("s").Doc("sample period");
     s.SampleTime("dt");
+    s.Boolean("clip_inputs", &AsfmModel::clip_, false)
+        .Doc("as a model service: evaluate at the regressor clipped to the network's input box (Jacobian 0 in "
+             "the clipped inputs), so chained predictions cannot run away from the data (docs/nmpc.md)");
     s.Input("x", "inputs").Doc("regressor x(k)");
     s.Input("target", "outputs").Doc("measured y(k) the model learns from after predicting it");
     s.Output("prediction", "outputs").DependsOn({"x"}).Doc("a-priori prediction of y(k)");
@@ -41,6 +45,7 @@ class AsfmModel : public cicada::Model {
     data_x_.resize(0, inputs_), data_y_.resize(0, outputs_);
     if (!initial_data_.empty()) LoadInitialData();
     xn_.assign(cicada::numerics::RbfEvaluateWork(inputs_, 256), 0.0);  // grows if the network does
+    xc_.assign(inputs_, 0.0), clipped_.assign(inputs_, 0);
   }
   void DoInit(double, double*) override {
     cicada::numerics::AsfmOptions o;
@@ -77,9 +82,13 @@ class AsfmModel : public cicada::Model {
   void DoJacobian(int n, const double* x, double* y, double* dydx) const {
     const size_t need = cicada::numerics::RbfEvaluateWork(inputs_, model_->centres());
     if (xn_.size() < need) xn_.resize(2 * need);  // only when the network outgrew every size before
-    for (int p = 0; p < n; ++p)
-      cicada::numerics::RbfEvaluate(model_->scaling(), model_->centres_normalised(), model_->weights(), x + p * inputs_,
-                                    y + p * outputs_, dydx ? dydx + p * outputs_ * inputs_ : nullptr, xn_.data());
+    for (int p = 0; p < n; ++p) {
+      const double* xp = x + p * inputs_;
+      if (clip_) cicada_models::ClipToBox(model_->scaling(), inputs_, xp, xc_.data(), clipped_), xp = xc_.data();
+      double* jp = dydx ? dydx + p * outputs_ * inputs_ : nullptr;
+      cicada::numerics::RbfEvaluate(model_->scaling(), model_->centres_normalised(), model_->weights(), xp, y + p * outputs_, jp, xn_.data());
+      if (clip_ && jp) cicada_models::ZeroClippedColumns(outputs_, inputs_, clipped_, jp);
+    }
   }
   void DoLearn(int n, const double* x, const double* y) {
     for (int p = 0; p < n; ++p)
@@ -109,6 +118,9 @@ class AsfmModel : public cicada::Model {
 
   std::string initial_data_;
   Eigen::MatrixXd data_x_, data_y_;
+  mutable std::vector<double> xc_;   // the clipped regressor (clip_inputs)
+  mutable std::vector<char> clipped_;
+  bool clip_ = false;
   mutable std::vector<double> xn_;  // work space of the service calls (RbfEvaluateWork; one instance, one thread)
   int inputs_ = 1, outputs_ = 1, s_ = 14, n_d_ = 1000, n_s_ = 200;
   double lambda_ = 1.0, dt_ = 1.0;
