@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -128,6 +129,13 @@ class NmpcController : public cicada::Controller {
         .Doc("compare each analytic model Jacobian with differences once; finite differences if it fails");
     s.Boolean("learn", &NmpcController::learn_, true)
         .Doc("feed each new (regressor, measured) sample to the models (online models adapt; all are recorded)");
+    s.RealVector("excitation_amplitude", &NmpcController::exc_amp_, "inputs", 0.0).Bounds(0, 1e300)
+        .Doc("a: a test signal a*v(k), v uniform in [-1, 1] held for excitation_hold samples, added to the planned "
+             "inputs outside the optimisation for the first excitation_samples samples (u bounds kept, du bounds "
+             "not); 0 = off");
+    s.Integer("excitation_samples", &NmpcController::exc_n_, 0).Bounds(0, 1000000000).Doc("samples the excitation lasts");
+    s.Integer("excitation_hold", &NmpcController::exc_hold_, 1).Bounds(1, 1000000000).Doc("samples each level is held");
+    s.Integer("excitation_seed", &NmpcController::exc_seed_, 1).Bounds(0, 2000000000).Doc("seed of v (deterministic)");
     s.Real("dt", &NmpcController::dt_, 1.0).Bounds(1e-9, 1e9).Unit("s").Doc("sample period");
     s.SampleTime("dt");
     s.Integer("reference_size", &NmpcController::nr_, 1).Bounds(1, 100000).Structural()
@@ -139,6 +147,9 @@ class NmpcController : public cicada::Controller {
     s.Output("solves").DependsOn({"r", "y"}).Doc("solves so far");
     s.Output("failures").DependsOn({"r", "y"}).Doc("failed solves so far (shifted plan applied)");
     s.Output("evaluations").DependsOn({"r", "y"}).Doc("SLSQP objective evaluations of this sample's solve");
+    s.Output("yhat", "outputs").DependsOn({"r", "y"})
+        .Doc("the models' one-step prediction yhat(k+1|k) along the applied u(k) (Figs. 29, 34, 35); a "
+             "non-finite one is held at the last finite value");
   }
 
   // Every refusal of the settings (Hu > Hp, decreasing weights, sizes) surfaces here, at validation.
@@ -192,12 +203,14 @@ class NmpcController : public cicada::Controller {
     out[nu_] = static_cast<double>(nmpc_->counters().solves);
     out[nu_ + 1] = static_cast<double>(nmpc_->counters().failures);
     out[nu_ + 2] = evaluations_;
+    for (int j = 0; j < ny_; ++j) out[nu_ + 3 + j] = yhat1_[j];
   }
 
   int nu_ = 1, ny_ = 1, nr_ = 1, in0_ = 1, out0_ = 1, in1_ = 1, out1_ = 1, hp_ = 10, hu_ = 8, max_eval_ = 100;
+  int exc_n_ = 0, exc_hold_ = 1, exc_seed_ = 1;
   std::string layout_, mu_seq_, rho_seq_, nonfinite_;
   double mu_ = 1, rho_ = 1, terminal_tol_ = 1e-6, dt_ = 1;
-  std::vector<double> du_min_, du_max_, u_min_, u_max_, u0_, w_, y_off_, y_range_, u_off_, u_range_;
+  std::vector<double> du_min_, du_max_, u_min_, u_max_, u0_, w_, y_off_, y_range_, u_off_, u_range_, exc_amp_;
   bool terminal_ = false, check_jac_ = true, learn_ = true;
 
  private:
@@ -230,6 +243,10 @@ class NmpcController : public cicada::Controller {
     if (!started_) {
       nmpc_->Reset(y, u0_.data());  // the plant at rest at its first measurement
       u_.assign(nu_, 0.0);
+      yhat1_.assign(y, y + ny_);
+      excitation_.seed(static_cast<uint64_t>(exc_seed_));
+      std::fill(level_.begin(), level_.end(), 0.0);
+      samples_ = 0;
       ref_.assign(static_cast<size_t>(hp_) * ny_, 0.0);
     }
     nmpc_->Observe(y);
@@ -238,8 +255,30 @@ class NmpcController : public cicada::Controller {
     for (int i = 0; i < hp_; ++i)
       for (int j = 0; j < nt; ++j) ref_[static_cast<size_t>(i) * ny_ + tracked_[j]] = r[std::min(i, preview - 1) * nt + j];
     evaluations_ = nmpc_->Solve(ref_.data(), u_.data()).evaluations;
+    if (exc_n_ > 0 && samples_ <= exc_n_) Excite();
+    ++samples_;
+    // Row 1 of the applied plan's rollout. A non-finite value (a model that overflowed) would
+    // stop the run as a divergence of this block's output, so the last finite one is held.
+    const std::vector<double>& p = nmpc_->predictions();
+    for (int j = 0; j < ny_; ++j)
+      if (std::isfinite(p[j])) yhat1_[j] = p[j];
     started_ = true;
     solved_t_ = t;
+  }
+
+  // The test signal a v(k) on top of the plan's inputs, within the u bounds, recorded as applied
+  // (docs/nmpc.md, "Excitation"). Solve moved from the applied u(k-1), which carries a v(k-1), so
+  // the step adds a (v(k) - v(k-1)); at sample N the level returns to 0.
+  void Excite() {
+    const bool change = samples_ % exc_hold_ == 0 || samples_ == exc_n_;
+    for (int i = 0; i < nu_; ++i) {
+      const double before = level_[i];
+      if (change)
+        level_[i] = samples_ == exc_n_ ? 0.0 : 2.0 * static_cast<double>(excitation_() >> 11) * 0x1.0p-53 - 1.0;
+      u_[i] = std::clamp(u_[i] + exc_amp_[i] * (level_[i] - before), std::max(u_min_[i], -1e300),
+                         std::min(u_max_[i], 1e300));
+    }
+    nmpc_->ReplaceAppliedInput(u_.data());
   }
 
   // The sample just measured is the target of each model's regressor one step back.
@@ -257,7 +296,9 @@ class NmpcController : public cicada::Controller {
   num::RegressorLayout layout_obj_;
   std::unique_ptr<num::Nmpc> nmpc_;
   std::vector<std::unique_ptr<HandleModel>> adapters_;
-  std::vector<double> u_, ref_, x_, target_;
+  std::vector<double> u_, ref_, x_, target_, yhat1_, level_ = std::vector<double>(100, 0.0);
+  std::mt19937_64 excitation_;
+  int samples_ = 0;
   std::vector<int> tracked_;
   double solved_t_ = 0, evaluations_ = 0;
   bool started_ = false;
