@@ -5,9 +5,11 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <doctest/doctest.h>
 
+#include "cicada/runtime/optimizer_driver.hpp"
 #include "support.hpp"
 
 using namespace test;
@@ -54,6 +56,13 @@ TEST_CASE("nmpc plugin: the true-model CSTR NMPC drives cA from 0.1 to the unsta
   CHECK(tj.back() == doctest::Approx(182.685).epsilon(1e-4));
   CHECK(r.ts->Column("ctrl.failures").back() == 0);
   CHECK(r.ts->Column("ctrl.solves").back() == 201);
+  // yhat(k+1|k), the true model's one-step prediction along the applied Tj(k), is the next sample
+  // (cstr_model's step against the plant's CVODE at rtol 1e-10).
+  const auto ph = r.ts->Column("ctrl.yhat[0]"), th = r.ts->Column("ctrl.yhat[1]"), temp = r.ts->Column("plant.T");
+  for (size_t k = 0; k + 1 < ca.size(); ++k) {
+    CHECK(ph[k] == doctest::Approx(ca[k + 1]).epsilon(1e-7));
+    CHECK(th[k] == doctest::Approx(temp[k + 1]).epsilon(1e-7));
+  }
 }
 
 TEST_CASE("nmpc plugin: the true-model NARX NMPC tracks the sine with the reference previewed over Hp") {
@@ -117,4 +126,61 @@ TEST_CASE("nmpc plugin: validation names the component and the key") {
   // A layout with one model for a controller with two slots.
   e = error("--set 'components.ctrl.params.layout=\"y0 y1 <- u0@1 y0@1 y1@1\"'");
   CHECK(e.find("has 1 model(s); nmpc2 predicts with 2") != std::string::npos);
+}
+
+TEST_CASE("nmpc plugin: the excitation adds a seeded test signal to u for its samples, within the u bounds") {
+  Json cfg = Load("nmpc_cstr_true.json");
+  cfg["simulation"]["t_end"] = 10.0;
+  const Ran base = Simulate(cfg.dump());
+  Json& p = cfg["components"]["ctrl"]["params"];
+  p["excitation_amplitude"] = Json::array({60.0});
+  p["excitation_samples"] = 6;
+  p["excitation_hold"] = 2;
+  const Ran a = Simulate(cfg.dump());
+  p["excitation_seed"] = 7;
+  const Ran b = Simulate(cfg.dump());
+  p["excitation_samples"] = 0;
+  const Ran off = Simulate(cfg.dump());
+  REQUIRE(a.outcome.reason == Outcome::Completed);
+  const auto u0 = base.ts->Column("ctrl.u"), ua = a.ts->Column("ctrl.u"), ub = b.ts->Column("ctrl.u");
+  CHECK(off.ts->Column("ctrl.u") == u0);  // no excitation: the plain controller, bit for bit
+  CHECK(ua[0] != u0[0]);                  // the first sample is excited
+  CHECK(ua != ub);                        // another seed, another signal
+  for (double u : ua) CHECK((u >= 164.0 && u <= 350.0));
+  // The NMPC moves at most 10 K a sample (Table 21) and the test signal on top at most 60 K, so an
+  // excited step can exceed the move bound; after the excitation the move bound holds again.
+  bool beyond = false;
+  for (size_t k = 1; k < 6; ++k) beyond |= std::fabs(ua[k] - ua[k - 1]) > 10.0 + 1e-9;
+  CHECK(beyond);
+  for (size_t k = 7; k < ua.size(); ++k) CHECK(std::fabs(ua[k] - ua[k - 1]) <= 10.0 + 1e-9);
+  CHECK(a.ts->Column("ctrl.solves").back() == 21);
+}
+
+TEST_CASE("nmpc plugin: PSO tunes the NMPC's horizons and weights (group nmpc); the best re-evaluates to its fitness") {
+  RunOptions ro;
+  ro.quiet = true;
+  Experiment e = LoadExperiment(ConfigPath("nmpc_narx_tune_reduced.json"), ro, Registry());
+  std::vector<std::string> names;
+  for (const auto& t : e.plan.tunables) {
+    names.push_back(t.name);
+    CHECK(t.group_name == "nmpc");
+  }
+  CHECK(names == std::vector<std::string>{"ctrl.hp", "ctrl.hu", "ctrl.mu", "ctrl.rho"});
+  const Json m = RunExperiment(e, TempDir("nmpc_tune"), ro);
+  CHECK(m["evaluations"] == 12);
+  CHECK(m["best_run"]["reason"] == "completed");
+  const double best = m["best_fitness"].get<double>();
+  REQUIRE(std::isfinite(best));
+  // Re-run the best candidate as a simulation: the same MAE (a deterministic run).
+  Json cfg = Load("nmpc_narx_tune_reduced.json");
+  cfg["task"] = Json{{"kind", "simulate"}};
+  Json& p = cfg["components"]["ctrl"]["params"];
+  const Ran hand = Simulate(cfg.dump());  // Table 17's hp = 10, hu = 8, mu = 1.65, rho = 0.7
+  for (const char* k : {"hp", "hu"}) p[k] = static_cast<int>(m["best_parameters_flat"][std::string("ctrl.") + k].get<double>());
+  for (const char* k : {"mu", "rho"}) p[k] = m["best_parameters_flat"][std::string("ctrl.") + k].get<double>();
+  const Ran r = Simulate(cfg.dump());
+  REQUIRE(r.outcome.reason == Outcome::Completed);
+  CHECK(Mae(r.ts->Column("reference.r"), r.ts->Column("plant.y")) == doctest::Approx(best).epsilon(1e-12));
+  // As it came out with seed 1: 0.00366 tuned against 0.00461 by hand (docs/nmpc.md, "Tuning the NMPC").
+  CHECK(best < Mae(hand.ts->Column("reference.r"), hand.ts->Column("plant.y")));
 }
