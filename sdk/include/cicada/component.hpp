@@ -23,8 +23,11 @@ class Component {
  public:
   virtual ~Component() = default;
 
+  // To the host's logger, when the host struct create() got holds one (abi.h: a field counts
+  // only if it ends within struct_size) and it is not NULL; otherwise the message is dropped.
   void Log(int32_t level, const std::string& message) const {
-    if (host_ && host_->log) host_->log(log_ctx_, level, message.c_str());
+    if (host_ && CICADA_HAS_FIELD(host_, cicada_host_info, log) && host_->log)
+      host_->log(log_ctx_, level, message.c_str());
   }
 
  private:

@@ -21,12 +21,16 @@ template <class T> struct TypeTag { using type = T; };
 template <class... Ts>
 cicada_status PluginEntry(const char* plugin_name, const cicada_host_info* host,
                           cicada_plugin_info* info) {
-  if (!host || !info) return CICADA_FATAL;
+  if (!host || !info || !CICADA_HAS_FIELD(info, cicada_plugin_info, optimizers)) return CICADA_FATAL;
   static char refusal[256];
   const uint32_t mine = CICADA_ABI_VERSION;
-  // Read and write only what both sides' struct sizes hold.
-  if (host->struct_size < offsetof(cicada_host_info, log) || !CICADA_HAS_FIELD(info, cicada_plugin_info, optimizers))
+  // Read only what the host's struct holds: every 1.0 field up to the logger (abi.h's rule).
+  if (!CICADA_HAS_FIELD(host, cicada_host_info, log)) {
+    std::snprintf(refusal, sizeof refusal, "plugin '%s': the host's cicada_host_info holds %u bytes, "
+                  "fewer than ABI 1.0's fields up to log", plugin_name, host->struct_size);
+    if (CICADA_HAS_FIELD(info, cicada_plugin_info, message)) info->message = refusal;
     return CICADA_FATAL;
+  }
   // Same major version, and the host must accept our minor (hosts read only the fields we fill).
   if (CICADA_ABI_MAJOR_OF(host->abi_version) != CICADA_ABI_MAJOR ||
       host->abi_min_version > mine) {
