@@ -1,5 +1,6 @@
-// The entry CICADA_PLUGIN defines (cicada/plugin.hpp), called as a host calls it: the host
-// struct's size rule (a field counts only if it ends within struct_size).
+// The entry CICADA_PLUGIN defines (cicada/plugin.hpp), called as a host calls it: the version it
+// answers for hosts older, newer and of another major than the SDK, the refusals and their
+// messages, and the host struct's size rule (a field counts only if it ends within struct_size).
 #include <doctest/doctest.h>
 
 #include <string>
@@ -48,6 +49,54 @@ void CountLog(void*, int32_t, const char*) { ++log_calls; }
 }  // namespace
 
 using namespace plugin_entry_test;
+
+TEST_CASE("plugin entry: answers the newest version both sides speak") {
+  REQUIRE(CICADA_ABI_VERSION == V(1, 4));  // the cases below are written for a 1.4 SDK
+  struct Case {
+    uint32_t min, max, answer;
+  };
+  const Case cases[] = {
+      {V(1, 0), V(1, 4), V(1, 4)},  // the same version
+      {V(1, 2), V(1, 9), V(1, 4)},  // a newer minor host that still accepts 1.4
+      {V(1, 0), V(1, 2), V(1, 2)},  // an older host: it reads the 1.2 fields of our tables
+      {V(1, 0), V(2, 0), V(1, 4)},  // a major-2 host that still accepts 1.x
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.min);
+    CAPTURE(c.max);
+    const Answer a = Call(Host(c.min, c.max));
+    REQUIRE(a.status == CICADA_OK);
+    CHECK(a.info.abi_version == c.answer);
+    CHECK(a.info.n_blocks == 1);
+    CHECK(a.info.message == nullptr);
+  }
+}
+
+TEST_CASE("plugin entry: refuses a host that accepts nothing from 1.0 to its version, saying why") {
+  struct Case {
+    uint32_t min, max;
+    const char* message;
+  };
+  const Case cases[] = {
+      {V(1, 5), V(1, 9), "plugin 'entry_test' speaks ABI 1.0 to 1.4; the host accepts 1.5 to 1.9"},
+      {V(2, 0), V(2, 3), "plugin 'entry_test' speaks ABI 1.0 to 1.4; the host accepts 2.0 to 2.3"},
+      {V(1, 3), V(1, 2), "plugin 'entry_test' speaks ABI 1.0 to 1.4; the host accepts 1.3 to 1.2"},
+  };
+  for (const Case& c : cases) {
+    const Answer a = Call(Host(c.min, c.max));
+    CHECK(a.status == CICADA_FATAL);
+    REQUIRE(a.info.message != nullptr);
+    CHECK(std::string(a.info.message) == c.message);
+    CHECK(a.info.n_blocks == 0);
+  }
+  SUBCASE("the message is written only where the host's plugin_info holds it") {
+    cicada_host_info host = Host(V(1, 5), V(1, 9));
+    cicada_plugin_info info{};
+    info.struct_size = offsetof(cicada_plugin_info, message);
+    CHECK(cicada::detail::PluginEntry<Pass>("entry_test", &host, &info) == CICADA_FATAL);
+    CHECK(info.message == nullptr);
+  }
+}
 
 TEST_CASE("plugin entry: a host struct that ends before its logger does is refused") {
   for (uint32_t size : {uint32_t(offsetof(cicada_host_info, log)), uint32_t(offsetof(cicada_host_info, log) + 4)}) {

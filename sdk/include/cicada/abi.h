@@ -35,6 +35,18 @@ extern "C" {
 #define CICADA_ABI_MINOR_OF(v) ((uint32_t)(v) & 0xFFFFu)
 /* [abi-version] */
 
+/* [abi-choose] The version a plugin built against this header speaks to a host that accepts
+ * [host_min, host_max]: the newest both sides speak, the older of host_max and CICADA_ABI_VERSION.
+ * A plugin speaks every minor of its major up to its own, because tables only grow (an older host
+ * reads the fields it knows and ignores the rest); it cannot speak a newer minor or another major.
+ * Returns 0 (no version) when the choice is below host_min or of another major: the entry then
+ * refuses with CICADA_FATAL. */
+static inline uint32_t cicada_abi_choose(uint32_t host_min, uint32_t host_max) {
+  const uint32_t v = host_max < CICADA_ABI_VERSION ? host_max : CICADA_ABI_VERSION;
+  return (CICADA_ABI_MAJOR_OF(v) == CICADA_ABI_MAJOR && v >= host_min) ? v : 0u;
+}
+/* [abi-choose] */
+
 /* Does the table or struct *p of type T hold field f (does f end within struct_size)? The rule
  * above, for readers of optional fields: CICADA_HAS_FIELD(api, cicada_block_api, advance). */
 #define CICADA_HAS_FIELD(p, T, f) ((p)->struct_size >= offsetof(T, f) + sizeof((p)->f))
@@ -107,8 +119,10 @@ typedef struct cicada_plugin_info {
 } cicada_plugin_info;
 /* [plugin-info] */
 
-/* [entry] The one exported symbol of a plugin library. Returns CICADA_OK, or CICADA_FATAL with
- * info->message set when no ABI version in [host->abi_min_version, host->abi_version] suits it. */
+/* [entry] The one exported symbol of a plugin library. Returns CICADA_OK with info->abi_version =
+ * the version it chose in [host->abi_min_version, host->abi_version] (cicada_abi_choose), or
+ * CICADA_FATAL with info->message set when no version in that range suits it, or when host does
+ * not hold the 1.0 fields up to `log`. */
 #define CICADA_PLUGIN_ENTRY_SYMBOL "cicada_plugin_entry"
 typedef cicada_status (*cicada_plugin_entry_fn)(const cicada_host_info* host,
                                                 cicada_plugin_info* info);
