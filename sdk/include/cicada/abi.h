@@ -57,7 +57,8 @@ enum {
   CICADA_OK = 0,
   CICADA_WARNING = 1,  /* done, but last_error() holds something worth logging */
   CICADA_DISCARD = -1, /* step rejected, state unchanged: retry smaller or mark the run diverged */
-  CICADA_ERROR = -2,   /* this instance is unusable until reset */
+  CICADA_ERROR = -2,   /* this instance is unusable until reset; from configure: still CREATED,
+                          to be configured again (there is nothing yet to reset to) */
   CICADA_FATAL = -3,   /* the whole plugin is unusable */
   CICADA_STATUS_MAX_ = 0x7FFFFFFF
 };

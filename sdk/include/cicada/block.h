@@ -25,6 +25,10 @@
  *                                     ^ set_parameters          output/derivatives/update
  *   destroy is allowed in every state.
  *
+ * Errors: a call that returns CICADA_ERROR leaves the instance unusable until reset, except
+ * configure, whose refusal leaves it CREATED for another configure. reset of an instance that
+ * was never configured (an ERROR from CREATED) returns it to CREATED.
+ *
  * Threading: the table's functions may be called from any thread, but one instance is used by one
  * thread at a time. describe() is reentrant and creates no instance.
  */
@@ -82,7 +86,8 @@ typedef struct cicada_block_api {
                                const double* u, int32_t nu, double* xdot);
   /* RUNNING, discrete blocks, at each sample hit after output(): advance the discrete state. */
   cicada_status (*update)(cicada_block b, double t, const double* u, int32_t nu);
-  /* RUNNING or CONFIGURED -> CONFIGURED, keeping parameters: reuse between candidates. */
+  /* RUNNING, CONFIGURED or after an ERROR -> CONFIGURED, keeping parameters: reuse between
+   * candidates, and the way out of ERROR (to CREATED when no configure has succeeded). */
   cicada_status (*reset)(cicada_block b);
 
   /* ---- 1.1: optional; check struct_size before use, may be NULL ---- */

@@ -193,8 +193,12 @@ struct BlockTable {
       if constexpr (kService) in->obj.T::DoModelSizes(in->model_in, in->model_out);
       blk.models_.clear();  // a new configuration binds anew
     });
-    if (s == CICADA_OK) in->state = State::Configured;
-    else in->state = State::Created;  // a refused configuration may be retried
+    if (s == CICADA_OK) {
+      in->state = State::Configured;
+      in->configured = true;
+    } else {
+      in->state = State::Created;  // a refused configuration may be retried
+    }
     return s;
   }
 
@@ -308,6 +312,7 @@ struct BlockTable {
     if (!b) return CICADA_ERROR;
     Inst* in = Get(b);
     if (in->state == State::Created) return in->CallOrder("reset");
+    if (in->ResetToCreated()) return CICADA_OK;
     cicada_status s = in->Guard([&] { in->obj.T::DoReset(); });
     if (s == CICADA_OK) {
       in->state = State::Configured;

@@ -180,17 +180,27 @@ struct Instance {
   std::vector<std::pair<int, int>> slots;  // blocks: tunable slot -> (parameter, element or -1)
   int nx = 0, nu = 0, ny = 0;
   int model_in = 0, model_out = 0;  // model services (ABI 1.4): widths from DoModelSizes
+  bool configured = false;  // a configure has succeeded: there are parameters for reset to keep
 
   Instance(const cicada_host_info* host, void* log_ctx) {
     obj.host_ = host;
     obj.log_ctx_ = log_ctx;
   }
 
-  // Records a failure; ERROR and FATAL also put the instance out of use until reset.
+  // Records a failure; ERROR and FATAL also put the instance out of use until reset (configure
+  // then returns it to CREATED itself, to be configured again).
   cicada_status Fail(cicada_status s, std::string message) {
     error = std::move(message);
     if (s == CICADA_ERROR || s == CICADA_FATAL) state = detail::State::Failed;
     return s;
+  }
+  // reset of a failed instance that no configure has succeeded on: back to CREATED, since there
+  // are no parameters to keep (CONFIGURED would let init run unconfigured). True if it applied.
+  bool ResetToCreated() {
+    if (configured) return false;
+    state = detail::State::Created;
+    error.clear();
+    return true;
   }
   cicada_status CallOrder(const char* call) {
     return Fail(CICADA_ERROR, std::string("call order: ") + call + " in state " +

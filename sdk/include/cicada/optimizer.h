@@ -11,7 +11,9 @@
  * minimised.
  *
  * Lifecycle: create -> CREATED --configure--> CONFIGURED --init--> RUNNING (ask/tell/recommend)
- *            --reset--> CONFIGURED. destroy in every state.
+ *            --reset--> CONFIGURED. destroy in every state. Errors as for blocks (block.h): ERROR
+ *            leaves the instance unusable until reset, except a refused configure, which leaves
+ *            it CREATED; reset of an instance never configured returns it to CREATED.
  *
  * The descriptor may declare "sequential_only": true (ask returns one candidate and expects its
  * tell before the next ask) and "max_batch": N.
@@ -82,6 +84,8 @@ typedef struct cicada_optimizer_api {
   /* RUNNING. Optimizer-specific JSON (per-generation history, per-swarm bests, ...);
    * valid until the next call on the handle. */
   const char* (*report)(cicada_optimizer o);
+  /* RUNNING, CONFIGURED or after an ERROR -> CONFIGURED, keeping parameters (to CREATED when no
+   * configure has succeeded). */
   cicada_status (*reset)(cicada_optimizer o);
 
   /* [optimizer-state] 1.1, optional: NULL (or beyond struct_size) = the optimizer cannot save its

@@ -99,7 +99,8 @@ struct OptimizerTable {
       detail::Configure(in->obj, spec(), params_json);
       in->obj.T::DoConfigure();
     });
-    in->state = s == CICADA_OK ? State::Configured : State::Created;
+    in->state = s == CICADA_OK ? State::Configured : State::Created;  // a refusal may be retried
+    in->configured = s == CICADA_OK;
     return s;
   }
 
@@ -170,6 +171,7 @@ struct OptimizerTable {
     Inst* in = Get(o);
     if (!in) return CICADA_ERROR;
     if (in->state == State::Created) return in->CallOrder("reset");
+    if (in->ResetToCreated()) return CICADA_OK;
     cicada_status s = in->Guard([&] { in->obj.T::DoReset(); });
     if (s == CICADA_OK) in->state = State::Configured;
     return s;
