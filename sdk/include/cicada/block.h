@@ -150,9 +150,11 @@ typedef struct cicada_block_api {
   int32_t (*model_size)(cicada_block b);
 
   /* Blocks that declare model slots ("models" in the descriptor). CONFIGURED, after configure and
-   * before init: one ref per declared slot, in declaration order (refs[i].slot names it). The
-   * bindings survive reset. Return ERROR with last_error to refuse (e.g. a model that cannot
-   * learn where the block needs one that does). */
+   * before init: one ref per declared slot, each naming its slot (refs[i].slot). The host passes
+   * them in declaration order, but match them by name: the C++ SDK does, in any order, and
+   * refuses a count other than the slots' or a slot without a ref. The bindings survive reset.
+   * Return ERROR with last_error to refuse (e.g. a model that cannot learn where the block
+   * needs one that does). */
   cicada_status (*bind_models)(cicada_block b, int32_t n, const cicada_model_ref* refs);
 } cicada_block_api;
 /* [block-api] */
