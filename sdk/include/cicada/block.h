@@ -65,10 +65,13 @@ typedef struct cicada_block_api {
   /* CREATED -> CONFIGURED. `params_json` is a JSON object of parameter values by name; the host
    * sends every declared parameter, defaults filled in and bounds checked. */
   cicada_status (*configure)(cicada_block b, const char* params_json);
-  /* CONFIGURED only. Sets real or integer parameters by slot: the descriptor's parameters in
-   * order, one slot each, except a vector parameter ("size" in its descriptor entry), which takes
-   * one slot per element. Without vector parameters a slot is the parameter's index. The hot
-   * path for tuning: no strings. */
+  /* CONFIGURED only. Sets tunable parameters by slot: the descriptor's parameters in order, one
+   * slot each, except a vector parameter ("size" in its descriptor entry), which takes one slot
+   * per element. Without vector parameters a slot is the parameter's index. A real parameter
+   * takes the value, an integer one the nearest whole number, a boolean one true unless 0. The
+   * host sends only slots of parameters whose mutability is "tunable", within their bounds; the
+   * C++ SDK refuses any other slot with ERROR (fixed, structural, online or string parameters
+   * are configure's). The hot path for tuning: no strings. */
   cicada_status (*set_parameters)(cicada_block b, int32_t n, const int32_t* index,
                                   const double* value);
   /* CONFIGURED -> RUNNING. Writes the initial continuous state into x0 (nx values). Returns

@@ -214,8 +214,9 @@ struct BlockTable {
           throw std::invalid_argument("parameter slot " + std::to_string(index[i]) + " out of range");
         const auto [param, element] = in->slots[index[i]];
         const auto& p = ps[param];
-        if (p.mutability == Mutability::Structural)
-          throw std::invalid_argument("parameter '" + p.name + "' is structural");
+        if (p.mutability != Mutability::Tunable)  // fixed: once, by configure; online: never
+          throw std::invalid_argument("parameter '" + p.name + "' is " + ToString(p.mutability) +
+                                      ", not tunable: only configure sets it");
         if (p.is_vector) (in->obj.*(p.real_vector))[element] = value[i];
         else detail::ApplyNumber(in->obj, p, value[i]);
       }

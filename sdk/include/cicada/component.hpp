@@ -108,7 +108,8 @@ void ApplyVector(T& obj, const typename Spec<T>::Param& p, const nlohmann::json&
   obj.*(p.real_vector) = std::move(x);
 }
 
-// Sets a real or integer parameter by index (the vectorised tuning path).
+// Sets a real, integer (rounded to the nearest) or boolean (true unless 0) parameter by value,
+// the vectorised tuning path; a string is refused. Bounds are the host's to keep.
 template <class T>
 void ApplyNumber(T& obj, const typename Spec<T>::Param& p, double x) {
   if (p.type == ParamType::Real) {
@@ -122,12 +123,15 @@ void ApplyNumber(T& obj, const typename Spec<T>::Param& p, double x) {
   }
 }
 
+// A size's value: its number, or the integer structural parameter it names. Structural only, so
+// that no set_parameters can change a size after configure has laid out the buffers.
 template <class T>
 int ResolveSize(const T& obj, const Spec<T>& spec, const Size& s) {
   if (s.param.empty()) return s.value;
   for (auto& p : spec.parameters())
-    if (p.name == s.param && p.type == ParamType::Integer) return obj.*(p.integer);
-  throw std::logic_error("size refers to '" + s.param + "', which is not an integer parameter");
+    if (p.name == s.param && p.type == ParamType::Integer && p.mutability == Mutability::Structural)
+      return obj.*(p.integer);
+  throw std::logic_error("a size refers to '" + s.param + "', which is not an integer structural parameter");
 }
 
 // Applies a JSON object of parameters; unknown names are refused, missing ones take defaults.

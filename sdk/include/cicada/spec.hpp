@@ -85,7 +85,8 @@ class Spec {
   };
 
   // A model the block predicts with (ABI 1.4): its widths, each a number or an integer
-  // parameter's name, checked against the bound model's model_sizes before anything runs.
+  // structural parameter's name, checked against the bound model's model_sizes before anything
+  // runs.
   struct ModelSlotDecl {
     std::string name;
     Size inputs{1}, outputs{1};
