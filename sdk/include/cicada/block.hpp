@@ -65,7 +65,7 @@ class Block : public Component {
   // slot, before DoInit. Look the handles up here (BoundModel) or check what the models offer
   // (CanLearn, HasJacobian) and throw std::invalid_argument to refuse.
   virtual void DoBindModels() {}
-  // The model bound to a slot; throws std::logic_error for a name the block did not declare.
+  // The model bound to a slot; throws std::logic_error for a name not declared, or before binding.
   ModelHandle& BoundModel(const std::string& slot) {
     for (auto& m : models_)
       if (m.Slot() == slot) return m;
