@@ -333,8 +333,9 @@ void GraphBuilder::BuildModels(const std::string& cptr, const Json& c, PlannedBl
   }
 }
 
-void GraphBuilder::BuildConnections(Plan& plan) {
-  // Signals: every output port of every block.
+// Signals: every output port of every block, then each model slot's state (written by the host at
+// every learn, model_service.cpp); then the continuous states.
+static void LayOutSignals(Plan& plan) {
   int off = 0;
   for (auto& b : plan.blocks) {
     b.y_offset = off;
@@ -352,7 +353,6 @@ void GraphBuilder::BuildConnections(Plan& plan) {
     off += b.ny;
   }
   plan.n_block_signals = off;
-  // Then each model slot's state, written by the host at every learn (model_service.cpp).
   for (auto& b : plan.blocks)
     for (auto& m : b.models) {
       m.centres_signal = off++;
@@ -367,17 +367,17 @@ void GraphBuilder::BuildConnections(Plan& plan) {
   int xo = 0;
   for (auto& b : plan.blocks) b.x_offset = xo, xo += b.nx;
   plan.n_states = xo;
+}
 
-  auto block_index = [&](const std::string& n) -> int {
-    for (size_t i = 0; i < plan.blocks.size(); ++i)
-      if (plan.blocks[i].name == n) return static_cast<int>(i);
-    return -1;
-  };
-  std::vector<std::string> block_names;
-  for (auto& b : plan.blocks) block_names.push_back(b.name);
+static int BlockIndex(const Plan& plan, const std::string& name) {
+  for (size_t i = 0; i < plan.blocks.size(); ++i)
+    if (plan.blocks[i].name == name) return static_cast<int>(i);
+  return -1;
+}
 
-  const Json& root = doc_.root();
-  Json conns = root.value("connections", Json::array());
+void GraphBuilder::BuildConnections(Plan& plan) {
+  LayOutSignals(plan);
+  Json conns = doc_.root().value("connections", Json::array());
   if (!conns.is_array()) {
     Error("/connections", "\"connections\" must be an array of \"a.out -> b.in\" strings");
     return;
@@ -386,78 +386,7 @@ void GraphBuilder::BuildConnections(Plan& plan) {
   for (size_t ci = 0; ci < conns.size(); ++ci) {
     const std::string ptr = "/connections/" + std::to_string(ci);
     std::string from_s, to_s;
-    if (conns[ci].is_string()) {
-      std::string s = conns[ci].get<std::string>();
-      auto arrow = s.find("->");
-      if (arrow == std::string::npos) {
-        Error(ptr, "a connection reads \"block.output -> block.input\", got \"" + s + "\"");
-        continue;
-      }
-      from_s = Trim(s.substr(0, arrow));
-      to_s = Trim(s.substr(arrow + 2));
-    } else if (conns[ci].is_object() && conns[ci].contains("from") && conns[ci].contains("to")) {
-      ConfigAccess ca(doc_, errors_);
-      const size_t before = errors_.size();
-      from_s = ca.String(ptr, conns[ci], "from", "");
-      to_s = ca.String(ptr, conns[ci], "to", "");
-      if (errors_.size() != before) continue;
-    } else {
-      Error(ptr, "a connection is a string \"a.out -> b.in\" or an object {\"from\", \"to\"}");
-      continue;
-    }
-    std::string fb, fp, tb, tp;
-    if (!SplitEndpoint(from_s, fb, fp)) { Error(ptr, "'" + from_s + "' is not of the form block.port"); continue; }
-    if (!SplitEndpoint(to_s, tb, tp)) { Error(ptr, "'" + to_s + "' is not of the form block.port"); continue; }
-    int fi = block_index(fb), ti = block_index(tb);
-    if (fi < 0) Error(ptr, "unknown component '" + fb + "'" + NearestHint(fb, block_names));
-    if (ti < 0) Error(ptr, "unknown component '" + tb + "'" + NearestHint(tb, block_names));
-    if (fi < 0 || ti < 0) continue;
-    if (!plan.blocks[fi].factory || !plan.blocks[ti].factory) {
-      // An end that failed was reported: count a healthy input as connected (not "not connected").
-      if (const BlockFactory* f = plan.blocks[ti].factory)
-        for (size_t i = 0; i < f->descriptor.inputs.size(); ++i)
-          if (f->descriptor.inputs[i].name == tp) connected[{ti, (int)i}] = from_s;
-      continue;
-    }
-    PlannedBlock& from = plan.blocks[fi];
-    PlannedBlock& to = plan.blocks[ti];
-    const auto& fouts = from.factory->descriptor.outputs;
-    const auto& tins = to.factory->descriptor.inputs;
-    int op = -1, ip = -1;
-    std::vector<std::string> onames, inames;
-    for (size_t i = 0; i < fouts.size(); ++i) { onames.push_back(fouts[i].name); if (fouts[i].name == fp) op = (int)i; }
-    for (size_t i = 0; i < tins.size(); ++i) { inames.push_back(tins[i].name); if (tins[i].name == tp) ip = (int)i; }
-    if (op < 0) {
-      bool is_input = false;
-      for (auto& in : from.factory->descriptor.inputs)
-        is_input = is_input || in.name == fp;
-      Error(ptr, "component '" + fb + "' (" + from.factory->descriptor.name + ") has no output '" + fp + "'" +
-                     (is_input ? std::string(" ('" + fp + "' is an input)") : NearestHint(fp, onames)));
-    }
-    if (ip < 0) {
-      std::vector<std::string> touts;
-      for (auto& o : to.factory->descriptor.outputs) touts.push_back(o.name);
-      bool to_is_output = std::find(touts.begin(), touts.end(), tp) != touts.end();
-      Error(ptr, "component '" + tb + "' (" + to.factory->descriptor.name + ") has no input '" + tp + "'" +
-                     (to_is_output ? std::string(" ('" + tp + "' is an output)") : NearestHint(tp, inames)));
-    }
-    if (op < 0 || ip < 0) continue;
-    if (from.output_sizes[op] != to.input_sizes[ip]) {
-      Error(ptr, "size mismatch: " + from_s + " has " + std::to_string(from.output_sizes[op]) +
-                     " element(s), " + to_s + " takes " + std::to_string(to.input_sizes[ip]));
-      continue;
-    }
-    auto key = std::make_pair(ti, ip);
-    if (connected.count(key)) {
-      Error(ptr, "input " + to_s + " is already connected from " + connected[key]);
-      continue;
-    }
-    connected[key] = from_s;
-    int dst = 0;
-    for (int i = 0; i < ip; ++i) dst += to.input_sizes[i];
-    int src = from.y_offset;
-    for (int i = 0; i < op; ++i) src += from.output_sizes[i];
-    to.inputs.push_back(InputCopy{src, dst, to.input_sizes[ip], fi, true});
+    if (ReadConnection(ptr, conns[ci], from_s, to_s)) Connect(plan, ptr, from_s, to_s, connected);
   }
   for (size_t bi = 0; bi < plan.blocks.size(); ++bi) {
     auto& b = plan.blocks[bi];
@@ -467,6 +396,94 @@ void GraphBuilder::BuildConnections(Plan& plan) {
       if (!connected.count({(int)bi, (int)i}) && !options_.external_inputs)
         Error(PointerJoin("/components", b.name), "input " + b.name + "." + ins[i].name + " is not connected");
   }
+}
+
+// The two ends of a connection entry, "a.out -> b.in" or {"from", "to"}; false (reported) if neither.
+bool GraphBuilder::ReadConnection(const std::string& ptr, const Json& entry, std::string& from_s, std::string& to_s) {
+  if (entry.is_string()) {
+    std::string s = entry.get<std::string>();
+    auto arrow = s.find("->");
+    if (arrow == std::string::npos) {
+      Error(ptr, "a connection reads \"block.output -> block.input\", got \"" + s + "\"");
+      return false;
+    }
+    from_s = Trim(s.substr(0, arrow));
+    to_s = Trim(s.substr(arrow + 2));
+    return true;
+  }
+  if (entry.is_object() && entry.contains("from") && entry.contains("to")) {
+    ConfigAccess ca(doc_, errors_);
+    const size_t before = errors_.size();
+    from_s = ca.String(ptr, entry, "from", "");
+    to_s = ca.String(ptr, entry, "to", "");
+    return errors_.size() == before;
+  }
+  Error(ptr, "a connection is a string \"a.out -> b.in\" or an object {\"from\", \"to\"}");
+  return false;
+}
+
+// One connection from_s -> to_s: both ends known, the ports exist, the sizes agree and the input is
+// free; then the copy into the input. `connected` records every input so connected.
+void GraphBuilder::Connect(Plan& plan, const std::string& ptr, const std::string& from_s, const std::string& to_s,
+                           std::map<std::pair<int, int>, std::string>& connected) {
+  std::string fb, fp, tb, tp;
+  if (!SplitEndpoint(from_s, fb, fp)) { Error(ptr, "'" + from_s + "' is not of the form block.port"); return; }
+  if (!SplitEndpoint(to_s, tb, tp)) { Error(ptr, "'" + to_s + "' is not of the form block.port"); return; }
+  std::vector<std::string> block_names;
+  for (auto& b : plan.blocks) block_names.push_back(b.name);
+  int fi = BlockIndex(plan, fb), ti = BlockIndex(plan, tb);
+  if (fi < 0) Error(ptr, "unknown component '" + fb + "'" + NearestHint(fb, block_names));
+  if (ti < 0) Error(ptr, "unknown component '" + tb + "'" + NearestHint(tb, block_names));
+  if (fi < 0 || ti < 0) return;
+  if (!plan.blocks[fi].factory || !plan.blocks[ti].factory) {
+    // An end that failed was reported: count a healthy input as connected (not "not connected").
+    if (const BlockFactory* f = plan.blocks[ti].factory)
+      for (size_t i = 0; i < f->descriptor.inputs.size(); ++i)
+        if (f->descriptor.inputs[i].name == tp) connected[{ti, (int)i}] = from_s;
+    return;
+  }
+  PlannedBlock& from = plan.blocks[fi];
+  PlannedBlock& to = plan.blocks[ti];
+  const int op = PortIndex(ptr, from, fb, fp, true);
+  const int ip = PortIndex(ptr, to, tb, tp, false);
+  if (op < 0 || ip < 0) return;
+  if (from.output_sizes[op] != to.input_sizes[ip]) {
+    Error(ptr, "size mismatch: " + from_s + " has " + std::to_string(from.output_sizes[op]) +
+                   " element(s), " + to_s + " takes " + std::to_string(to.input_sizes[ip]));
+    return;
+  }
+  auto key = std::make_pair(ti, ip);
+  if (connected.count(key)) {
+    Error(ptr, "input " + to_s + " is already connected from " + connected[key]);
+    return;
+  }
+  connected[key] = from_s;
+  int dst = 0;
+  for (int i = 0; i < ip; ++i) dst += to.input_sizes[i];
+  int src = from.y_offset;
+  for (int i = 0; i < op; ++i) src += from.output_sizes[i];
+  to.inputs.push_back(InputCopy{src, dst, to.input_sizes[ip], fi, true});
+}
+
+// The index of block b's output (or input) port named `port`, or -1 reported with the nearest
+// name, or with a note when the port exists on the other side.
+int GraphBuilder::PortIndex(const std::string& ptr, const PlannedBlock& b, const std::string& block,
+                            const std::string& port, bool output) {
+  const auto& ports = output ? b.factory->descriptor.outputs : b.factory->descriptor.inputs;
+  const auto& others = output ? b.factory->descriptor.inputs : b.factory->descriptor.outputs;
+  int index = -1;
+  std::vector<std::string> names;
+  for (size_t i = 0; i < ports.size(); ++i) {
+    names.push_back(ports[i].name);
+    if (ports[i].name == port) index = (int)i;
+  }
+  if (index >= 0) return index;
+  bool other_side = false;
+  for (auto& p : others) other_side = other_side || p.name == port;
+  const std::string side = output ? "output" : "input", other = output ? "input" : "output";
+  Error(ptr, "component '" + block + "' (" + b.factory->descriptor.name + ") has no " + side + " '" + port + "'" +
+                 (other_side ? std::string(" ('" + port + "' is an " + other + ")") : NearestHint(port, names)));
+  return -1;
 }
 
 void GraphBuilder::BuildOrder(Plan& plan) {
@@ -528,27 +545,37 @@ void GraphBuilder::BuildSimulation(Plan& plan) {
     if (std::find(kSimulationKeys.begin(), kSimulationKeys.end(), k.key()) == kSimulationKeys.end())
       Error(PointerJoin("/simulation", k.key()), "unknown key '" + k.key() + "' in simulation" +
                                                      NearestHint(k.key(), kSimulationKeys));
-  auto num = [&](const char* key, double def, bool required) {
-    if (!sim.contains(key)) {
-      if (required) Error("/simulation", std::string("simulation needs \"") + key + "\"");
-      return def;
-    }
-    if (!sim[key].is_number()) {
-      Error(PointerJoin("/simulation", key), std::string("simulation.") + key + " must be a number");
-      return def;
-    }
-    return sim[key].get<double>();
-  };
-  plan.t0 = num("t0", 0.0, false);
-  plan.t_end = num("t_end", 1.0, true);
-  plan.dt = num("dt", 1.0, true);
-  plan.rtol = num("rtol", 1e-6, false);
-  plan.atol = num("atol", 1e-8, false);
-  plan.max_step = num("max_step", 0.0, false);
+  SimulationTimes(plan, sim);
+  SampleGrid(plan);
+  SimulationSolvers(plan, sim);
+  LoggedSignals(plan, sim);
+}
+
+// simulation.<key>: a number, or def when absent (reported if required) or not a number.
+double GraphBuilder::SimulationNumber(const Json& sim, const char* key, double def, bool required) {
+  if (!sim.contains(key)) {
+    if (required) Error("/simulation", std::string("simulation needs \"") + key + "\"");
+    return def;
+  }
+  if (!sim[key].is_number()) {
+    Error(PointerJoin("/simulation", key), std::string("simulation.") + key + " must be a number");
+    return def;
+  }
+  return sim[key].get<double>();
+}
+
+// t0, t_end, dt (a whole number of steps), the tolerances, max_step and max_order.
+void GraphBuilder::SimulationTimes(Plan& plan, const Json& sim) {
+  plan.t0 = SimulationNumber(sim, "t0", 0.0, false);
+  plan.t_end = SimulationNumber(sim, "t_end", 1.0, true);
+  plan.dt = SimulationNumber(sim, "dt", 1.0, true);
+  plan.rtol = SimulationNumber(sim, "rtol", 1e-6, false);
+  plan.atol = SimulationNumber(sim, "atol", 1e-8, false);
+  plan.max_step = SimulationNumber(sim, "max_step", 0.0, false);
   if (plan.rtol < 0) Error("/simulation/rtol", "simulation.rtol must not be negative");
   if (plan.atol < 0) Error("/simulation/atol", "simulation.atol must not be negative");
   if (plan.max_step < 0) Error("/simulation/max_step", "simulation.max_step must not be negative (0 = no limit)");
-  const double max_order = num("max_order", 0.0, false);
+  const double max_order = SimulationNumber(sim, "max_order", 0.0, false);
   if (!(max_order >= 0 && max_order <= 5 && max_order == std::floor(max_order)))
     Error("/simulation/max_order", "simulation.max_order must be a whole number 1..5 (0 = CVODE's own, 5)");
   else
@@ -561,7 +588,10 @@ void GraphBuilder::BuildSimulation(Plan& plan) {
     if (std::fabs(steps - plan.steps) > 1e-9 * std::max(1.0, steps))
       Error("/simulation/t_end", "t_end - t0 must be a whole number of dt steps");
   }
-  // Discrete blocks run on the major-step grid.
+}
+
+// Discrete blocks run on the major-step grid: each period a whole multiple of dt.
+void GraphBuilder::SampleGrid(Plan& plan) {
   for (auto& b : plan.blocks) {
     if (!b.factory || b.continuous || !(plan.dt > 0)) continue;
     double ratio = b.sample_time / plan.dt;
@@ -573,6 +603,10 @@ void GraphBuilder::BuildSimulation(Plan& plan) {
     else
       b.period_steps = static_cast<int>(m);
   }
+}
+
+// The integrator, CVODE's linear solver and the major-step loop.
+void GraphBuilder::SimulationSolvers(Plan& plan, const Json& sim) {
   // The integrator: asked for, or the stiffest any continuous block prefers.
   std::string integ = ConfigAccess(doc_, errors_).String("/simulation", sim, "integrator", "auto");
   const std::vector<std::string> known = {"auto", "cvode", "arkode", "rk4"};
@@ -609,7 +643,10 @@ void GraphBuilder::BuildSimulation(Plan& plan) {
                                     (loop.empty() ? std::string() : NearestHint(loop, loops)));
     else plan.loop = loop;
   }
-  // Logged signals: all by default.
+}
+
+// simulation.log: the signals to record, all by default.
+void GraphBuilder::LoggedSignals(Plan& plan, const Json& sim) {
   if (sim.contains("log")) {
     if (!sim["log"].is_array()) Error("/simulation/log", "simulation.log must be an array of \"block.port\"");
     else
@@ -652,6 +689,13 @@ Json GraphBuilder::ElementGroups(const PlannedBlock& b) {
   return groups.is_object() ? groups : Json::object();
 }
 
+// Every tunable element of the graph before the task's selection, in graph order then
+// declaration order; names[i] is all[i].name, params every "block.param", tunable or not.
+struct GraphBuilder::TunableCandidates {
+  std::vector<Tunable> all;
+  std::vector<std::string> names, params;
+};
+
 void GraphBuilder::BuildTunables(Plan& plan) {
   const Json& root = doc_.root();
   Json task = root.value("task", Json::object());
@@ -661,118 +705,149 @@ void GraphBuilder::BuildTunables(Plan& plan) {
   for (auto k = spec.begin(); k != spec.end(); ++k)
     if (std::find(kTunableKeys.begin(), kTunableKeys.end(), k.key()) == kTunableKeys.end())
       Error(PointerJoin(tptr, k.key()), "unknown key '" + k.key() + "' in task.tunables" + NearestHint(k.key(), kTunableKeys));
+  TunableCandidates c;
+  for (size_t bi = 0; bi < plan.blocks.size(); ++bi)
+    if (plan.blocks[bi].factory) CollectTunables(plan.blocks[bi], static_cast<int>(bi), c);
+  const std::vector<bool> keep = SelectTunables(plan, c, spec);
+  RegroupTunables(plan, c, spec);
+  const std::vector<std::string> bounds_at = NarrowBounds(plan, c, spec);
+  // Only a tuning task searches the space; a simulation has no use for the bounds.
+  std::vector<Diagnostic> ignored;  // task.kind's type is ParseTask's to report
+  const std::string kind = ConfigAccess(doc_, ignored).String("/task", task, "kind", "simulate");
+  AdmitTunables(plan, c, keep, bounds_at, kind == "tune" || kind == "compare");
+}
 
-  // Every tunable parameter of every component, in graph order then declaration order.
-  std::vector<Tunable> all;
-  std::vector<std::string> all_names, all_params;
-  for (size_t bi = 0; bi < plan.blocks.size(); ++bi) {
-    auto& b = plan.blocks[bi];
-    if (!b.factory) continue;
-    const auto& ps = b.factory->descriptor.parameters;
-    // Per-element groups matter only for tunable vectors; ask the component only then, so
-    // validation creates no instance of any other block.
-    bool tunable_vector = false;
-    for (auto& p : ps) tunable_vector = tunable_vector || (p.is_vector && p.mutability == "tunable");
-    Json element_groups = tunable_vector ? ElementGroups(b) : Json::object();
-    int slot = 0;  // set_parameters indexes slots: one per scalar, one per vector element
-    for (size_t pi = 0; pi < ps.size(); ++pi) {
-      const int n = ps[pi].is_vector && b.params.contains(ps[pi].name) ? (int)b.params[ps[pi].name].size() : 1;
-      all_params.push_back(b.name + "." + ps[pi].name);
-      for (int e = 0; e < n; ++e, ++slot) {
-        if (ps[pi].mutability != "tunable" || !ps[pi].numeric()) continue;
-        Tunable t;
-        t.name = b.name + "." + ps[pi].name + (ps[pi].is_vector ? "[" + std::to_string(e) + "]" : "");
-        t.block = (int)bi;
-        t.param = slot;
-        t.lo = ps[pi].lo;
-        t.hi = ps[pi].hi;
-        t.integer = ps[pi].type != "real";
-        t.group_name = ps[pi].group.empty() ? b.name : ps[pi].group;
-        if (element_groups.contains(ps[pi].name) && element_groups[ps[pi].name].is_array() &&
-            e < (int)element_groups[ps[pi].name].size() && element_groups[ps[pi].name][e].is_string())
-          t.group_name = element_groups[ps[pi].name][e].get<std::string>();
-        const Json& v = b.params[ps[pi].name];
-        t.initial = ps[pi].is_vector ? v[e].get<double>() : v.get<double>();
-        all.push_back(t);
-        all_names.push_back(t.name);
-      }
+// Block b's tunable elements, each with its set_parameters slot, bounds, group and initial value.
+void GraphBuilder::CollectTunables(PlannedBlock& b, int bi, TunableCandidates& c) {
+  const auto& ps = b.factory->descriptor.parameters;
+  // Per-element groups matter only for tunable vectors; ask the component only then, so
+  // validation creates no instance of any other block.
+  bool tunable_vector = false;
+  for (auto& p : ps) tunable_vector = tunable_vector || (p.is_vector && p.mutability == "tunable");
+  Json element_groups = tunable_vector ? ElementGroups(b) : Json::object();
+  int slot = 0;  // set_parameters indexes slots: one per scalar, one per vector element
+  for (size_t pi = 0; pi < ps.size(); ++pi) {
+    const int n = ps[pi].is_vector && b.params.contains(ps[pi].name) ? (int)b.params[ps[pi].name].size() : 1;
+    c.params.push_back(b.name + "." + ps[pi].name);
+    for (int e = 0; e < n; ++e, ++slot) {
+      if (ps[pi].mutability != "tunable" || !ps[pi].numeric()) continue;
+      Tunable t;
+      t.name = b.name + "." + ps[pi].name + (ps[pi].is_vector ? "[" + std::to_string(e) + "]" : "");
+      t.block = bi;
+      t.param = slot;
+      t.lo = ps[pi].lo;
+      t.hi = ps[pi].hi;
+      t.integer = ps[pi].type != "real";
+      t.group_name = ps[pi].group.empty() ? b.name : ps[pi].group;
+      if (element_groups.contains(ps[pi].name) && element_groups[ps[pi].name].is_array() &&
+          e < (int)element_groups[ps[pi].name].size() && element_groups[ps[pi].name][e].is_string())
+        t.group_name = element_groups[ps[pi].name][e].get<std::string>();
+      const Json& v = b.params[ps[pi].name];
+      t.initial = ps[pi].is_vector ? v[e].get<double>() : v.get<double>();
+      c.all.push_back(t);
+      c.names.push_back(t.name);
     }
   }
-  auto check_name = [&](const std::string& ptr, const std::string& n) -> int {
-    auto it = std::find(all_names.begin(), all_names.end(), n);
-    if (it != all_names.end()) return (int)(it - all_names.begin());
-    if (Failed(plan, BlockOf(n))) return -1;  // reported with the component
-    if (std::find(all_params.begin(), all_params.end(), n) != all_params.end())
-      Error(ptr, "parameter '" + n + "' is not tunable (only parameters declared tunable may be tuned)");
-    else
-      Error(ptr, "unknown tunable '" + n + "'" + NearestHint(n, all_names));
-    return -1;
-  };
+}
+
+// The index of the tunable named n, or -1 reported (not tunable, or unknown with a hint).
+int GraphBuilder::TunableIndex(const Plan& plan, const TunableCandidates& c, const std::string& ptr,
+                               const std::string& n) {
+  auto it = std::find(c.names.begin(), c.names.end(), n);
+  if (it != c.names.end()) return (int)(it - c.names.begin());
+  if (Failed(plan, BlockOf(n))) return -1;  // reported with the component
+  if (std::find(c.params.begin(), c.params.end(), n) != c.params.end())
+    Error(ptr, "parameter '" + n + "' is not tunable (only parameters declared tunable may be tuned)");
+  else
+    Error(ptr, "unknown tunable '" + n + "'" + NearestHint(n, c.names));
+  return -1;
+}
+
+// task.tunables.only and .exclude: which tunables stay (all, without "only").
+std::vector<bool> GraphBuilder::SelectTunables(const Plan& plan, const TunableCandidates& c, const Json& spec) {
+  const std::string tptr = "/task/tunables";
   ConfigAccess ca(doc_, errors_);
-  // The names listed in only / exclude, each checked; -1 for those that name no tunable.
+  // The names listed under key, each checked; -1 for those that name no tunable.
   auto listed = [&](const char* key) {
     std::vector<int> ks;
     const Json& list = ca.Array(tptr, spec, key);
     for (size_t i = 0; i < list.size(); ++i) {
       const std::string ip = PointerJoin(tptr, key) + "/" + std::to_string(i);
       if (!list[i].is_string()) ca.Wrong(ip, "a tunable's name", list[i]);
-      else ks.push_back(check_name(ip, list[i].get<std::string>()));
+      else ks.push_back(TunableIndex(plan, c, ip, list[i].get<std::string>()));
     }
     return ks;
   };
-  std::vector<bool> keep(all.size(), !spec.contains("only"));
+  std::vector<bool> keep(c.all.size(), !spec.contains("only"));
   for (int k : listed("only"))
     if (k >= 0) keep[k] = true;
   for (int k : listed("exclude"))
     if (k >= 0) keep[k] = false;
+  return keep;
+}
+
+// task.tunables.groups: a tunable's group by name, overriding the declared one.
+void GraphBuilder::RegroupTunables(const Plan& plan, TunableCandidates& c, const Json& spec) {
+  const std::string tptr = "/task/tunables";
+  ConfigAccess ca(doc_, errors_);
   const Json& groups = ca.Object(tptr, spec, "groups");
   for (auto it = groups.begin(); it != groups.end(); ++it) {
     const std::string gp = PointerJoin(tptr + "/groups", it.key());
-    int k = check_name(gp, it.key());
+    int k = TunableIndex(plan, c, gp, it.key());
     if (k < 0) continue;
     if (!it.value().is_string()) ca.Wrong(gp, "a group name", it.value());
-    else all[k].group_name = it.value().get<std::string>();
+    else c.all[k].group_name = it.value().get<std::string>();
   }
-  std::vector<std::string> bounds_at(all.size(), tptr);
-  const Json& bounds = ca.Object(tptr, spec, "bounds");
+}
+
+// task.tunables.bounds: [lower, upper] within the declared bounds. Returns, per tunable, where its
+// bounds were given (for later errors).
+std::vector<std::string> GraphBuilder::NarrowBounds(const Plan& plan, TunableCandidates& c, const Json& spec) {
+  const std::string tptr = "/task/tunables";
+  std::vector<std::string> bounds_at(c.all.size(), tptr);
+  const Json& bounds = ConfigAccess(doc_, errors_).Object(tptr, spec, "bounds");
   for (auto it = bounds.begin(); it != bounds.end(); ++it) {
-      const std::string bp = PointerJoin(tptr + "/bounds", it.key());
-      int k = check_name(bp, it.key());
-      if (k < 0) continue;
-      const Json& v = it.value();
-      if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
-        Error(bp, "bounds are [lower, upper]");
-        continue;
-      }
-      double lo = v[0].get<double>(), hi = v[1].get<double>();
-      if (!(lo <= hi) || lo < all[k].lo || hi > all[k].hi) {
-        Error(bp, "bounds for '" + it.key() + "' must lie within the declared [" + Json(all[k].lo).dump() +
-                      ", " + Json(all[k].hi).dump() + "] with lower <= upper");
-        continue;
-      }
-      all[k].lo = lo;
-      all[k].hi = hi;
-      bounds_at[k] = bp;
+    const std::string bp = PointerJoin(tptr + "/bounds", it.key());
+    int k = TunableIndex(plan, c, bp, it.key());
+    if (k < 0) continue;
+    const Json& v = it.value();
+    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
+      Error(bp, "bounds are [lower, upper]");
+      continue;
+    }
+    double lo = v[0].get<double>(), hi = v[1].get<double>();
+    if (!(lo <= hi) || lo < c.all[k].lo || hi > c.all[k].hi) {
+      Error(bp, "bounds for '" + it.key() + "' must lie within the declared [" + Json(c.all[k].lo).dump() +
+                    ", " + Json(c.all[k].hi).dump() + "] with lower <= upper");
+      continue;
+    }
+    c.all[k].lo = lo;
+    c.all[k].hi = hi;
+    bounds_at[k] = bp;
   }
-  // Only a tuning task searches the space; a simulation has no use for the bounds.
-  std::vector<Diagnostic> ignored;  // task.kind's type is ParseTask's to report
-  const std::string kind = ConfigAccess(doc_, ignored).String("/task", task, "kind", "simulate");
-  const bool searched = kind == "tune" || kind == "compare";
-  for (size_t i = 0; i < all.size(); ++i) {
+  return bounds_at;
+}
+
+// The kept tunables into the plan, with their group ids; a searched space (tune, compare) needs
+// finite bounds, and whole numbers within them for integer tunables.
+void GraphBuilder::AdmitTunables(Plan& plan, const TunableCandidates& c, const std::vector<bool>& keep,
+                                 const std::vector<std::string>& bounds_at, bool searched) {
+  for (size_t i = 0; i < c.all.size(); ++i) {
     if (!keep[i]) continue;
-    if (!std::isfinite(all[i].lo) || !std::isfinite(all[i].hi)) {
-      if (searched) Error(tptr, "tunable '" + all[i].name + "' has unbounded limits; give task.tunables.bounds for it");
+    Tunable t = c.all[i];
+    if (!std::isfinite(t.lo) || !std::isfinite(t.hi)) {
+      if (searched) Error("/task/tunables", "tunable '" + t.name + "' has unbounded limits; give task.tunables.bounds for it");
       continue;
     }
-    if (searched && all[i].integer && std::ceil(all[i].lo) > std::floor(all[i].hi)) {
-      Error(bounds_at[i], "tunable '" + all[i].name + "' takes whole numbers, but its bounds [" + Json(all[i].lo).dump() +
-                              ", " + Json(all[i].hi).dump() + "] hold none");
+    if (searched && t.integer && std::ceil(t.lo) > std::floor(t.hi)) {
+      Error(bounds_at[i], "tunable '" + t.name + "' takes whole numbers, but its bounds [" + Json(t.lo).dump() +
+                              ", " + Json(t.hi).dump() + "] hold none");
       continue;
     }
-    auto g = std::find(plan.group_names.begin(), plan.group_names.end(), all[i].group_name);
-    all[i].group = (int)(g - plan.group_names.begin());
-    if (g == plan.group_names.end()) plan.group_names.push_back(all[i].group_name);
-    plan.tunables.push_back(all[i]);
+    auto g = std::find(plan.group_names.begin(), plan.group_names.end(), t.group_name);
+    t.group = (int)(g - plan.group_names.begin());
+    if (g == plan.group_names.end()) plan.group_names.push_back(t.group_name);
+    plan.tunables.push_back(t);
   }
 }
 

@@ -3,7 +3,9 @@
 // one ConfigError with all of them; it never returns a half-built plan.
 #pragma once
 
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cicada/runtime/json_document.hpp"
@@ -30,9 +32,27 @@ class GraphBuilder {
   const BlockFactory* ModelType(const std::string& tptr, const std::string& type, const std::string& for_slot,
                                 const std::vector<std::string>& model_types);
   void BuildConnections(Plan& plan);
+  bool ReadConnection(const std::string& ptr, const Json& entry, std::string& from_s, std::string& to_s);
+  void Connect(Plan& plan, const std::string& ptr, const std::string& from_s, const std::string& to_s,
+               std::map<std::pair<int, int>, std::string>& connected);
+  int PortIndex(const std::string& ptr, const PlannedBlock& b, const std::string& block, const std::string& port,
+                bool output);
   void BuildOrder(Plan& plan);
   void BuildSimulation(Plan& plan);
+  double SimulationNumber(const Json& sim, const char* key, double def, bool required);
+  void SimulationTimes(Plan& plan, const Json& sim);
+  void SampleGrid(Plan& plan);
+  void SimulationSolvers(Plan& plan, const Json& sim);
+  void LoggedSignals(Plan& plan, const Json& sim);
   void BuildTunables(Plan& plan);
+  struct TunableCandidates;  // every tunable element before the task's selection
+  void CollectTunables(PlannedBlock& b, int block, TunableCandidates& c);
+  int TunableIndex(const Plan& plan, const TunableCandidates& c, const std::string& ptr, const std::string& name);
+  std::vector<bool> SelectTunables(const Plan& plan, const TunableCandidates& c, const Json& spec);
+  void RegroupTunables(const Plan& plan, TunableCandidates& c, const Json& spec);
+  std::vector<std::string> NarrowBounds(const Plan& plan, TunableCandidates& c, const Json& spec);
+  void AdmitTunables(Plan& plan, const TunableCandidates& c, const std::vector<bool>& keep,
+                     const std::vector<std::string>& bounds_at, bool searched);
   Json ElementGroups(const PlannedBlock& b);
   Json ResolveParams(const std::string& ptr, const Descriptor& d, const Json& given);
 
