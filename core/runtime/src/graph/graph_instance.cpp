@@ -188,75 +188,96 @@ std::vector<bool> GraphInstance::ReachesStates() const {
   return reaches;
 }
 
+namespace {
+
+// The signal index where a block's inputs can be read in place, or -1: every input element
+// driven, from one run of signals in port order, none of them the block's own outputs.
+int InPlaceBase(const PlannedBlock& b, int n_signals) {
+  int connected = 0;
+  bool in_place = b.nu > 0;
+  const int base = b.inputs.empty() ? 0 : b.inputs.front().src - b.inputs.front().dst;
+  for (const InputCopy& c : b.inputs) {
+    connected += c.len;
+    in_place = in_place && c.src - c.dst == base;
+  }
+  in_place = in_place && connected == b.nu && base >= 0 && base + b.nu <= n_signals &&
+             (base + b.nu <= b.y_offset || base >= b.y_offset + b.ny);
+  return in_place ? base : -1;
+}
+
+// Appends the (u_all index, signal index) copies of a block's feedthrough inputs, or of the others.
+void QueueCopies(const PlannedBlock& b, int u_offset, bool feedthrough, std::vector<std::pair<int, int>>& copies) {
+  for (const InputCopy& c : b.inputs)
+    if (c.feedthrough == feedthrough)
+      for (int j = 0; j < c.len; ++j) copies.emplace_back(u_offset + c.dst + j, c.src + j);
+}
+
+}  // namespace
+
+// One block's op before its copies are placed: the op, and its copies as index ranges (the copy
+// vector must not move once ops point into it).
+struct GraphInstance::PendingOp {
+  Op op;
+  int out_begin, out_end, upd_begin, upd_end;
+};
+
 void GraphInstance::BuildProgram() {
   const std::vector<bool> reaches_states = ReachesStates();
-  // Copies first (the vector must not move once ops point into it), as index ranges.
-  struct Pending {
-    Op op;
-    int out_begin, out_end, upd_begin, upd_end;
-  };
-  std::vector<Pending> pending;
+  std::vector<PendingOp> pending;
   std::vector<std::pair<int, int>> copies;  // (u_all index, signal index)
-  for (int i : plan_.order) {
-    const PlannedBlock& b = plan_.blocks[i];
-    const Live& l = live_[i];
-    Pending p{};
-    Op& o = p.op;
-    o.block = i;
-    o.handle = l.handle;
-    o.output = l.api->output;
-    o.update = l.api->update;
-    o.x = states_.data() + b.x_offset;
-    o.y = signals_.data() + b.y_offset;
-    o.nx = b.nx;
-    o.nu = b.nu;
-    o.ny = b.ny;
-    o.discrete = !b.continuous;
-    o.restarts = o.discrete && reaches_states[i];
-    o.period = b.continuous ? 1 : b.period_steps;
-    // Every input element driven, from one run of signals in port order, none of them the
-    // block's own outputs? Then the block reads its inputs in place.
-    int connected = 0;
-    bool in_place = b.nu > 0;
-    const int base = b.inputs.empty() ? 0 : b.inputs.front().src - b.inputs.front().dst;
-    for (const InputCopy& c : b.inputs) {
-      connected += c.len;
-      in_place = in_place && c.src - c.dst == base;
-    }
-    in_place = in_place && connected == b.nu && base >= 0 && base + b.nu <= plan_.n_signals &&
-               (base + b.nu <= b.y_offset || base >= b.y_offset + b.ny);
-    o.u = in_place ? signals_.data() + base : inputs_.data() + u_offset_[i];
-    p.out_begin = static_cast<int>(copies.size());
-    if (!in_place)
-      for (const InputCopy& c : b.inputs)
-        if (c.feedthrough)
-          for (int j = 0; j < c.len; ++j) copies.emplace_back(u_offset_[i] + c.dst + j, c.src + j);
-    p.out_end = p.upd_begin = static_cast<int>(copies.size());
-    if (!in_place)
-      for (const InputCopy& c : b.inputs)
-        if (!c.feedthrough)
-          for (int j = 0; j < c.len; ++j) copies.emplace_back(u_offset_[i] + c.dst + j, c.src + j);
-    p.upd_end = static_cast<int>(copies.size());
-    // step: every connected input is read by the output pass (the unconnected ones, fed from
-    // outside, are in place before it), so output and update see the same u.
-    size_t feedthrough = 0;  // how many of the input connections are feedthrough
-    for (const InputCopy& c : b.inputs) feedthrough += c.feedthrough;
-    const bool has_step = CICADA_HAS_FIELD(l.api, cicada_block_api, step) && l.api->step;
-    o.step = (has_step && !b.continuous && feedthrough == b.inputs.size() && b.nu > 0) ? l.api->step : nullptr;
-    // advance computes the output at t_{k+1} from u(t_k): only for a block whose outputs read no
-    // input by declaration, connected or not (an unconnected one is fed at t_{k+1} too late).
-    const bool has_advance = CICADA_HAS_FIELD(l.api, cicada_block_api, advance) && l.api->advance;
-    o.advance = (has_advance && !b.continuous && b.period_steps == 1 && !b.feedthrough) ? l.api->advance : nullptr;
-    o.s_handle = o.handle;
-    o.s_u = o.u;
-    o.s_y = o.y;
-    o.s_nu = o.nu;
-    o.s_ny = o.ny;
-    pending.push_back(p);
-  }
-  // An advancing block writes its next output while others may still read signals of this step
-  // in their own advance: one that reads another's (or its own) output keeps update + output.
-  for (Pending& p : pending) {
+  for (int i : plan_.order) pending.push_back(PlanOp(i, reaches_states[i], copies));
+  KeepUpdateForReaders(pending);
+  PlaceOps(pending, copies);
+}
+
+// The op of block i: its calls and buffers, which of step and advance it uses, and its copies.
+GraphInstance::PendingOp GraphInstance::PlanOp(int i, bool reaches_states, std::vector<std::pair<int, int>>& copies) {
+  const PlannedBlock& b = plan_.blocks[i];
+  const Live& l = live_[i];
+  PendingOp p{};
+  Op& o = p.op;
+  o.block = i;
+  o.handle = l.handle;
+  o.output = l.api->output;
+  o.update = l.api->update;
+  o.x = states_.data() + b.x_offset;
+  o.y = signals_.data() + b.y_offset;
+  o.nx = b.nx;
+  o.nu = b.nu;
+  o.ny = b.ny;
+  o.discrete = !b.continuous;
+  o.restarts = o.discrete && reaches_states;
+  o.period = b.continuous ? 1 : b.period_steps;
+  const int base = InPlaceBase(b, plan_.n_signals);
+  const bool in_place = base >= 0;
+  o.u = in_place ? signals_.data() + base : inputs_.data() + u_offset_[i];
+  p.out_begin = static_cast<int>(copies.size());
+  if (!in_place) QueueCopies(b, u_offset_[i], true, copies);
+  p.out_end = p.upd_begin = static_cast<int>(copies.size());
+  if (!in_place) QueueCopies(b, u_offset_[i], false, copies);
+  p.upd_end = static_cast<int>(copies.size());
+  // step: every connected input is read by the output pass (the unconnected ones, fed from
+  // outside, are in place before it), so output and update see the same u.
+  size_t feedthrough = 0;  // how many of the input connections are feedthrough
+  for (const InputCopy& c : b.inputs) feedthrough += c.feedthrough;
+  const bool has_step = CICADA_HAS_FIELD(l.api, cicada_block_api, step) && l.api->step;
+  o.step = (has_step && !b.continuous && feedthrough == b.inputs.size() && b.nu > 0) ? l.api->step : nullptr;
+  // advance computes the output at t_{k+1} from u(t_k): only for a block whose outputs read no
+  // input by declaration, connected or not (an unconnected one is fed at t_{k+1} too late).
+  const bool has_advance = CICADA_HAS_FIELD(l.api, cicada_block_api, advance) && l.api->advance;
+  o.advance = (has_advance && !b.continuous && b.period_steps == 1 && !b.feedthrough) ? l.api->advance : nullptr;
+  o.s_handle = o.handle;
+  o.s_u = o.u;
+  o.s_y = o.y;
+  o.s_nu = o.nu;
+  o.s_ny = o.ny;
+  return p;
+}
+
+// An advancing block writes its next output while others may still read signals of this step
+// in their own advance: one that reads another's (or its own) output keeps update + output.
+void GraphInstance::KeepUpdateForReaders(std::vector<PendingOp>& pending) const {
+  for (PendingOp& p : pending) {
     if (!p.op.advance) continue;
     // The integrator re-evaluates continuous blocks' outputs at its stages, so after it they no
     // longer hold u(t_k): a reader of one keeps update + output (a delay on a plant's output).
@@ -264,17 +285,21 @@ void GraphInstance::BuildProgram() {
       if (src.continuous && plan_.n_states > 0)
         for (const InputCopy& c : plan_.blocks[p.op.block].inputs)
           if (c.src < src.y_offset + src.ny && c.src + c.len > src.y_offset) p.op.advance = nullptr;
-    for (const Pending& q : pending) {
+    for (const PendingOp& q : pending) {
       if (!q.op.advance) continue;
       const PlannedBlock& src = plan_.blocks[q.op.block];
       for (const InputCopy& c : plan_.blocks[p.op.block].inputs)
         if (c.src < src.y_offset + src.ny && c.src + c.len > src.y_offset) p.op.advance = nullptr;
     }
   }
+}
+
+// The copies as pointers, and each op into its pass: advance, or output (and update unless step).
+void GraphInstance::PlaceOps(const std::vector<PendingOp>& pending, const std::vector<std::pair<int, int>>& copies) {
   copies_.reserve(copies.size());
   for (auto [dst, src] : copies) copies_.push_back(Copy{inputs_.data() + dst, signals_.data() + src});
   const Copy* c0 = copies_.data();
-  for (const Pending& p : pending) {
+  for (const PendingOp& p : pending) {
     Op o = p.op;
     if (o.advance) {  // update copies before the call; nothing to copy for its output
       o.copy_begin = c0 + p.upd_begin;

@@ -183,6 +183,10 @@ class GraphInstance {
   std::vector<RangeElement> range_elements_;
   int n_finite_ = 0;  // signals [0, n_finite_) get the finiteness test; the rest have finite ranges
   void BuildProgram();
+  struct PendingOp;  // an op whose copies are not placed yet
+  PendingOp PlanOp(int block, bool reaches_states, std::vector<std::pair<int, int>>& copies);
+  void KeepUpdateForReaders(std::vector<PendingOp>& pending) const;
+  void PlaceOps(const std::vector<PendingOp>& pending, const std::vector<std::pair<int, int>>& copies);
   std::vector<bool> ReachesStates() const;
   // Tunables grouped by block, so SetTunables makes one call per block.
   struct TunableBatch {
