@@ -25,6 +25,10 @@
  *                                     ^ set_parameters          output/derivatives/update
  *   destroy is allowed in every state.
  *
+ * Errors: a call that returns CICADA_ERROR leaves the instance unusable until reset, except
+ * configure, whose refusal leaves it CREATED for another configure. reset of an instance that
+ * was never configured (an ERROR from CREATED) returns it to CREATED.
+ *
  * Threading: the table's functions may be called from any thread, but one instance is used by one
  * thread at a time. describe() is reentrant and creates no instance.
  */
@@ -61,10 +65,13 @@ typedef struct cicada_block_api {
   /* CREATED -> CONFIGURED. `params_json` is a JSON object of parameter values by name; the host
    * sends every declared parameter, defaults filled in and bounds checked. */
   cicada_status (*configure)(cicada_block b, const char* params_json);
-  /* CONFIGURED only. Sets real or integer parameters by slot: the descriptor's parameters in
-   * order, one slot each, except a vector parameter ("size" in its descriptor entry), which takes
-   * one slot per element. Without vector parameters a slot is the parameter's index. The hot
-   * path for tuning: no strings. */
+  /* CONFIGURED only. Sets tunable parameters by slot: the descriptor's parameters in order, one
+   * slot each, except a vector parameter ("size" in its descriptor entry), which takes one slot
+   * per element. Without vector parameters a slot is the parameter's index. A real parameter
+   * takes the value, an integer one the nearest whole number, a boolean one true unless 0. The
+   * host sends only slots of parameters whose mutability is "tunable", within their bounds; the
+   * C++ SDK refuses any other slot with ERROR (fixed, structural, online or string parameters
+   * are configure's). The hot path for tuning: no strings. */
   cicada_status (*set_parameters)(cicada_block b, int32_t n, const int32_t* index,
                                   const double* value);
   /* CONFIGURED -> RUNNING. Writes the initial continuous state into x0 (nx values). Returns
@@ -82,7 +89,8 @@ typedef struct cicada_block_api {
                                const double* u, int32_t nu, double* xdot);
   /* RUNNING, discrete blocks, at each sample hit after output(): advance the discrete state. */
   cicada_status (*update)(cicada_block b, double t, const double* u, int32_t nu);
-  /* RUNNING or CONFIGURED -> CONFIGURED, keeping parameters: reuse between candidates. */
+  /* RUNNING, CONFIGURED or after an ERROR -> CONFIGURED, keeping parameters: reuse between
+   * candidates, and the way out of ERROR (to CREATED when no configure has succeeded). */
   cicada_status (*reset)(cicada_block b);
 
   /* ---- 1.1: optional; check struct_size before use, may be NULL ---- */
@@ -145,9 +153,11 @@ typedef struct cicada_block_api {
   int32_t (*model_size)(cicada_block b);
 
   /* Blocks that declare model slots ("models" in the descriptor). CONFIGURED, after configure and
-   * before init: one ref per declared slot, in declaration order (refs[i].slot names it). The
-   * bindings survive reset. Return ERROR with last_error to refuse (e.g. a model that cannot
-   * learn where the block needs one that does). */
+   * before init: one ref per declared slot, each naming its slot (refs[i].slot). The host passes
+   * them in declaration order, but match them by name: the C++ SDK does, in any order, and
+   * refuses a count other than the slots' or a slot without a ref. The bindings survive reset.
+   * Return ERROR with last_error to refuse (e.g. a model that cannot learn where the block
+   * needs one that does). */
   cicada_status (*bind_models)(cicada_block b, int32_t n, const cicada_model_ref* refs);
 } cicada_block_api;
 /* [block-api] */

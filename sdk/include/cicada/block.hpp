@@ -65,7 +65,7 @@ class Block : public Component {
   // slot, before DoInit. Look the handles up here (BoundModel) or check what the models offer
   // (CanLearn, HasJacobian) and throw std::invalid_argument to refuse.
   virtual void DoBindModels() {}
-  // The model bound to a slot; throws std::logic_error for a name the block did not declare.
+  // The model bound to a slot; throws std::logic_error for a name not declared, or before binding.
   ModelHandle& BoundModel(const std::string& slot) {
     for (auto& m : models_)
       if (m.Slot() == slot) return m;
@@ -193,8 +193,12 @@ struct BlockTable {
       if constexpr (kService) in->obj.T::DoModelSizes(in->model_in, in->model_out);
       blk.models_.clear();  // a new configuration binds anew
     });
-    if (s == CICADA_OK) in->state = State::Configured;
-    else in->state = State::Created;  // a refused configuration may be retried
+    if (s == CICADA_OK) {
+      in->state = State::Configured;
+      in->configured = true;
+    } else {
+      in->state = State::Created;  // a refused configuration may be retried
+    }
     return s;
   }
 
@@ -210,8 +214,9 @@ struct BlockTable {
           throw std::invalid_argument("parameter slot " + std::to_string(index[i]) + " out of range");
         const auto [param, element] = in->slots[index[i]];
         const auto& p = ps[param];
-        if (p.mutability == Mutability::Structural)
-          throw std::invalid_argument("parameter '" + p.name + "' is structural");
+        if (p.mutability != Mutability::Tunable)  // fixed: once, by configure; online: never
+          throw std::invalid_argument("parameter '" + p.name + "' is " + ToString(p.mutability) +
+                                      ", not tunable: only configure sets it");
         if (p.is_vector) (in->obj.*(p.real_vector))[element] = value[i];
         else detail::ApplyNumber(in->obj, p, value[i]);
       }
@@ -308,6 +313,7 @@ struct BlockTable {
     if (!b) return CICADA_ERROR;
     Inst* in = Get(b);
     if (in->state == State::Created) return in->CallOrder("reset");
+    if (in->ResetToCreated()) return CICADA_OK;
     cicada_status s = in->Guard([&] { in->obj.T::DoReset(); });
     if (s == CICADA_OK) {
       in->state = State::Configured;

@@ -23,8 +23,11 @@ class Component {
  public:
   virtual ~Component() = default;
 
+  // To the host's logger, when the host struct create() got holds one (abi.h: a field counts
+  // only if it ends within struct_size) and it is not NULL; otherwise the message is dropped.
   void Log(int32_t level, const std::string& message) const {
-    if (host_ && host_->log) host_->log(log_ctx_, level, message.c_str());
+    if (host_ && CICADA_HAS_FIELD(host_, cicada_host_info, log) && host_->log)
+      host_->log(log_ctx_, level, message.c_str());
   }
 
  private:
@@ -105,7 +108,8 @@ void ApplyVector(T& obj, const typename Spec<T>::Param& p, const nlohmann::json&
   obj.*(p.real_vector) = std::move(x);
 }
 
-// Sets a real or integer parameter by index (the vectorised tuning path).
+// Sets a real, integer (rounded to the nearest) or boolean (true unless 0) parameter by value,
+// the vectorised tuning path; a string is refused. Bounds are the host's to keep.
 template <class T>
 void ApplyNumber(T& obj, const typename Spec<T>::Param& p, double x) {
   if (p.type == ParamType::Real) {
@@ -119,12 +123,15 @@ void ApplyNumber(T& obj, const typename Spec<T>::Param& p, double x) {
   }
 }
 
+// A size's value: its number, or the integer structural parameter it names. Structural only, so
+// that no set_parameters can change a size after configure has laid out the buffers.
 template <class T>
 int ResolveSize(const T& obj, const Spec<T>& spec, const Size& s) {
   if (s.param.empty()) return s.value;
   for (auto& p : spec.parameters())
-    if (p.name == s.param && p.type == ParamType::Integer) return obj.*(p.integer);
-  throw std::logic_error("size refers to '" + s.param + "', which is not an integer parameter");
+    if (p.name == s.param && p.type == ParamType::Integer && p.mutability == Mutability::Structural)
+      return obj.*(p.integer);
+  throw std::logic_error("a size refers to '" + s.param + "', which is not an integer structural parameter");
 }
 
 // Applies a JSON object of parameters; unknown names are refused, missing ones take defaults.
@@ -177,17 +184,27 @@ struct Instance {
   std::vector<std::pair<int, int>> slots;  // blocks: tunable slot -> (parameter, element or -1)
   int nx = 0, nu = 0, ny = 0;
   int model_in = 0, model_out = 0;  // model services (ABI 1.4): widths from DoModelSizes
+  bool configured = false;  // a configure has succeeded: there are parameters for reset to keep
 
   Instance(const cicada_host_info* host, void* log_ctx) {
     obj.host_ = host;
     obj.log_ctx_ = log_ctx;
   }
 
-  // Records a failure; ERROR and FATAL also put the instance out of use until reset.
+  // Records a failure; ERROR and FATAL also put the instance out of use until reset (configure
+  // then returns it to CREATED itself, to be configured again).
   cicada_status Fail(cicada_status s, std::string message) {
     error = std::move(message);
     if (s == CICADA_ERROR || s == CICADA_FATAL) state = detail::State::Failed;
     return s;
+  }
+  // reset of a failed instance that no configure has succeeded on: back to CREATED, since there
+  // are no parameters to keep (CONFIGURED would let init run unconfigured). True if it applied.
+  bool ResetToCreated() {
+    if (configured) return false;
+    state = detail::State::Created;
+    error.clear();
+    return true;
   }
   cicada_status CallOrder(const char* call) {
     return Fail(CICADA_ERROR, std::string("call order: ") + call + " in state " +
