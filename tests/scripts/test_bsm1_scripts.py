@@ -1,6 +1,6 @@
 """scripts/bsm1_identify.py and scripts/bsm1_plots.py (Table 6, Figs. 5-6 of the BSM1
 identification): the split of the two-month record, the convergence measure, the reading of a
-compare checkpoint entry, the Fig. 5 pairing of data and run, the Fig. 6 swarm file, and the
+compare checkpoint entry, the recovery's refinement box, the Fig. 5 pairing of data and run, the Fig. 6 swarm file, and the
 refusal of input that is not what they need (exit 2)."""
 import json
 import subprocess
@@ -14,6 +14,7 @@ sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, str(REPO / "scripts"))
 import bsm1_identify  # noqa: E402
 import bsm1_plots  # noqa: E402
+import bsm1_recover  # noqa: E402
 
 PLOTS = REPO / "scripts" / "bsm1_plots.py"
 SENSORS = ["reactor_5.S_O", "reactor_5.S_NH"]
@@ -108,6 +109,26 @@ class Plots(unittest.TestCase):
                                capture_output=True, text=True)
             self.assertEqual(r.returncode, 2)
             self.assertIn("swarms_cpso.csv: cannot be read", r.stderr)
+
+
+class Recover(unittest.TestCase):
+    def test_the_refinement_box_is_centred_at_the_best_point(self):
+        # nlopt starts at its box's centre: the box must be centred at the swarm's best point,
+        # 50 % of nominal wide each side, narrower only where a declared bound is nearer.
+        nominal = {"plant.mu_H": 4.0, "plant.eta_g": 0.8, "plant.b_A": 0.05}
+        box = bsm1_recover.refine_box({"plant.mu_H": 5.0, "plant.eta_g": 0.9, "plant.b_A": 0.02}, nominal)
+        self.assertEqual(box["plant.mu_H"], [3.0, 7.0])
+        lo, hi = box["plant.eta_g"]  # the cap eta_g <= 1 is 0.1 away
+        self.assertAlmostEqual(lo, 0.8)
+        self.assertAlmostEqual(hi, 1.0)
+        lo, hi = box["plant.b_A"]  # 0.2 x nominal = 0.01 is 0.01 away
+        self.assertAlmostEqual(lo, 0.01)
+        self.assertAlmostEqual(hi, 0.03)
+
+    def test_a_best_point_at_a_cap_gets_a_thin_box_inside_it(self):
+        lo, hi = bsm1_recover.refine_box({"plant.eta_h": 1.0}, {"plant.eta_h": 0.8})["plant.eta_h"]
+        self.assertLess(lo, hi)
+        self.assertEqual(hi, 1.0)
 
 
 if __name__ == "__main__":
