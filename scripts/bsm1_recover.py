@@ -12,6 +12,13 @@ refinement (docs/bsm1-identification.md, "Recovery protocol").
          parameter >= 0.2 x nominal) is nearer. The refinement may therefore leave the swarm's
          +-50 % box, never the plant's declared range. Written as DIR/refine-k/config.json.
       3. the result: DIR/recovery.md and .csv, each stage's J and each parameter against nominal.
+  bsm1_recover.py lm DIR [--iterations N] [--jobs J] [--cicada BIN]
+      4. Levenberg-Marquardt from the last stage's best (the nlopt rounds converge slowly on this
+         ill-conditioned least-squares J): each iteration takes the Jacobian of the normalised
+         residuals by forward differences (h = 1 % of each parameter, 19 + 1 runs of the window at
+         rtol 1e-9 through the CLI, configs/bsm1_sensitivity.json), solves the damped normal
+         equations in relative coordinates and accepts the step if J (at the fit's own rtol 1e-6,
+         the same J as data_fit's) falls. Appended to DIR/recovery.md as the last stage.
   bsm1_recover.py validate DIR [--days D] [--cicada BIN]
       J of the final parameters on the validation part (configs/bsm1_identify_validate.json,
       the first D days after day 28), with the nominal J beside it; appended to DIR/recovery.md.
@@ -20,6 +27,7 @@ Run from the repository root, after scripts/bsm1_identify.py data. Exit 2 on bad
 run fails.
 """
 import argparse
+import concurrent.futures
 import copy
 import csv
 import json
@@ -28,7 +36,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from script_support import InputError, RunFailed, run_command  # noqa: E402
+from script_support import RunFailed, run_command  # noqa: E402
 from bsm1_identify import read_json, run_cicada, set_args, final_j, VALIDATE_CONFIG, SPLIT_DAY  # noqa: E402
 
 sys.dont_write_bytecode = True
@@ -79,7 +87,7 @@ def cmd_run(a):
     base = read_json(config)
     names = base["task"]["tunables"]["only"]
     stages = []
-    t0 = time.process_time(), time.time()
+    t0 = time.time()
     run_cicada(a.cicada, config, out / "swarm", "--threads", str(a.threads))
     nominal = nominal_values(out / "swarm", names)
     stages.append(("swarm (CPSO)",) + stage_result(out / "swarm"))
@@ -94,10 +102,10 @@ def cmd_run(a):
             print(f"note: round {k} ended at J = {j:.3g}, above the previous {stages[-1][1]:.3g}; keeping the previous")
             j, p = stages[-1][1], stages[-1][2]
         stages.append((f"refinement {k} (BOBYQA)", j, p, e))
-    write_result(out, stages, nominal, time.time() - t0[1])
+    write_result(out, stages, nominal, time.time() - t0)
 
 
-def write_result(out, stages, nominal, wall):
+def write_result(out, stages, nominal, wall, what="of the whole protocol"):
     names = list(nominal)
     lines = ["| stage | evaluations | J (fit window) | median / max parameter error |", "|---|---|---|---|"]
     for s, j, p, e in stages:
@@ -108,7 +116,7 @@ def write_result(out, stages, nominal, wall):
     for n in names:
         cells = [f"{p[n]:.5g} ({100 * (p[n] / nominal[n] - 1):+.2f} %)" for _, _, p, _ in stages]
         lines.append(f"| {n.split('.', 1)[1]} | {nominal[n]:g} | " + " | ".join(cells) + " |")
-    lines.append(f"\nWall time of the whole protocol: {wall:.0f} s.")
+    lines.append(f"\nWall time {what}: {wall:.0f} s.")
     (out / "recovery.md").write_text("\n".join(lines) + "\n")
     with open(out / "recovery.csv", "w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")
@@ -134,6 +142,120 @@ def cmd_validate(a):
     print(text)
 
 
+# ---------------------------------------------------------------- Levenberg-Marquardt
+
+SENS_CONFIG = REPO / "configs" / "bsm1_sensitivity.json"
+
+
+def stages_so_far(out):
+    """(name, J, parameters, evaluations) of DIR's swarm and refinement rounds, in order."""
+    stages = [("swarm (CPSO)",) + stage_result(out / "swarm")]
+    k = 1
+    while (out / f"refine-{k}" / "run" / "metrics.json").exists():
+        j, p, e = stage_result(out / f"refine-{k}" / "run")
+        if j > stages[-1][1]:
+            j, p = stages[-1][1], stages[-1][2]
+        stages.append((f"refinement {k} (BOBYQA)", j, p, e))
+        k += 1
+    return stages
+
+
+class Window:
+    """The fitting window's data, scales and simulations (through the CLI)."""
+
+    def __init__(self, cicada, work, t_end):
+        import numpy as np
+        self.np, self.cicada, self.work, self.t_end = np, cicada, work, t_end
+        config = read_json(SENS_CONFIG)
+        fit = config["components"]["fit"]["params"]
+        names = [c.strip() for c in fit["columns"].split(",")]
+        with open(REPO / fit["file"], newline="") as f:
+            rows = [r for r in csv.reader(f) if r and not r[0].startswith("#")]
+        d = np.array([[float(r[rows[0].index(n)]) for n in ["t"] + names] for r in rows[1:]])
+        self.sigma = d[:, 1:].std(axis=0)  # data_fit's variance normalisation: all rows of the file
+        self.data = d[d[:, 0] <= t_end + 1e-9]
+        self.runs = 0
+
+    def sensors(self, params, rtol, tag):
+        out = self.work / tag
+        run_cicada(self.cicada, SENS_CONFIG, out, "--threads", "1", "--set", f"simulation.t_end={self.t_end!r}",
+                   "--set", f"simulation.rtol={rtol!r}", *set_args(params))
+        self.runs += 1
+        with open(out / "timeseries.csv", newline="") as f:
+            rows = list(csv.reader(f))
+        cols = [i for i, h in enumerate(rows[0]) if h.startswith("plant.sensors")]
+        self.fit_j = float(rows[-1][next(i for i, h in enumerate(rows[0]) if h.startswith("fit.J"))])
+        y = self.np.array([[float(r[0])] + [float(r[i]) for i in cols] for r in rows[1:]])
+        if y.shape[0] != self.data.shape[0] or self.np.abs(y[:, 0] - self.data[:, 0]).max() > 1e-6:
+            raise RunFailed(f"{out}: the log's samples do not line up with the data's ({y.shape[0]} against {self.data.shape[0]})")
+        return y[:, 1:]
+
+    def residual(self, y):
+        r = ((y - self.data[:, 1:]) / self.sigma).ravel()
+        return r / self.np.sqrt(r.size)
+
+
+def lm_fit(w, start, nominal, iterations, jobs, h=0.01):
+    np = w.np
+    names = list(start)
+    p = dict(start)
+    r = w.residual(w.sensors(p, 1e-6, "loose"))
+    j, lam, trace = float(r @ r), 1e-3, []
+    if abs(j - w.fit_j) > 1e-6 * w.fit_j:  # the script's J must be data_fit's
+        raise RunFailed(f"the residuals give J = {j!r}, data_fit {w.fit_j!r}: the script does not compute the fit's J")
+    lo = {n: 0.2 * nominal[n] for n in names}
+    hi = {n: min(2 * nominal[n], CAPS.get(n, float("inf"))) for n in names}
+    for it in range(iterations):
+        base = w.sensors(p, 1e-9, "tight-base")
+
+        def column(n):
+            step = h if p[n] * (1 + h) <= hi[n] else -h  # backwards at a cap
+            q = dict(p)
+            q[n] = p[n] * (1 + step)
+            return ((w.sensors(q, 1e-9, f"tight-{n}") - base) / step / w.sigma).ravel() / np.sqrt(base.size)
+
+        with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
+            a = np.array(list(pool.map(column, names))).T
+        g, hess = a.T @ r, a.T @ a
+        for _ in range(6):
+            delta = np.linalg.solve(hess + lam * np.diag(np.diag(hess)), -g)
+            q = {n: min(hi[n], max(lo[n], p[n] * (1 + float(d)))) for n, d in zip(names, delta)}
+            rq = w.residual(w.sensors(q, 1e-6, "loose"))
+            jq = float(rq @ rq)
+            if jq < j:
+                lam = max(lam / 3, 1e-7)
+                break
+            lam *= 4
+        else:
+            trace.append((it + 1, j, w.runs, lam))
+            break  # no step lowers J: converged to the floor (or stuck)
+        improvement = (j - jq) / j
+        p, r, j = q, rq, jq
+        trace.append((it + 1, j, w.runs, lam))
+        print(f"LM iteration {it + 1}: J = {j:.4g} ({w.runs} runs, lambda {lam:.2g})", flush=True)
+        if improvement < 1e-3 or j < 1e-14:
+            break
+    return j, p, trace
+
+
+def cmd_lm(a):
+    out = Path(a.dir).resolve()
+    stages = stages_so_far(out)
+    base = read_json(out / "swarm" / "config.resolved.json")
+    nominal = nominal_values(out / "swarm", list(stages[-1][2]))
+    work = out / "lm"
+    work.mkdir(exist_ok=True)
+    t0 = time.time()
+    w = Window(a.cicada, work, float(base["simulation"]["t_end"]))
+    j, p, trace = lm_fit(w, stages[-1][2], nominal, a.iterations, a.jobs)
+    with open(work / "trace.csv", "w", newline="") as f:
+        wr = csv.writer(f, lineterminator="\n")
+        wr.writerow(["iteration", "J", "simulations", "lambda"])
+        wr.writerows(trace)
+    stages.append(("Levenberg-Marquardt (script)", j, p, w.runs))
+    write_result(out, stages, nominal, time.time() - t0, "of the Levenberg-Marquardt stage")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -143,16 +265,20 @@ def main():
     r.add_argument("--rounds", type=int, default=2)
     r.add_argument("--refine-evals", type=int, default=400)
     r.add_argument("--threads", type=int, default=1, help="threads of the swarm stage (nlopt is sequential)")
+    lm = sub.add_parser("lm")
+    lm.add_argument("dir")
+    lm.add_argument("--iterations", type=int, default=15)
+    lm.add_argument("--jobs", type=int, default=2)
     v = sub.add_parser("validate")
     v.add_argument("dir")
     v.add_argument("--days", type=float, default=7)
-    for s in (r, v):
+    for s in (r, lm, v):
         s.add_argument("--cicada", default=str(DEFAULT_CICADA))
     a = p.parse_args()
     if getattr(a, "rounds", 1) < 0 or getattr(a, "refine_evals", 1) < 1:
         print("error: --rounds must be >= 0 and --refine-evals >= 1", file=sys.stderr)
         return 2
-    return run_command({"run": cmd_run, "validate": cmd_validate}[a.cmd], a)
+    return run_command({"run": cmd_run, "lm": cmd_lm, "validate": cmd_validate}[a.cmd], a)
 
 
 if __name__ == "__main__":

@@ -78,7 +78,6 @@ def read_series(run):
     cols = [i for i, h in enumerate(header) if h.startswith("plant.sensors")]
     if len(cols) != 12:
         raise InputError(f"{run / 'timeseries.csv'}: {len(cols)} plant.sensors columns, expected 12")
-    jc = next(i for i, h in enumerate(header) if h.startswith("fit.J"))
     data = np.array([[float(x) for x in r] for r in rows[1:]])
     return data[:, 0], data[:, cols], data
 
