@@ -13,12 +13,16 @@ refinement (docs/bsm1-identification.md, "Recovery protocol").
          +-50 % box, never the plant's declared range. Written as DIR/refine-k/config.json.
       3. the result: DIR/recovery.md and .csv, each stage's J and each parameter against nominal.
   bsm1_recover.py lm DIR [--iterations N] [--jobs J] [--cicada BIN]
-      4. Levenberg-Marquardt from the last stage's best (the nlopt rounds converge slowly on this
-         ill-conditioned least-squares J): each iteration takes the Jacobian of the normalised
-         residuals by forward differences (h = 1 % of each parameter, 19 + 1 runs of the window at
-         rtol 1e-9 through the CLI, configs/bsm1_sensitivity.json), solves the damped normal
-         equations in relative coordinates and accepts the step if J (at the fit's own rtol 1e-6,
-         the same J as data_fit's) falls. Appended to DIR/recovery.md as the last stage.
+      4. scipy's least_squares (trust-region reflective, "trf", inside the declared bounds: 0.2 x
+         nominal to 2 x nominal or a cap) from the last stage's best (the nlopt rounds converge
+         slowly on this ill-conditioned least-squares J), in coordinates relative to that start.
+         Residuals (the normalised sensor errors, whose J is data_fit's, checked against the
+         logged fit.J) from runs at the fit's own rtol 1e-6; the Jacobian by forward differences
+         (h = 1 % of each parameter, 19 + 1 runs of the window at rtol 1e-9 through the CLI,
+         configs/bsm1_sensitivity.json, the columns in parallel over --jobs). N is the budget of
+         residual evaluations (least_squares' max_nfev); it also stops when a step lowers J by
+         less than 0.1 % (ftol 1e-3). DIR/lm/trace.csv: each evaluation's J and the runs so far.
+         Appended to DIR/recovery.md as the last stage.
   bsm1_recover.py validate DIR [--days D] [--cicada BIN]
       J of the final parameters on the validation part (configs/bsm1_identify_validate.json,
       the first D days after day 28), with the nominal J beside it; appended to DIR/recovery.md.
@@ -142,7 +146,7 @@ def cmd_validate(a):
     print(text)
 
 
-# ---------------------------------------------------------------- Levenberg-Marquardt
+# ---------------------------------------------------------------- least squares (scipy)
 
 SENS_CONFIG = REPO / "configs" / "bsm1_sensitivity.json"
 
@@ -196,46 +200,45 @@ class Window:
 
 
 def lm_fit(w, start, nominal, iterations, jobs, h=0.01):
+    """scipy's least_squares (trf, bounded) on the normalised residuals, in coordinates relative to
+    `start` (x = p / start, so a step of h in x is h of the parameter). Returns (J, parameters, trace)
+    with one trace row per residual evaluation: (evaluation, J, simulations so far)."""
+    from scipy.optimize import least_squares
     np = w.np
     names = list(start)
-    p = dict(start)
-    r = w.residual(w.sensors(p, 1e-6, "loose"))
-    j, lam, trace = float(r @ r), 1e-3, []
-    if abs(j - w.fit_j) > 1e-6 * w.fit_j:  # the script's J must be data_fit's
-        raise RunFailed(f"the residuals give J = {j!r}, data_fit {w.fit_j!r}: the script does not compute the fit's J")
-    lo = {n: 0.2 * nominal[n] for n in names}
-    hi = {n: min(2 * nominal[n], CAPS.get(n, float("inf"))) for n in names}
-    for it in range(iterations):
+    s = np.array([start[n] for n in names])
+    lo = np.array([0.2 * nominal[n] for n in names]) / s
+    hi = np.array([min(2 * nominal[n], CAPS.get(n, float("inf"))) for n in names]) / s
+    params = lambda x: {n: float(v) for n, v in zip(names, s * x)}  # noqa: E731
+    trace = []
+
+    def fun(x):
+        r = w.residual(w.sensors(params(x), 1e-6, "loose"))
+        j = float(r @ r)
+        if abs(j - w.fit_j) > 1e-6 * w.fit_j:  # the script's J must be data_fit's
+            raise RunFailed(f"the residuals give J = {j!r}, data_fit {w.fit_j!r}: the script does not compute the fit's J")
+        trace.append((len(trace) + 1, j, w.runs))
+        print(f"least_squares evaluation {len(trace)}: J = {j:.4g} ({w.runs} runs)", flush=True)
+        return r
+
+    def jac(x):
+        p = params(x)
         base = w.sensors(p, 1e-9, "tight-base")
 
-        def column(n):
-            step = h if p[n] * (1 + h) <= hi[n] else -h  # backwards at a cap
+        def column(i):
+            step = h if x[i] * (1 + h) <= hi[i] else -h  # backwards at a cap
             q = dict(p)
-            q[n] = p[n] * (1 + step)
-            return ((w.sensors(q, 1e-9, f"tight-{n}") - base) / step / w.sigma).ravel() / np.sqrt(base.size)
+            q[names[i]] = p[names[i]] * (1 + step)
+            dy = (w.sensors(q, 1e-9, f"tight-{names[i]}") - base) / w.sigma
+            return dy.ravel() / np.sqrt(base.size) / (step * x[i])
 
         with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
-            a = np.array(list(pool.map(column, names))).T
-        g, hess = a.T @ r, a.T @ a
-        for _ in range(6):
-            delta = np.linalg.solve(hess + lam * np.diag(np.diag(hess)), -g)
-            q = {n: min(hi[n], max(lo[n], p[n] * (1 + float(d)))) for n, d in zip(names, delta)}
-            rq = w.residual(w.sensors(q, 1e-6, "loose"))
-            jq = float(rq @ rq)
-            if jq < j:
-                lam = max(lam / 3, 1e-7)
-                break
-            lam *= 4
-        else:
-            trace.append((it + 1, j, w.runs, lam))
-            break  # no step lowers J: converged to the floor (or stuck)
-        improvement = (j - jq) / j
-        p, r, j = q, rq, jq
-        trace.append((it + 1, j, w.runs, lam))
-        print(f"LM iteration {it + 1}: J = {j:.4g} ({w.runs} runs, lambda {lam:.2g})", flush=True)
-        if improvement < 1e-3 or j < 1e-14:
-            break
-    return j, p, trace
+            return np.array(list(pool.map(column, range(len(names))))).T
+
+    x0 = np.clip(np.ones(len(names)), lo, hi)
+    res = least_squares(fun, x0, jac=jac, bounds=(lo, hi), method="trf", x_scale=1.0, ftol=1e-3,
+                        max_nfev=iterations)
+    return float(res.fun @ res.fun), params(res.x), trace
 
 
 def cmd_lm(a):
@@ -250,9 +253,9 @@ def cmd_lm(a):
     j, p, trace = lm_fit(w, stages[-1][2], nominal, a.iterations, a.jobs)
     with open(work / "trace.csv", "w", newline="") as f:
         wr = csv.writer(f, lineterminator="\n")
-        wr.writerow(["iteration", "J", "simulations", "lambda"])
+        wr.writerow(["iteration", "J", "simulations"])
         wr.writerows(trace)
-    stages.append(("Levenberg-Marquardt (script)", j, p, w.runs))
+    stages.append(("least_squares (trf)", j, p, w.runs))
     write_result(out, stages, nominal, time.time() - t0, "of the Levenberg-Marquardt stage")
 
 
