@@ -256,7 +256,7 @@ def cmd_lm(a):
         wr.writerow(["iteration", "J", "simulations"])
         wr.writerows(trace)
     stages.append(("least_squares (trf)", j, p, w.runs))
-    write_result(out, stages, nominal, time.time() - t0, "of the Levenberg-Marquardt stage")
+    write_result(out, stages, nominal, time.time() - t0, "of the least_squares stage")
 
 
 def main():
