@@ -37,8 +37,10 @@ typedef struct cicada_problem {
   int32_t n_groups;          /* group ids are 0 .. n_groups-1 */
   const double* lower;       /* dim values */
   const double* upper;       /* dim values */
-  const int32_t* is_integer; /* dim flags: the optimizer must only propose whole numbers there */
-  const int32_t* group_id;   /* dim ids, the groups the plugins declared (CPSO: one swarm each) */
+  const int32_t* is_integer; /* dim flags: the optimizer must only propose whole numbers there;
+                              * NULL = all continuous */
+  const int32_t* group_id;   /* dim ids, the groups the plugins declared (CPSO: one swarm each);
+                              * NULL = all in group 0 */
   uint64_t seed;             /* all randomness derives from it */
   int64_t max_evaluations;   /* budget set by the task; 0 = the optimizer's own stopping rules */
 } cicada_problem;
@@ -66,7 +68,7 @@ typedef struct cicada_optimizer_api {
   const char* (*last_error)(cicada_optimizer o);
   /* CREATED -> CONFIGURED; a JSON object with every declared parameter. */
   cicada_status (*configure)(cicada_optimizer o, const char* params_json);
-  /* CONFIGURED -> RUNNING. */
+  /* CONFIGURED -> RUNNING. lower and upper must not be NULL: ERROR with last_error. */
   cicada_status (*init)(cicada_optimizer o, const cicada_problem* problem);
   /* RUNNING. Writes up to max_n candidates (row-major, dim values each) into x and their ids
    * into ids; *n_out = how many. *n_out = 0 means: wait for outstanding tells, or done. */
@@ -85,7 +87,7 @@ typedef struct cicada_optimizer_api {
    * valid until the next call on the handle. */
   const char* (*report)(cicada_optimizer o);
   /* RUNNING, CONFIGURED or after an ERROR -> CONFIGURED, keeping parameters (to CREATED when no
-   * configure has succeeded). */
+   * configure has succeeded). OK clears last_error, as for blocks. */
   cicada_status (*reset)(cicada_optimizer o);
 
   /* [optimizer-state] 1.1, optional: NULL (or beyond struct_size) = the optimizer cannot save its

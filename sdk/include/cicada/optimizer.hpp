@@ -110,6 +110,7 @@ struct OptimizerTable {
     if (in->state != State::Configured) return in->CallOrder("init");
     cicada_status s = in->Guard([&] {
       if (p->dim < 1) throw std::invalid_argument("the problem has no variables");
+      if (!p->lower || !p->upper) throw std::invalid_argument("init: null lower or upper bounds");
       Problem pr;
       pr.dim = p->dim;
       pr.n_groups = p->n_groups < 1 ? 1 : p->n_groups;
@@ -173,7 +174,10 @@ struct OptimizerTable {
     if (in->state == State::Created) return in->CallOrder("reset");
     if (in->ResetToCreated()) return CICADA_OK;
     cicada_status s = in->Guard([&] { in->obj.T::DoReset(); });
-    if (s == CICADA_OK) in->state = State::Configured;
+    if (s == CICADA_OK) {  // as for blocks: a successful reset also clears last_error
+      in->state = State::Configured;
+      in->error.clear();
+    }
     return s;
   }
 
