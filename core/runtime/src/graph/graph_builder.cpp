@@ -54,9 +54,94 @@ void GraphBuilder::Error(const std::string& pointer, const std::string& message)
   errors_.push_back(doc_.At(pointer, message));
 }
 
+namespace {
+
+// Where a parameter's errors go: the document names file:line:col for a JSON pointer.
+struct ParamErrors {
+  const JsonDocument& doc;
+  std::vector<Diagnostic>& errors;
+  void operator()(const std::string& at, const std::string& m) { errors.push_back(doc.At(at, m)); }
+};
+
+// A vector parameter: a number broadcast to n elements, or an array of n numbers within bounds.
+void ResolveVector(ParamErrors& Error, const std::string& pp, const ParamInfo& p, const Json& v, Json& out) {
+  int n = p.size;
+  if (!p.size_param.empty()) {
+    if (!out.contains(p.size_param) || !out[p.size_param].is_number_integer()) return;  // reported already
+    n = out[p.size_param].get<int>();
+  }
+  Json arr = Json::array();
+  if (v.is_number()) for (int i = 0; i < n; ++i) arr.push_back(v);
+  else if (v.is_array()) arr = v;
+  if (!v.is_number() && !(v.is_array() && static_cast<int>(v.size()) == n)) {
+    Error(pp, "parameter '" + p.name + "' must be a number or an array of " + std::to_string(n) + " numbers");
+    return;
+  }
+  for (size_t i = 0; i < arr.size(); ++i) {
+    if (!arr[i].is_number()) {
+      Error(pp, "parameter '" + p.name + "' must hold numbers, got " + arr[i].dump());
+      return;
+    }
+    if (!(arr[i].get<double>() >= p.lo && arr[i].get<double>() <= p.hi)) {
+      Error(pp, "parameter '" + p.name + "'[" + std::to_string(i) + "] = " + arr[i].dump() +
+                    " is outside its bounds [" + Json(p.lo).dump() + ", " + Json(p.hi).dump() + "]");
+      return;
+    }
+  }
+  out[p.name] = arr;
+}
+
+// A real or integer scalar: a number, whole for an integer, within bounds.
+bool NumberValid(ParamErrors& Error, const std::string& pp, const ParamInfo& p, const Json& v) {
+  if (!v.is_number()) {
+    Error(pp, "parameter '" + p.name + "' must be " + (p.type == "real" ? "a number" : "an integer") +
+                  ", got " + v.dump());
+    return false;
+  }
+  double x = v.get<double>();
+  if (p.type == "integer" && x != std::floor(x)) {
+    Error(pp, "parameter '" + p.name + "' must be a whole number, got " + v.dump());
+    return false;
+  }
+  if (!(x >= p.lo && x <= p.hi)) {
+    Error(pp, "parameter '" + p.name + "' = " + v.dump() + " is outside its bounds [" +
+                  Json(p.lo).dump() + ", " + Json(p.hi).dump() + "]");
+    return false;
+  }
+  return true;
+}
+
+// A scalar parameter of any type; ptr is the "params" object's pointer, pp the parameter's.
+bool ScalarValid(ParamErrors& Error, const std::string& ptr, const std::string& pp, const ParamInfo& p,
+                 const Json& v) {
+  if (v.is_null()) {
+    Error(ptr, "missing parameter '" + p.name + "' (" + p.type + ", no default)");
+    return false;
+  }
+  if (p.type == "real" || p.type == "integer") return NumberValid(Error, pp, p, v);
+  if (p.type == "boolean" && !v.is_boolean()) {
+    Error(pp, "parameter '" + p.name + "' must be true or false, got " + v.dump());
+    return false;
+  }
+  if (p.type != "string") return true;
+  if (!v.is_string()) {
+    Error(pp, "parameter '" + p.name + "' must be a string, got " + v.dump());
+    return false;
+  }
+  if (!p.choices.empty() &&
+      std::find(p.choices.begin(), p.choices.end(), v.get<std::string>()) == p.choices.end()) {
+    Error(pp, "parameter '" + p.name + "' = " + v.dump() + " is not one of its choices" +
+                  NearestHint(v.get<std::string>(), p.choices));
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 Json ResolveParameters(const JsonDocument& doc, const std::string& ptr, const Descriptor& d, const Json& given,
                        std::vector<Diagnostic>& errors) {
-  auto Error = [&](const std::string& at, const std::string& m) { errors.push_back(doc.At(at, m)); };
+  ParamErrors Error{doc, errors};
   Json out = Json::object();
   if (!given.is_null() && !given.is_object()) {
     Error(ptr, "\"params\" must be an object");
@@ -69,75 +154,16 @@ Json ResolveParameters(const JsonDocument& doc, const std::string& ptr, const De
                                               d.name + "'" + NearestHint(it.key(), d.ParamNames()));
   }
   for (int pass = 0; pass < 2; ++pass)  // scalars first: they size the vectors
-  for (auto& p : d.parameters) {
-    if (p.is_vector != (pass == 1)) continue;
-    const std::string pp = PointerJoin(ptr, p.name);
-    Json v = p.default_value;
-    if (given.is_object() && given.contains(p.name)) v = given.at(p.name);
-    if (p.is_vector) {
-      int n = p.size;
-      if (!p.size_param.empty()) {
-        if (!out.contains(p.size_param) || !out[p.size_param].is_number_integer()) continue;  // reported already
-        n = out[p.size_param].get<int>();
-      }
-      Json arr = Json::array();
-      if (v.is_number()) for (int i = 0; i < n; ++i) arr.push_back(v);
-      else if (v.is_array()) arr = v;
-      if (!v.is_number() && !(v.is_array() && static_cast<int>(v.size()) == n)) {
-        Error(pp, "parameter '" + p.name + "' must be a number or an array of " + std::to_string(n) + " numbers");
-        continue;
-      }
-      bool ok = true;
-      for (size_t i = 0; i < arr.size() && ok; ++i) {
-        if (!arr[i].is_number()) {
-          Error(pp, "parameter '" + p.name + "' must hold numbers, got " + arr[i].dump());
-          ok = false;
-        } else if (!(arr[i].get<double>() >= p.lo && arr[i].get<double>() <= p.hi)) {
-          Error(pp, "parameter '" + p.name + "'[" + std::to_string(i) + "] = " + arr[i].dump() +
-                        " is outside its bounds [" + Json(p.lo).dump() + ", " + Json(p.hi).dump() + "]");
-          ok = false;
-        }
-      }
-      if (ok) out[p.name] = arr;
-      continue;
+    for (auto& p : d.parameters) {
+      if (p.is_vector != (pass == 1)) continue;
+      const std::string pp = PointerJoin(ptr, p.name);
+      Json v = p.default_value;
+      if (given.is_object() && given.contains(p.name)) v = given.at(p.name);
+      if (p.is_vector)
+        ResolveVector(Error, pp, p, v, out);
+      else if (ScalarValid(Error, ptr, pp, p, v))
+        out[p.name] = v;
     }
-    if (v.is_null()) {
-      Error(ptr, "missing parameter '" + p.name + "' (" + p.type + ", no default)");
-      continue;
-    }
-    if (p.type == "real" || p.type == "integer") {
-      if (!v.is_number()) {
-        Error(pp, "parameter '" + p.name + "' must be " + (p.type == "real" ? "a number" : "an integer") +
-                      ", got " + v.dump());
-        continue;
-      }
-      double x = v.get<double>();
-      if (p.type == "integer" && x != std::floor(x)) {
-        Error(pp, "parameter '" + p.name + "' must be a whole number, got " + v.dump());
-        continue;
-      }
-      if (!(x >= p.lo && x <= p.hi)) {
-        Error(pp, "parameter '" + p.name + "' = " + v.dump() + " is outside its bounds [" +
-                      Json(p.lo).dump() + ", " + Json(p.hi).dump() + "]");
-        continue;
-      }
-    } else if (p.type == "boolean" && !v.is_boolean()) {
-      Error(pp, "parameter '" + p.name + "' must be true or false, got " + v.dump());
-      continue;
-    } else if (p.type == "string") {
-      if (!v.is_string()) {
-        Error(pp, "parameter '" + p.name + "' must be a string, got " + v.dump());
-        continue;
-      }
-      if (!p.choices.empty() &&
-          std::find(p.choices.begin(), p.choices.end(), v.get<std::string>()) == p.choices.end()) {
-        Error(pp, "parameter '" + p.name + "' = " + v.dump() + " is not one of its choices" +
-                      NearestHint(v.get<std::string>(), p.choices));
-        continue;
-      }
-    }
-    out[p.name] = v;
-  }
   return out;
 }
 
@@ -176,67 +202,81 @@ void GraphBuilder::BuildComponents(Plan& plan) {
   for (auto it = root["components"].begin(); it != root["components"].end(); ++it) {
     const std::string cptr = PointerJoin("/components", it.key());
     const Json& c = it.value();
-    if (it.key().find('.') != std::string::npos) {
-      Error(cptr, "component name '" + it.key() + "' must not contain '.'");
-      continue;
-    }
-    if (!c.is_object() || !c.contains("type") || !c["type"].is_string()) {
-      Error(cptr, "component '" + it.key() + "' needs a \"type\" string");
-      AddPlaceholder(plan, it.key());
-      continue;
-    }
-    for (auto k = c.begin(); k != c.end(); ++k)
-      if (std::find(kComponentKeys.begin(), kComponentKeys.end(), k.key()) == kComponentKeys.end())
-        Error(PointerJoin(cptr, k.key()), "unknown key '" + k.key() + "' in component '" + it.key() +
-                                              "'" + NearestHint(k.key(), kComponentKeys));
-    ConfigAccess(doc_, errors_).String(cptr, c, "doc", "");
-    const std::string type = c["type"].get<std::string>();
-    const BlockFactory* f = registry_.FindBlock(type);
-    if (!f) {
-      std::string hint = NearestHint(type, registry_.BlockNames());
-      if (registry_.FindOptimizer(type)) hint = " ('" + type + "' is an optimizer: put it under task.optimizer)";
-      Error(PointerJoin(cptr, "type"), "unknown component type '" + type + "'" + hint + registry_.SkippedNote());
-      AddPlaceholder(plan, it.key());
-      continue;
-    }
+    const BlockFactory* f = ComponentFactory(cptr, it.key(), c, plan);
+    if (!f) continue;
     PlannedBlock b;
     b.name = it.key();
     b.factory = f;
-    const Descriptor& d = f->descriptor;
     size_t before = errors_.size();
-    b.params = ResolveParams(PointerJoin(cptr, "params"), d, c.value("params", Json()));
+    b.params = ResolveParams(PointerJoin(cptr, "params"), f->descriptor, c.value("params", Json()));
     if (errors_.size() != before) {
       AddPlaceholder(plan, b.name);
       continue;
     }
-    auto size_of = [&](int value, const std::string& param) -> int {
-      if (param.empty()) return value;
-      if (!b.params.contains(param) || !b.params[param].is_number_integer()) {
-        Error(cptr, "descriptor of '" + type + "' sizes a port by '" + param + "', not an integer parameter");
-        return 0;
-      }
-      return b.params[param].get<int>();
-    };
-    for (auto& p : d.inputs) b.input_sizes.push_back(size_of(p.size, p.size_param));
-    for (auto& p : d.outputs) b.output_sizes.push_back(size_of(p.size, p.size_param));
-    for (int s : b.input_sizes) b.nu += s;
-    for (int s : b.output_sizes) b.ny += s;
-    b.nx = size_of(d.states, d.states_param);
-    b.sample_time = d.sample_time;
-    if (!d.sample_time_param.empty()) {
-      if (!b.params.contains(d.sample_time_param) || !b.params[d.sample_time_param].is_number())
-        Error(cptr, "descriptor of '" + type + "' takes its sample time from '" + d.sample_time_param +
-                        "', not a real parameter");
-      else
-        b.sample_time = b.params[d.sample_time_param].get<double>();
-    }
-    b.continuous = b.sample_time <= 0.0;
-    if (!b.continuous && b.nx > 0)
-      Error(cptr, "component type '" + type + "' is discrete (sample time " + Json(b.sample_time).dump() +
-                      " s) yet declares continuous states; a block is one or the other");
+    SizeBlock(cptr, b);
     BuildModels(cptr, c, b);
     plan.blocks.push_back(std::move(b));
   }
+}
+
+// The factory of component `name`, or null with the error (and a placeholder, except for a bad
+// name): a name with a dot, no "type", or an unknown type. Also reports unknown keys.
+const BlockFactory* GraphBuilder::ComponentFactory(const std::string& cptr, const std::string& name, const Json& c,
+                                                   Plan& plan) {
+  if (name.find('.') != std::string::npos) {
+    Error(cptr, "component name '" + name + "' must not contain '.'");
+    return nullptr;
+  }
+  if (!c.is_object() || !c.contains("type") || !c["type"].is_string()) {
+    Error(cptr, "component '" + name + "' needs a \"type\" string");
+    AddPlaceholder(plan, name);
+    return nullptr;
+  }
+  for (auto k = c.begin(); k != c.end(); ++k)
+    if (std::find(kComponentKeys.begin(), kComponentKeys.end(), k.key()) == kComponentKeys.end())
+      Error(PointerJoin(cptr, k.key()), "unknown key '" + k.key() + "' in component '" + name +
+                                            "'" + NearestHint(k.key(), kComponentKeys));
+  ConfigAccess(doc_, errors_).String(cptr, c, "doc", "");
+  const std::string type = c["type"].get<std::string>();
+  const BlockFactory* f = registry_.FindBlock(type);
+  if (!f) {
+    std::string hint = NearestHint(type, registry_.BlockNames());
+    if (registry_.FindOptimizer(type)) hint = " ('" + type + "' is an optimizer: put it under task.optimizer)";
+    Error(PointerJoin(cptr, "type"), "unknown component type '" + type + "'" + hint + registry_.SkippedNote());
+    AddPlaceholder(plan, name);
+  }
+  return f;
+}
+
+// Port sizes, state count and sample time from the descriptor and the resolved parameters.
+void GraphBuilder::SizeBlock(const std::string& cptr, PlannedBlock& b) {
+  const Descriptor& d = b.factory->descriptor;
+  const std::string& type = d.name;
+  auto size_of = [&](int value, const std::string& param) -> int {
+    if (param.empty()) return value;
+    if (!b.params.contains(param) || !b.params[param].is_number_integer()) {
+      Error(cptr, "descriptor of '" + type + "' sizes a port by '" + param + "', not an integer parameter");
+      return 0;
+    }
+    return b.params[param].get<int>();
+  };
+  for (auto& p : d.inputs) b.input_sizes.push_back(size_of(p.size, p.size_param));
+  for (auto& p : d.outputs) b.output_sizes.push_back(size_of(p.size, p.size_param));
+  for (int s : b.input_sizes) b.nu += s;
+  for (int s : b.output_sizes) b.ny += s;
+  b.nx = size_of(d.states, d.states_param);
+  b.sample_time = d.sample_time;
+  if (!d.sample_time_param.empty()) {
+    if (!b.params.contains(d.sample_time_param) || !b.params[d.sample_time_param].is_number())
+      Error(cptr, "descriptor of '" + type + "' takes its sample time from '" + d.sample_time_param +
+                      "', not a real parameter");
+    else
+      b.sample_time = b.params[d.sample_time_param].get<double>();
+  }
+  b.continuous = b.sample_time <= 0.0;
+  if (!b.continuous && b.nx > 0)
+    Error(cptr, "component type '" + type + "' is discrete (sample time " + Json(b.sample_time).dump() +
+                    " s) yet declares continuous states; a block is one or the other");
 }
 
 // The factory of a slot's model type, or null with the error: unknown, not a model, no service
@@ -290,7 +330,6 @@ void GraphBuilder::BuildModels(const std::string& cptr, const Json& c, PlannedBl
   for (auto& f : registry_.blocks())
     if (f.descriptor.kind == "model" && OffersModelService(f.api)) model_types.push_back(f.descriptor.name);
   for (const ModelSlotInfo& slot : d.model_slots) {
-    const std::string sptr = PointerJoin(mptr, slot.name);
     if (!models.contains(slot.name)) {
       Error(models.empty() ? cptr : mptr, who + " needs a model for its slot '" + slot.name + "': give \"models\": {\"" +
                                               slot.name + "\": {\"type\": ..., \"params\": {...}}}" +
@@ -298,39 +337,45 @@ void GraphBuilder::BuildModels(const std::string& cptr, const Json& c, PlannedBl
                                                                    : " (model types: " + boost::algorithm::join(model_types, ", ") + ")"));
       continue;
     }
-    const Json& m = models.at(slot.name);
-    if (!m.is_object() || !m.contains("type") || !m["type"].is_string()) {
-      Error(sptr, "model slot '" + slot.name + "' of " + who + " needs a \"type\" string");
-      continue;
-    }
-    for (auto k = m.begin(); k != m.end(); ++k)
-      if (std::find(kModelKeys.begin(), kModelKeys.end(), k.key()) == kModelKeys.end())
-        Error(PointerJoin(sptr, k.key()), "unknown key '" + k.key() + "' in model slot '" + slot.name + "' of " + who +
-                                              NearestHint(k.key(), kModelKeys));
-    ConfigAccess(doc_, errors_).String(sptr, m, "doc", "");
-    const BlockFactory* f = ModelType(PointerJoin(sptr, "type"), m["type"].get<std::string>(),
-                                      "slot '" + slot.name + "' of " + who, model_types);
-    if (!f) continue;
-    PlannedModel pm;
-    pm.slot = slot.name;
-    pm.log_name = b.name + "." + slot.name;
-    pm.factory = f;
-    const size_t before = errors_.size();
-    pm.params = ResolveParams(PointerJoin(sptr, "params"), f->descriptor, m.value("params", Json()));
-    if (errors_.size() != before) continue;
-    auto width = [&](int value, const std::string& param) -> int {
-      if (param.empty()) return value;
-      if (!b.params.contains(param) || !b.params[param].is_number_integer()) {
-        Error(cptr, "descriptor of '" + d.name + "' sizes model slot '" + slot.name + "' by '" + param +
-                        "', not an integer parameter");
-        return 0;
-      }
-      return b.params[param].get<int>();
-    };
-    pm.n_inputs = width(slot.inputs, slot.inputs_param);
-    pm.n_outputs = width(slot.outputs, slot.outputs_param);
-    b.models.push_back(std::move(pm));
+    BuildModel(cptr, PointerJoin(mptr, slot.name), who, slot, models.at(slot.name), model_types, b);
   }
+}
+
+// One slot's model, m the slot's entry at sptr; appended to b.models when it resolves.
+void GraphBuilder::BuildModel(const std::string& cptr, const std::string& sptr, const std::string& who,
+                              const ModelSlotInfo& slot, const Json& m, const std::vector<std::string>& model_types,
+                              PlannedBlock& b) {
+  if (!m.is_object() || !m.contains("type") || !m["type"].is_string()) {
+    Error(sptr, "model slot '" + slot.name + "' of " + who + " needs a \"type\" string");
+    return;
+  }
+  for (auto k = m.begin(); k != m.end(); ++k)
+    if (std::find(kModelKeys.begin(), kModelKeys.end(), k.key()) == kModelKeys.end())
+      Error(PointerJoin(sptr, k.key()), "unknown key '" + k.key() + "' in model slot '" + slot.name + "' of " + who +
+                                            NearestHint(k.key(), kModelKeys));
+  ConfigAccess(doc_, errors_).String(sptr, m, "doc", "");
+  const BlockFactory* f = ModelType(PointerJoin(sptr, "type"), m["type"].get<std::string>(),
+                                    "slot '" + slot.name + "' of " + who, model_types);
+  if (!f) return;
+  PlannedModel pm;
+  pm.slot = slot.name;
+  pm.log_name = b.name + "." + slot.name;
+  pm.factory = f;
+  const size_t before = errors_.size();
+  pm.params = ResolveParams(PointerJoin(sptr, "params"), f->descriptor, m.value("params", Json()));
+  if (errors_.size() != before) return;
+  auto width = [&](int value, const std::string& param) -> int {
+    if (param.empty()) return value;
+    if (!b.params.contains(param) || !b.params[param].is_number_integer()) {
+      Error(cptr, "descriptor of '" + b.factory->descriptor.name + "' sizes model slot '" + slot.name + "' by '" +
+                      param + "', not an integer parameter");
+      return 0;
+    }
+    return b.params[param].get<int>();
+  };
+  pm.n_inputs = width(slot.inputs, slot.inputs_param);
+  pm.n_outputs = width(slot.outputs, slot.outputs_param);
+  b.models.push_back(std::move(pm));
 }
 
 // Signals: every output port of every block, then each model slot's state (written by the host at

@@ -54,9 +54,27 @@ GraphInstance::GraphInstance(const Plan& plan) : plan_(plan) {
   signals_.assign(PaddedSignals(plan.n_signals), 0.0);  // the padding stays 0
   states_.assign(plan.n_states, 0.0);
   inputs_.assign(u_total, 0.0);
+  CreateBlocks();
+  BatchTunables();
+  BuildProgram();
+  CollectSafeRanges();
+  if (plan.n_states > 0) {
+    IntegratorOptions o;
+    o.rtol = plan.rtol;
+    o.atol = plan.atol;
+    o.max_step = plan.max_step;
+    o.max_order = plan.max_order;
+    ChooseLinearSolver(o);
+    integrator_ = MakeIntegrator(plan.integrator, plan.n_states, &GraphInstance::RhsThunk, this, o, plan.dt);
+  }
+}
+
+// Creates and configures every block (and binds its models); on a failure destroys those created
+// and throws RunError, so a half-built instance never escapes the constructor.
+void GraphInstance::CreateBlocks() {
   try {
-    for (size_t i = 0; i < plan.blocks.size(); ++i) {
-      const PlannedBlock& b = plan.blocks[i];
+    for (size_t i = 0; i < plan_.blocks.size(); ++i) {
+      const PlannedBlock& b = plan_.blocks[i];
       Live& l = live_[i];
       l.api = b.factory->api;
       l.plan = &b;
@@ -75,8 +93,13 @@ GraphInstance::GraphInstance(const Plan& plan) : plan_(plan) {
       if (l.handle) l.api->destroy(l.handle);
     throw;
   }
-  for (size_t t = 0; t < plan.tunables.size(); ++t) {
-    const Tunable& tu = plan.tunables[t];
+}
+
+// The tunables grouped by block, in first-appearance order, so each block gets one vectorised
+// set_parameters call per candidate.
+void GraphInstance::BatchTunables() {
+  for (size_t t = 0; t < plan_.tunables.size(); ++t) {
+    const Tunable& tu = plan_.tunables[t];
     TunableBatch* batch = nullptr;
     for (auto& tb : tunable_batches_)
       if (tb.block == tu.block) batch = &tb;
@@ -88,29 +111,24 @@ GraphInstance::GraphInstance(const Plan& plan) : plan_(plan) {
     batch->slot.push_back((int)t);
     batch->values.push_back(tu.initial);
   }
-  BuildProgram();
-  for (size_t i = 0; i < plan.blocks.size(); ++i)
-    for (const SafeRangeCheck& r : plan.blocks[i].ranges) {
+}
+
+// One range element per signal a block declares a safe range on, and n_finite_, how far the
+// finiteness test must look.
+void GraphInstance::CollectSafeRanges() {
+  for (size_t i = 0; i < plan_.blocks.size(); ++i)
+    for (const SafeRangeCheck& r : plan_.blocks[i].ranges) {
       for (int j = 0; j < r.len; ++j) range_elements_.push_back(RangeElement{signals_.data() + r.offset + j, r.lo, r.hi});
     }
   // The finiteness test can stop after the last signal that no finite safe range covers: the
   // range test below fails for NaN and for infinities too.
   // The model slots' signals (after the blocks') are the host's own records, not outputs.
-  std::vector<bool> covered(plan.n_signals, false);
+  std::vector<bool> covered(plan_.n_signals, false);
   for (const RangeElement& e : range_elements_)
     if (std::isfinite(e.lo) && std::isfinite(e.hi)) covered[e.v - signals_.data()] = true;
   n_finite_ = 0;
-  for (int i = 0; i < plan.n_block_signals; ++i)
+  for (int i = 0; i < plan_.n_block_signals; ++i)
     if (!covered[i]) n_finite_ = i + 1;
-  if (plan.n_states > 0) {
-    IntegratorOptions o;
-    o.rtol = plan.rtol;
-    o.atol = plan.atol;
-    o.max_step = plan.max_step;
-    o.max_order = plan.max_order;
-    ChooseLinearSolver(o);
-    integrator_ = MakeIntegrator(plan.integrator, plan.n_states, &GraphInstance::RhsThunk, this, o, plan.dt);
-  }
 }
 
 // The block's models (ABI 1.4): created and configured here, each with its two signals, and bound

@@ -28,7 +28,12 @@ class GraphBuilder {
  private:
   void Error(const std::string& pointer, const std::string& message);
   void BuildComponents(Plan& plan);
+  const BlockFactory* ComponentFactory(const std::string& cptr, const std::string& name, const Json& c,
+                                       Plan& plan);          // null: reported
+  void SizeBlock(const std::string& cptr, PlannedBlock& b);  // ports, states, sample time
   void BuildModels(const std::string& cptr, const Json& c, PlannedBlock& b);  // the "models" entry
+  void BuildModel(const std::string& cptr, const std::string& sptr, const std::string& who, const ModelSlotInfo& slot,
+                  const Json& m, const std::vector<std::string>& model_types, PlannedBlock& b);  // one slot
   const BlockFactory* ModelType(const std::string& tptr, const std::string& type, const std::string& for_slot,
                                 const std::vector<std::string>& model_types);
   void BuildConnections(Plan& plan);

@@ -93,6 +93,9 @@ class GraphInstance {
   static int RhsThunk(void* ctx, double t, const double* x, double* xdot);
   int Rhs(double t, const double* x, double* xdot);
   void ChooseLinearSolver(IntegratorOptions& o);
+  void CreateBlocks();         // create + configure each block; all or none
+  void BatchTunables();        // tunable_batches_, one per block
+  void CollectSafeRanges();    // range_elements_ and n_finite_
   void BindModels(int block);  // the block's model slots (ABI 1.4)
   void Gather(int block);
   [[gnu::cold, gnu::noinline]] Outcome Fail(Outcome::Reason r, double t, int block, const std::string& what);
