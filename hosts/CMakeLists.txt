@@ -1,1 +1,11 @@
 add_subdirectory(cicada)
+# The MPI host, where there is an MPI (Debian: libopenmpi-dev). CICADA_MPI=OFF leaves it out.
+option(CICADA_MPI "Build cicada-mpi when MPI is found" ON)
+if(CICADA_MPI)
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    add_subdirectory(cicada-mpi)
+  else()
+    message(STATUS "MPI not found: cicada-mpi is not built, and its tests are skipped (install libopenmpi-dev)")
+  endif()
+endif()

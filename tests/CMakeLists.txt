@@ -48,6 +48,18 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME scripts/ieee123_plots COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_ieee123_plots.py)
   add_test(NAME scripts/bsm1_scripts COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bsm1_scripts.py)
+  # cicada-mpi (docs/mpi.md), label mpi; skipped (77) with a message where MPI was not found.
+  if(TARGET cicada-mpi)
+    set(_cicada_mpi $<TARGET_FILE:cicada-mpi>)
+    add_dependencies(runtime_tests cicada-mpi)
+  else()
+    set(_cicada_mpi "")
+  endif()
+  foreach(_case TestTune TestTuneClosedLoop TestCompare TestFaults TestStartUpCheck)
+    add_test(NAME mpi/${_case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_mpi.py ${_case})
+    set_tests_properties(mpi/${_case} PROPERTIES LABELS mpi SKIP_RETURN_CODE 77 ENVIRONMENT
+      "CICADA_CLI=$<TARGET_FILE:cicada>;CICADA_MPI=${_cicada_mpi};MPIEXEC=${MPIEXEC_EXECUTABLE};CICADA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
 endif()
 
 # The Python module (python/), run by the interpreter it was built for, with the CLI to compare.
@@ -67,7 +79,8 @@ endif()
 if(CICADA_TSAN)
   add_executable(thread_tests doctest_main.cpp runtime/test_worker_pool.cpp runtime/test_tune.cpp
                               runtime/test_compare.cpp runtime/test_loop_kernel.cpp
-                              runtime/test_optimizer_driver.cpp runtime/test_convergence_records.cpp)
+                              runtime/test_optimizer_driver.cpp runtime/test_convergence_records.cpp
+                              runtime/test_distribution.cpp)
   cicada_runtime_test_target(thread_tests)
   doctest_discover_tests(thread_tests TEST_PREFIX "threads/")
 endif()

@@ -20,19 +20,14 @@
 #include "cicada/runtime/experiment.hpp"
 #include "cicada/runtime/interrupt.hpp"
 #include "cicada/runtime/simulate_plant.hpp"
+#include "run_command.hpp"
 #include "scaffold.hpp"
 
 using namespace cicada::runtime;
 
 namespace {
 
-constexpr int kRunFailed = 1;
-constexpr int kBadInput = 2;
-
-int Report(const ConfigError& e) {
-  for (auto& d : e.diagnostics()) std::cerr << d.ToString() << "\n";
-  return kBadInput;
-}
+using cicada::host::kBadInput;
 
 std::string AbiString(uint32_t v) {
   return std::to_string(CICADA_ABI_MAJOR_OF(v)) + "." + std::to_string(CICADA_ABI_MINOR_OF(v));
@@ -94,19 +89,6 @@ std::string ShellWord(const std::string& s) {
   return q + "'";
 }
 
-// A tune whose optimizer stopped by its own rule (generations, stall) before task.max_evaluations
-// says so, even with --quiet: the budget the config states was not what ran.
-void NoteUnspentBudget(const Experiment& e, const Json& m) {
-  const long ran = m["evaluations"].get<long>();
-  if (e.task.max_evaluations <= 0 || ran >= e.task.max_evaluations) return;
-  const Json& report = m["optimizer_report"];
-  const std::string why = report.is_object() && report.contains("stop_reason") && report["stop_reason"].is_string()
-                              ? " (" + report["stop_reason"].get<std::string>() + ")"
-                              : "";
-  std::fprintf(stderr, "note: optimizer '%s' stopped by its own rule%s after %ld of task.max_evaluations %ld\n",
-               m["optimizer"].get<std::string>().c_str(), why.c_str(), ran, (long)e.task.max_evaluations);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -115,22 +97,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", VersionText(), "print the version and the plugin ABI range, then exit");
 
-  RunOptions ro;
-  std::string config, out_dir;
-  int threads = 0;
-  uint64_t seed = 0;
-  auto* run = app.add_subcommand("run", "run an experiment: its task.kind is " + JoinKinds(TaskKinds(), " or "));
-  run->add_option("config", config, "experiment JSON")->required()->check(CLI::ExistingFile);
-  run->add_option("--out", out_dir, "results folder (default runs/<name>)");
-  run->add_option("--set", ro.overrides, "override a config value: path.to.key=value (JSON or bare string)");
-  auto* threads_opt = run->add_option("--threads", threads, "worker threads for tuning (0 = all cores)");
-  // As task.seed: a whole number >= 0 (unchecked, "-1" would wrap to 2^64 - 1).
-  const CLI::Validator non_negative(
-      [](std::string& v) { return v.find('-') == std::string::npos ? std::string() : "must be a non-negative whole number, got " + v; },
-      "NON-NEGATIVE");
-  auto* seed_opt = run->add_option("--seed", seed, "master seed (overrides task.seed)")->check(non_negative);
-  run->add_flag("--quiet", ro.quiet, "no progress on stderr");
-  run->add_flag("--resume", ro.resume, "continue a killed tune or compare run from its checkpoint");
+  cicada::host::RunCommand rc;
+  RunOptions& ro = rc.ro;
+  std::string& config = rc.config;
+  auto* run = cicada::host::AddRunCommand(app, rc);
 
   auto* validate = app.add_subcommand("validate", "check an experiment without running it");
   validate->add_option("config", config, "experiment JSON")->required();
@@ -173,29 +143,13 @@ int main(int argc, char** argv) {
   }
 
   PluginRegistry registry;
-  try {
+  return cicada::host::ReportErrors([&]() -> int {
     if (*run) {
-      if (*threads_opt) ro.threads = threads;
-      if (*seed_opt) ro.seed = seed;
+      cicada::host::ApplyRunCommand(rc);
       Experiment e = LoadExperiment(config, ro, registry);
-      if (out_dir.empty()) out_dir = "runs/" + e.plan.name;
-      Json m = RunExperiment(e, out_dir, ro);
-      if (m["task"] == "tune") NoteUnspentBudget(e, m);
-      if (!ro.quiet) {
-        if (m["task"] == "fit")
-          std::fprintf(stderr, "%s: s = %d, %d centres, test RMSE %s; model in %s/model.json\n", e.plan.name.c_str(),
-                       m["best_s"].get<int>(), m["centres"].get<int>(), m["test"]["rmse"].dump().c_str(), out_dir.c_str());
-        else if (m["task"] == "compare")
-          std::fprintf(stderr, "%s: %zu methods x %d runs (%.2f s); table in %s/comparison.md\n", e.plan.name.c_str(),
-                       m["methods"].size(), m["runs"].get<int>(), m["wall_time_s"].get<double>(), out_dir.c_str());
-        else if (m.contains("best_fitness"))
-          std::fprintf(stderr, "%s: best fitness %.6g after %ld evaluations (%.2f s); results in %s\n",
-                       e.plan.name.c_str(), m["best_fitness"].get<double>(), m["evaluations"].get<long>(),
-                       m["wall_time_s"].get<double>(), out_dir.c_str());
-        else
-          std::fprintf(stderr, "%s: %s; results in %s\n", e.plan.name.c_str(),
-                       m["outcome"]["reason"].get<std::string>().c_str(), out_dir.c_str());
-      }
+      if (rc.out_dir.empty()) rc.out_dir = "runs/" + e.plan.name;
+      const Json m = RunExperiment(e, rc.out_dir, ro);
+      cicada::host::SayDone(e, m, rc);
       return 0;
     }
     if (*validate) {
@@ -269,22 +223,6 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s: %s; wrote %s\n", sp.plant.c_str(), outcome.c_str(), sp.output_csv.c_str());
       return 0;
     }
-  } catch (const Interrupted& e) {
-    std::cerr << e.what() << ": stopped, nothing written (earlier results are untouched)\n";
-    return e.exit_code();
-  } catch (const ConfigError& e) {
-    return Report(e);
-  } catch (const RunError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kRunFailed;
-  } catch (const nlohmann::json::exception&) {
-    // Values are type-checked where they are read; this is the net under a check still missing,
-    // so that the library's own text never reaches the user.
-    std::cerr << "error: a value has the wrong type (no check names it yet: please report the command)\n";
-    return kBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kRunFailed;
-  }
-  return 0;
+    return 0;
+  }, std::cerr);
 }

@@ -29,35 +29,12 @@ struct OptimizerHandle {
   }
 };
 
-// The candidates of one batch, a row each, grown on demand and never copied: a batch of 40 at
-// dimension 10,000 holds 40 rows, not the most the optimizer may hand out (issue 11: 4096 rows
-// cost 683 MB at dimension 20,000).
-struct CandidateBuffer {
-  int dim = 0;
-  std::vector<std::vector<double>> x;
-  std::vector<int64_t> ids;
-  std::vector<double> f;
-  std::vector<int32_t> st;
-  std::vector<std::vector<double>> captured;  // DriverOptions::capture's, per row (kept for reuse)
-  void EnsureCaptures(size_t n) {
-    if (captured.size() < n) captured.resize(n);
-  }
-  void EnsureRows(size_t n) {
-    while (x.size() < n) {
-      x.emplace_back(static_cast<size_t>(dim));
-      ids.push_back(0);
-      f.push_back(0);
-      st.push_back(0);
-    }
-  }
-};
-
 // Asks for up to `want` candidates one at a time, until the optimizer has no more for now. It
 // hands out the same candidates in the same order as to one ask of `want` (ask writes "up to
 // max_n"; the ledger of pso, cpso and ga hands a batch out over any number of asks), so results
 // do not change, and the buffer grows to the largest batch, plus the row of the last ask, which
 // finds nothing (none when the batch fills `want`).
-int32_t AskBatch(const OptimizerHandle& o, int32_t want, CandidateBuffer& b) {
+int32_t AskBatch(const OptimizerHandle& o, int32_t want, CandidateBatch& b) {
   int32_t n = 0;
   while (n < want) {
     b.EnsureRows(static_cast<size_t>(n) + 1);
@@ -165,18 +142,13 @@ void StartOptimizer(OptimizerHandle& o, const Json& params, const SearchSpace& s
   if (o.api->init(o.h, &prob) < 0) throw RunError(o.Error("init failed"));
 }
 
-// Scores the batch's n candidates on the pool and folds them into r in ask order (so the best,
-// and the capture kept with it, never depend on timing).
-void EvaluateBatch(int n, CandidateBuffer& buf, WorkerPool& pool, const CandidateEvaluator& evaluate,
-                   const DriverOptions& opt, DriverResult& r) {
-  const double best_before = r.best_fitness;
-  if (opt.capture) buf.EnsureCaptures(static_cast<size_t>(n));
-  pool.Run(n, [&](int worker, int i) {
-    CandidateResult c = evaluate(worker, buf.x[i].data());
-    buf.f[i] = c.fitness;
-    buf.st[i] = c.status;
-    if (opt.capture && c.status != CICADA_EVAL_FAILED && c.fitness < best_before) opt.capture(worker, buf.captured[i]);
-  });
+// Scores the batch's n candidates and folds them into r in ask order (so the best, and the
+// capture kept with it, never depend on timing or on who scored which row).
+void EvaluateBatch(int n, CandidateBatch& buf, BatchScorer& scorer, const DriverOptions& opt, DriverResult& r) {
+  buf.capture = static_cast<bool>(opt.capture);
+  buf.best_before = r.best_fitness;
+  if (buf.capture) buf.EnsureCaptures(static_cast<size_t>(n));
+  scorer.Score(buf, 0, n);
   int improved = -1;
   for (int i = 0; i < n; ++i) {
     if (std::isnan(buf.f[i])) buf.st[i] = CICADA_EVAL_FAILED;
@@ -206,14 +178,40 @@ Json Report(const OptimizerHandle& o) {
 
 }  // namespace
 
+void CandidateBatch::EnsureRows(size_t n) {
+  while (x.size() < n) {
+    x.emplace_back(static_cast<size_t>(dim));
+    ids.push_back(0);
+    f.push_back(0);
+    st.push_back(0);
+  }
+}
+
+void LocalScorer::Score(CandidateBatch& b, int begin, int end) {
+  pool_.Run(end - begin, [&](int worker, int j) {
+    const int i = begin + j;
+    CandidateResult c = evaluate_(worker, b.x[i].data());
+    b.f[i] = c.fitness;
+    b.st[i] = c.status;
+    if (b.capture && capture_ && c.status != CICADA_EVAL_FAILED && c.fitness < b.best_before)
+      capture_(worker, b.captured[i]);
+  });
+}
+
 DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, const SearchSpace& space,
                           WorkerPool& pool, const CandidateEvaluator& evaluate, const DriverOptions& opt) {
+  LocalScorer scorer(pool, evaluate, opt.capture);
+  return RunOptimizer(factory, params, space, scorer, opt);
+}
+
+DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, const SearchSpace& space,
+                          BatchScorer& scorer, const DriverOptions& opt) {
   const auto start = Clock::now();
   OptimizerHandle o(factory.api);
   StartOptimizer(o, params, space, opt);
   const Descriptor& d = factory.descriptor;
   const int batch = d.sequential_only ? 1 : (d.max_batch > 0 ? d.max_batch : 4096);  // most per ask
-  CandidateBuffer buf;
+  CandidateBatch buf;
   buf.dim = static_cast<int>(space.lower.size());
 
   DriverResult r;
@@ -233,7 +231,7 @@ DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, c
     }
     const int32_t n = AskBatch(o, want, buf);
     if (n <= 0) break;  // nothing outstanding (we always tell a whole batch): done
-    EvaluateBatch(n, buf, pool, evaluate, opt, r);
+    EvaluateBatch(n, buf, scorer, opt, r);
     if (o.api->tell(o.h, n, buf.ids.data(), buf.f.data(), buf.st.data()) < 0) throw RunError(o.Error("tell failed"));
     r.history.emplace_back(r.evaluations, r.best_fitness);
     saver.AfterBatch(r, elapsed());

@@ -18,6 +18,7 @@
 
 #include "cicada/numerics/seed.hpp"
 #include "cicada/numerics/statistics.hpp"
+#include "cicada/runtime/distribution.hpp"
 #include "tasks/best_signals.hpp"
 #include "tasks/checkpoint.hpp"
 #include "cicada/runtime/plots.hpp"
@@ -436,25 +437,48 @@ class RunProgress {
   std::mutex mutex_;
 };
 
-// Every (method, run), spread over the pool; each finished one is checkpointed, and a resumed
-// compare runs only those its checkpoint lacks.
-std::vector<RunRecord> RunAll(const TaskSpec& t, const std::string& name, WorkerPool& pool, CompareGraphs& graphs,
-                              Checkpoint& checkpoint, bool quiet) {
-  const int K = static_cast<int>(t.methods.size()), R = t.runs;
+// The search spaces of the methods.
+std::vector<SearchSpace> MethodSpaces(const TaskSpec& t) {
   std::vector<SearchSpace> spaces;
   for (auto& m : t.methods) spaces.push_back(MakeSearchSpace(*m.graph.plan));
+  return spaces;
+}
+
+// The (method, run) pairs j = k R + r named in `jobs`, spread over the pool; run_one(worker, j).
+void RunOnPool(WorkerPool& pool, const std::vector<int>& jobs, const std::function<void(int, int)>& run_one) {
+  pool.Run(static_cast<int>(jobs.size()), [&](int worker, int i) { run_one(worker, jobs[i]); });
+}
+
+// Every (method, run), spread over the pool (and the ranks of a distributed run); each finished
+// one is checkpointed, and a resumed compare runs only those its checkpoint lacks.
+std::vector<RunRecord> RunAll(const TaskSpec& t, const std::string& name, WorkerPool& pool, CompareGraphs& graphs,
+                              Checkpoint& checkpoint, bool quiet, Distribution* dist) {
+  const int K = static_cast<int>(t.methods.size()), R = t.runs;
+  const std::vector<SearchSpace> spaces = MethodSpaces(t);
   std::vector<RunRecord> runs(static_cast<size_t>(K) * R);
   const std::vector<bool> recorded = LoadRecordedRuns(checkpoint, K, R, runs);
   const int n_recorded = static_cast<int>(std::count(recorded.begin(), recorded.end(), true));
   if (checkpoint.resumed() && !quiet)
     std::fprintf(stderr, "note: resuming: %d of %d runs from %s\n", n_recorded, K * R, checkpoint.folder().c_str());
   RunProgress progress(name, K * R, n_recorded, quiet);
-  pool.Run(K * R, [&](int worker, int j) {
-    if (recorded[j]) return;
+  std::vector<int> todo;
+  for (int j = 0; j < K * R; ++j)
+    if (!recorded[j]) todo.push_back(j);
+  auto run_one = [&](int worker, int j) {
     runs[j] = RunOne(t, spaces[j / R], j / R, j % R, graphs, worker);
     checkpoint.Save(EntryName(j / R, j % R), RecordJson(runs[j]));
     progress.Tick();
-  });
+  };
+  if (!dist) {
+    RunOnPool(pool, todo, run_one);
+  } else {  // records travel as the checkpoint's entries: every double exact
+    dist->RunJobs(todo, [&](const std::vector<int>& mine) { RunOnPool(pool, mine, run_one); },
+                  [&](int j, const Json& record) {
+                    runs[j] = RecordFromJson(record);
+                    checkpoint.Save(EntryName(j / R, j % R), record);
+                    progress.Tick();
+                  });
+  }
   for (auto& r : runs) {
     if (r.also.size() != t.also_evaluate.size()) r.also.resize(t.also_evaluate.size());  // a run with no best flies nothing
     if (t.converged_decimals) r.evals_to_converge = EvaluationsToConverge(r.result.history, *t.converged_decimals);
@@ -624,7 +648,7 @@ struct TableText {
   std::string objective, tests, columns, stamp;
 };
 
-TableText DescribeTables(const TaskSpec& t, const TrackingPair* pair, int threads, double wall) {
+TableText DescribeTables(const TaskSpec& t, const TrackingPair* pair, int ranks, int threads, double wall) {
   TableText x;
   x.objective = t.objective.metric == "signal" ? "final value of " + t.objective.signal
                                                : t.objective.metric + " of " + t.objective.pair.reference + " - " +
@@ -651,8 +675,10 @@ TableText DescribeTables(const TaskSpec& t, const TrackingPair* pair, int thread
   std::time_t now = std::time(nullptr);
   char date[64];
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
-  x.stamp = "Produced by `cicada run` on " + std::string(date) + ", host " + host + ", " + std::to_string(threads) +
-            " thread(s), " + Num(wall) + " s.\n\n";
+  const std::string workers = ranks > 1 ? std::to_string(ranks) + " ranks x " + std::to_string(threads) + " thread(s)"
+                                          : std::to_string(threads) + " thread(s)";
+  x.stamp = std::string("Produced by `") + (ranks > 1 ? "cicada-mpi run" : "cicada run") + "` on " + date + ", host " +
+            host + ", " + workers + ", " + Num(wall) + " s.\n\n";
   return x;
 }
 
@@ -741,7 +767,7 @@ Table MainTable(const TaskSpec& t, const std::vector<Row>& rows, int ref, const 
 }
 
 // metrics.json's top level around the methods' and baselines' entries.
-Json CompareJson(const TaskSpec& t, const TableText& text, int threads, double wall) {
+Json CompareJson(const TaskSpec& t, const TableText& text, int ranks, int threads, double wall) {
   Json out;
   out["task"] = "compare";
   out["objective"] = text.objective;
@@ -751,6 +777,7 @@ Json CompareJson(const TaskSpec& t, const TableText& text, int threads, double w
   if (t.threshold) out["threshold"] = *t.threshold;
   if (t.converged_decimals) out["converged_decimals"] = *t.converged_decimals;
   out["seed"] = t.seed;
+  out["ranks"] = ranks;
   out["threads"] = threads;
   out["wall_time_s"] = wall;
   return out;
@@ -764,6 +791,23 @@ int ReferenceIndex(const TaskSpec& t) {
 
 }  // namespace
 
+void ServeCompare(const Experiment& e, Distribution& d) {
+  const TaskSpec& t = e.task;
+  WorkerPool pool(t.threads);
+  CompareGraphs graphs(t, pool.size(), true);
+  const std::vector<SearchSpace> spaces = MethodSpaces(t);
+  d.Serve(nullptr, [&](const std::vector<int>& jobs) {
+    std::vector<RunRecord> records(jobs.size());
+    pool.Run(static_cast<int>(jobs.size()), [&](int worker, int i) {
+      const int k = jobs[i] / t.runs, r = jobs[i] % t.runs;
+      records[i] = RunOne(t, spaces[k], k, r, graphs, worker);
+    });
+    Json out = Json::array();
+    for (const RunRecord& rec : records) out.push_back(RecordJson(rec));
+    return out;
+  });
+}
+
 Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro, Checkpoint& checkpoint) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
@@ -774,7 +818,8 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro, Ch
 
   WorkerPool pool(t.threads);
   CompareGraphs graphs(t, pool.size(), ro.quiet);
-  const std::vector<RunRecord> runs = RunAll(t, name, pool, graphs, checkpoint, ro.quiet);
+  const std::vector<RunRecord> runs = RunAll(t, name, pool, graphs, checkpoint, ro.quiet, ro.distribution);
+  const int ranks = ro.distribution ? ro.distribution->size() : 1;
   const std::vector<Flight> baseline_flights = FlyBaselines(t.baselines, t.divergence_penalty);
 
   const int ref = ReferenceIndex(t);
@@ -795,12 +840,12 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro, Ch
 
   WriteConvergence(folder, t, runs);
   const Json swarm_files = WriteSwarmFiles(folder, t, runs);
-  const TableText text = DescribeTables(t, pair, pool.size(), seconds());
+  const TableText text = DescribeTables(t, pair, ranks, pool.size(), seconds());
   WriteMainTable(folder, name, t, text, main);
   Json also = Json::array();
   for (int q = 0; q < E; ++q) also.push_back(AlsoEvaluate(folder, name, t, q, ref, pair, text, runs));
 
-  Json out = CompareJson(t, text, pool.size(), seconds());
+  Json out = CompareJson(t, text, ranks, pool.size(), seconds());
   out["methods"] = methods;
   if (!t.baselines.empty()) out["baselines"] = baselines;
   if (E) out["also_evaluate"] = also;

@@ -1,5 +1,6 @@
 #include <cstdio>
 
+#include "cicada/runtime/distribution.hpp"
 #include "tasks/best_signals.hpp"
 #include "tasks/checkpoint.hpp"
 #include "cicada/runtime/plots.hpp"
@@ -30,7 +31,7 @@ std::optional<TuneState> SetUpCheckpoint(const TaskSpec& t, Checkpoint& checkpoi
 }
 
 // metrics.json's account of the search (the best, the counts, the optimizer's report).
-Json TuneMetrics(const Experiment& e, const DriverResult& r, int threads, bool kernel) {
+Json TuneMetrics(const Experiment& e, const DriverResult& r, int ranks, int threads, bool kernel) {
   const TaskSpec& t = e.task;
   Json m;
   m["task"] = "tune";
@@ -47,6 +48,7 @@ Json TuneMetrics(const Experiment& e, const DriverResult& r, int threads, bool k
   m["failed"] = r.failed;
   m["batches"] = r.batches;
   m["seed"] = t.seed;
+  m["ranks"] = ranks;
   m["threads"] = threads;
   m["loop"] = kernel ? "kernel" : "generic";
   m["wall_time_s"] = r.wall_seconds;
@@ -78,21 +80,43 @@ void WriteSearch(RunFolder& folder, const Experiment& e, const DriverResult& r, 
   }
 }
 
+// A tune's workers on this process: one graph per thread, each with its own instances (created
+// here, used by one thread each), the loop kernel they share, and the scorer over them. Every
+// rank of a distributed tune builds the same.
+struct TuneWorkers {
+  WorkerPool pool;
+  std::vector<std::unique_ptr<GraphInstance>> graphs;
+  std::shared_ptr<const LoopKernel> kernel;
+  BestSignals signals;
+  LocalScorer scorer;
+
+  TuneWorkers(const Experiment& e, bool quiet)
+      : pool(e.task.optimizer->descriptor.sequential_only ? 1 : e.task.threads), signals(e.plan),
+        scorer(pool, [this, &e](int worker, const double* x) { return EvaluateCandidate(e, *graphs[worker], x); },
+               Capture(e)) {
+    for (int w = 0; w < pool.size(); ++w) graphs.push_back(std::make_unique<GraphInstance>(e.plan));
+    kernel = AttachLoopKernel(e.plan, e.task.objective, graphs, quiet);
+  }
+  std::function<void(int, std::vector<double>&)> Capture(const Experiment& e) {
+    if (!e.task.best_signals) return {};
+    return [this](int worker, std::vector<double>& out) { signals.Take(*graphs[worker], out); };
+  }
+};
+
 }  // namespace
+
+void ServeTune(const Experiment& e, Distribution& d) {
+  TuneWorkers workers(e, true);
+  d.Serve(&workers.scorer, {});
+}
 
 Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro, Checkpoint& checkpoint) {
   const Plan& plan = e.plan;
   const TaskSpec& t = e.task;
   SearchSpace space = MakeSearchSpace(plan);
+  TuneWorkers workers(e, ro.quiet);
+  const std::shared_ptr<const LoopKernel>& kernel = workers.kernel;
 
-  int threads = t.optimizer->descriptor.sequential_only ? 1 : t.threads;
-  WorkerPool pool(threads);
-  // One graph per worker, each with its own instances (created here, used by one thread each).
-  std::vector<std::unique_ptr<GraphInstance>> graphs;
-  for (int w = 0; w < pool.size(); ++w) graphs.push_back(std::make_unique<GraphInstance>(plan));
-  const std::shared_ptr<const LoopKernel> kernel = AttachLoopKernel(plan, t.objective, graphs, ro.quiet);
-
-  CandidateEvaluator evaluate = [&](int worker, const double* x) { return EvaluateCandidate(e, *graphs[worker], x); };
   DriverOptions dopt;
   dopt.seed = t.seed;
   dopt.max_evaluations = t.max_evaluations;
@@ -100,11 +124,15 @@ Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro, Check
   dopt.label = plan.name;
   const std::optional<TuneState> saved = SetUpCheckpoint(t, checkpoint, ro, dopt);
   dopt.resume_from = saved ? &*saved : nullptr;
-  const BestSignals signals(plan);
-  if (t.best_signals) dopt.capture = [&](int worker, std::vector<double>& out) { signals.Take(*graphs[worker], out); };
-  DriverResult r = RunOptimizer(*t.optimizer, t.optimizer_params, space, pool, evaluate, dopt);
+  if (t.best_signals) dopt.capture = [](int, std::vector<double>&) {};  // the scorer captures; this says "keep them"
+  std::optional<DistributedScorer> spread;
+  if (ro.distribution) spread.emplace(*ro.distribution, workers.scorer);
+  BatchScorer& scorer = spread ? static_cast<BatchScorer&>(*spread) : workers.scorer;
+  DriverResult r = RunOptimizer(*t.optimizer, t.optimizer_params, space, scorer, dopt);
+  const BestSignals& signals = workers.signals;
+  const int threads = workers.pool.size();
 
-  Json m = TuneMetrics(e, r, threads, kernel != nullptr);
+  Json m = TuneMetrics(e, r, ro.distribution ? ro.distribution->size() : 1, threads, kernel != nullptr);
   if (kernel) {  // what ran, in the open: the generated loop's source
     folder.Write("loop_kernel.cpp", kernel->source());
     m["loop_kernel"] = "loop_kernel.cpp";

@@ -107,6 +107,8 @@ struct Experiment {
   FitSpec fit;
 };
 
+class Distribution;  // distribution.hpp
+
 struct RunOptions {
   std::vector<std::string> overrides;  // --set path=value
   std::optional<int> threads;
@@ -115,6 +117,9 @@ struct RunOptions {
   // --resume: a tune or compare task continues from the checkpoint a killed run left beside its
   // results folder (docs/experiments.md, "Checkpoint and resume"); without one it starts afresh.
   bool resume = false;
+  // A distributed run (cicada-mpi): the ranks to spread tune batches and compare runs over;
+  // null = this process alone (distribution.hpp).
+  Distribution* distribution = nullptr;
 };
 
 // Every task.kind there is: simulate, tune, compare, fit (for messages and `run --help`).

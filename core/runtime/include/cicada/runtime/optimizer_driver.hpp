@@ -28,6 +28,47 @@ struct CandidateResult {
 // Evaluates one candidate on one worker; throw to abort the whole run (a failed component).
 using CandidateEvaluator = std::function<CandidateResult(int worker, const double* x)>;
 
+// The candidates of one batch, a row each, grown on demand and never copied: a batch of 40 at
+// dimension 10,000 holds 40 rows, not the most the optimizer may hand out (issue 11: 4096 rows
+// cost 683 MB at dimension 20,000). A scorer fills f and st (and captured) of the rows it scores.
+struct CandidateBatch {
+  int dim = 0;
+  std::vector<std::vector<double>> x;
+  std::vector<int64_t> ids;
+  std::vector<double> f;
+  std::vector<int32_t> st;
+  std::vector<std::vector<double>> captured;  // DriverOptions::capture's, per row (kept for reuse)
+  // Capture only candidates that beat this (the best of the batches before), and only when set.
+  bool capture = false;
+  double best_before = 0;
+  void EnsureRows(size_t n);
+  void EnsureCaptures(size_t n) {
+    if (captured.size() < n) captured.resize(n);
+  }
+};
+
+// Scores rows [begin, end) of a batch: on this process's worker pool (LocalScorer), or spread
+// over the processes of a job (distribution.hpp). Throws as the evaluator does.
+class BatchScorer {
+ public:
+  virtual ~BatchScorer() = default;
+  virtual void Score(CandidateBatch& b, int begin, int end) = 0;
+};
+
+// The worker pool's scorer: each row on some worker, with that worker's evaluator and capture.
+class LocalScorer : public BatchScorer {
+ public:
+  LocalScorer(WorkerPool& pool, CandidateEvaluator evaluate,
+              std::function<void(int worker, std::vector<double>& out)> capture = {})
+      : pool_(pool), evaluate_(std::move(evaluate)), capture_(std::move(capture)) {}
+  void Score(CandidateBatch& b, int begin, int end) override;
+
+ private:
+  WorkerPool& pool_;
+  CandidateEvaluator evaluate_;
+  std::function<void(int, std::vector<double>&)> capture_;
+};
+
 // A batch that improved the best: the evaluations after it, the new best, and what
 // DriverOptions::capture took from the worker right after scoring that candidate.
 struct Improvement {
@@ -84,5 +125,9 @@ long EvaluationsToConverge(const std::vector<std::pair<long, double>>& history, 
 
 DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, const SearchSpace& space,
                           WorkerPool& pool, const CandidateEvaluator& evaluate, const DriverOptions& options);
+// The same with any scorer (options.capture is then the scorer's business; the driver only says
+// per batch whether to capture). Results are folded in ask order whoever scored them.
+DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, const SearchSpace& space,
+                          BatchScorer& scorer, const DriverOptions& options);
 
 }  // namespace cicada::runtime

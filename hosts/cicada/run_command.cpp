@@ -1,0 +1,94 @@
+#include "run_command.hpp"
+
+#include <cstdio>
+
+#include "cicada/runtime/diagnostics.hpp"
+#include "cicada/runtime/interrupt.hpp"
+
+namespace cicada::host {
+
+using namespace cicada::runtime;
+
+namespace {
+
+// A tune whose optimizer stopped by its own rule (generations, stall) before task.max_evaluations
+// says so, even with --quiet: the budget the config states was not what ran.
+void NoteUnspentBudget(const Experiment& e, const Json& m) {
+  const long ran = m["evaluations"].get<long>();
+  if (e.task.max_evaluations <= 0 || ran >= e.task.max_evaluations) return;
+  const Json& report = m["optimizer_report"];
+  const std::string why = report.is_object() && report.contains("stop_reason") && report["stop_reason"].is_string()
+                              ? " (" + report["stop_reason"].get<std::string>() + ")"
+                              : "";
+  std::fprintf(stderr, "note: optimizer '%s' stopped by its own rule%s after %ld of task.max_evaluations %ld\n",
+               m["optimizer"].get<std::string>().c_str(), why.c_str(), ran, (long)e.task.max_evaluations);
+}
+
+}  // namespace
+
+CLI::App* AddRunCommand(CLI::App& app, RunCommand& rc) {
+  std::string kinds;
+  for (size_t i = 0; i < TaskKinds().size(); ++i)
+    kinds += (i == 0 ? "" : i + 1 == TaskKinds().size() ? " or " : ", ") + TaskKinds()[i];
+  auto* run = app.add_subcommand("run", "run an experiment: its task.kind is " + kinds);
+  run->add_option("config", rc.config, "experiment JSON")->required()->check(CLI::ExistingFile);
+  run->add_option("--out", rc.out_dir, "results folder (default runs/<name>)");
+  run->add_option("--set", rc.ro.overrides, "override a config value: path.to.key=value (JSON or bare string)");
+  rc.threads_opt = run->add_option("--threads", rc.threads, "worker threads for tuning (0 = all cores)");
+  // As task.seed: a whole number >= 0 (unchecked, "-1" would wrap to 2^64 - 1).
+  const CLI::Validator non_negative(
+      [](std::string& v) { return v.find('-') == std::string::npos ? std::string() : "must be a non-negative whole number, got " + v; },
+      "NON-NEGATIVE");
+  rc.seed_opt = run->add_option("--seed", rc.seed, "master seed (overrides task.seed)")->check(non_negative);
+  run->add_flag("--quiet", rc.ro.quiet, "no progress on stderr");
+  run->add_flag("--resume", rc.ro.resume, "continue a killed tune or compare run from its checkpoint");
+  return run;
+}
+
+void ApplyRunCommand(RunCommand& rc) {
+  if (*rc.threads_opt) rc.ro.threads = rc.threads;
+  if (*rc.seed_opt) rc.ro.seed = rc.seed;
+}
+
+void SayDone(const Experiment& e, const Json& m, const RunCommand& rc) {
+  if (m["task"] == "tune") NoteUnspentBudget(e, m);
+  if (rc.ro.quiet) return;
+  const char* name = e.plan.name.c_str();
+  const char* out = rc.out_dir.c_str();
+  if (m["task"] == "fit")
+    std::fprintf(stderr, "%s: s = %d, %d centres, test RMSE %s; model in %s/model.json\n", name, m["best_s"].get<int>(),
+                 m["centres"].get<int>(), m["test"]["rmse"].dump().c_str(), out);
+  else if (m["task"] == "compare")
+    std::fprintf(stderr, "%s: %zu methods x %d runs (%.2f s); table in %s/comparison.md\n", name, m["methods"].size(),
+                 m["runs"].get<int>(), m["wall_time_s"].get<double>(), out);
+  else if (m.contains("best_fitness"))
+    std::fprintf(stderr, "%s: best fitness %.6g after %ld evaluations (%.2f s); results in %s\n", name,
+                 m["best_fitness"].get<double>(), m["evaluations"].get<long>(), m["wall_time_s"].get<double>(), out);
+  else
+    std::fprintf(stderr, "%s: %s; results in %s\n", name, m["outcome"]["reason"].get<std::string>().c_str(), out);
+}
+
+int ReportErrors(const std::function<int()>& body, std::ostream& err) {
+  try {
+    return body();
+  } catch (const Interrupted& e) {
+    err << e.what() << ": stopped, nothing written (earlier results are untouched)\n";
+    return e.exit_code();
+  } catch (const ConfigError& e) {
+    for (auto& d : e.diagnostics()) err << d.ToString() << "\n";
+    return kBadInput;
+  } catch (const RunError& e) {
+    err << "error: " << e.what() << "\n";
+    return kRunFailed;
+  } catch (const nlohmann::json::exception&) {
+    // Values are type-checked where they are read; this is the net under a check still missing,
+    // so that the library's own text never reaches the user.
+    err << "error: a value has the wrong type (no check names it yet: please report the command)\n";
+    return kBadInput;
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    return kRunFailed;
+  }
+}
+
+}  // namespace cicada::host

@@ -1,0 +1,111 @@
+#!/usr/bin/python3
+"""Parallel efficiency and messaging overhead of cicada-mpi (issue 15; docs/mpi.md, "Efficiency").
+
+Runs, alternately and --repeat times each, three layouts of the same tune:
+  1 rank x 1 thread (cicada run --threads 1), 2 ranks x 1 thread (mpirun -n 2 cicada-mpi), and
+  1 rank x 2 threads (cicada run --threads 2)
+for the MPC-PID quadrotor tuning (configs/quadrotor_mpc_pid_spiral_tune_cpso.json, a budget that
+takes 20-40 s at one thread) and for a cheap objective (a 10-variable sphere, about a microsecond
+per evaluation). Times are the tune's own wall time (metrics.json wall_time_s: the search, not
+start-up or writing). Prints medians and spreads, the parallel efficiency T(1)/(2 T(2 ranks)) and
+T(1)/(2 T(2 threads)), and the messaging overhead per evaluation and per batch:
+  overhead = (T(2 ranks) - T(1) / 2) / evaluations   (what 2 ranks cost beyond half the work).
+The machine's load (uptime) is printed beside the figures: other work on the cores skews them.
+
+  scripts/bench_mpi.py [--build build] [--repeat 3] [--mpc-evaluations 4000] [--sphere-evaluations 200000]
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+MPI_FLAGS = ["--allow-run-as-root", "--oversubscribe", "--mca", "btl", "self,vader"]
+SPHERE = {
+    "name": "bench_mpi_sphere",
+    "components": {"f": {"type": "sphere", "params": {"dim": 10}}},
+    "simulation": {"t_end": 1.0, "dt": 1.0, "log": ["f.f"]},
+    "task": {"kind": "tune", "objective": {"signal": "f.f"},
+             "optimizer": {"type": "pso", "params": {"swarm_size": 40, "generations": 100000}}, "seed": 1},
+}
+
+
+def run_once(build, layout, config, evaluations, out):
+    ranks, threads = layout
+    args = ["run", config, "--out", out, "--quiet", "--threads", str(threads),
+            "--set", f"task.max_evaluations={evaluations}"]
+    if ranks == 1:
+        cmd = [os.path.join(build, "bin", "cicada")] + args
+    else:
+        cmd = ["mpirun"] + MPI_FLAGS + ["-n", str(ranks), os.path.join(build, "bin", "cicada-mpi")] + args
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(f"bench_mpi: {' '.join(cmd)} failed ({r.returncode}):\n{r.stderr}")
+    with open(os.path.join(out, "metrics.json")) as f:
+        m = json.load(f)
+    return m["wall_time_s"], m["evaluations"], m["batches"], m["best_fitness"]
+
+
+def measure(build, name, config, evaluations, repeat, tmp):
+    layouts = [(1, 1), (2, 1), (1, 2)]
+    times = {l: [] for l in layouts}
+    best = set()
+    for rep in range(repeat):  # alternately, so drifts of the machine's load hit every layout
+        for l in layouts:
+            t, evals, batches, fitness = run_once(build, l, config, evaluations, os.path.join(tmp, f"{name}_{l[0]}x{l[1]}"))
+            times[l].append(t)
+            best.add(fitness)
+            print(f"  {name} {l[0]} rank(s) x {l[1]} thread(s), run {rep + 1}: {t:.3f} s", file=sys.stderr)
+    return times, evals, batches, best
+
+
+def report(name, times, evals, batches, best, load):
+    med = {l: statistics.median(v) for l, v in times.items()}
+    spread = {l: (min(v), max(v)) for l, v in times.items()}
+    print(f"\n{name}: {evals} evaluations in {batches} batches; load before: {load}")
+    for l in times:
+        print(f"  {l[0]} rank(s) x {l[1]} thread(s): median {med[l]:.3f} s (min {spread[l][0]:.3f}, max {spread[l][1]:.3f})")
+    t1, t2r, t2t = med[(1, 1)], med[(2, 1)], med[(1, 2)]
+    print(f"  one evaluation at 1 thread: {1e6 * t1 / evals:.2f} us")
+    print(f"  parallel efficiency, 2 ranks:   T1/(2 T) = {t1 / (2 * t2r):.3f}")
+    print(f"  parallel efficiency, 2 threads: T1/(2 T) = {t1 / (2 * t2t):.3f}")
+    over = t2r - t1 / 2
+    print(f"  overhead of 2 ranks beyond half the work: {1e6 * over / evals:.2f} us per evaluation, "
+          f"{1e6 * over / batches:.1f} us per batch")
+    print(f"  same best fitness in every run: {len(best) == 1}")
+
+
+def uptime():
+    return subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--build", default=os.path.join(ROOT, "build"))
+    p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--mpc-evaluations", type=int, default=4000)
+    p.add_argument("--sphere-evaluations", type=int, default=200000)
+    p.add_argument("--skip-mpc", action="store_true", help="only the cheap objective")
+    a = p.parse_args()
+    if a.repeat < 1:
+        sys.exit("bench_mpi: --repeat must be at least 1")
+    with tempfile.TemporaryDirectory(prefix="bench_mpi_") as tmp:
+        sphere = os.path.join(tmp, "sphere.json")
+        with open(sphere, "w") as f:
+            json.dump(SPHERE, f)
+        load = uptime()
+        results = [("sphere (cheap objective)", measure(a.build, "sphere", sphere, a.sphere_evaluations, a.repeat, tmp), load)]
+        if not a.skip_mpc:
+            mpc = os.path.join(ROOT, "configs", "quadrotor_mpc_pid_spiral_tune_cpso.json")
+            load = uptime()
+            results.append(("MPC-PID quadrotor tuning", measure(a.build, "mpc_pid", mpc, a.mpc_evaluations, a.repeat, tmp), load))
+        for name, r, load in results:
+            report(name, *r, load)
+        print(f"\nload after: {uptime()}")
+
+
+if __name__ == "__main__":
+    main()

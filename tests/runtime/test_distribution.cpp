@@ -1,0 +1,151 @@
+// The distributed protocol (distribution.hpp) without MPI: the ranks of a job as threads of this
+// process over an in-memory transport, so that it also runs under ASan and TSan.
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include <doctest/doctest.h>
+
+#include "cicada/runtime/diagnostics.hpp"
+#include "cicada/runtime/distribution.hpp"
+
+using namespace cicada::runtime;
+
+namespace {
+
+// Queues per (from, to): messages arrive in order, as MPI's between one pair of ranks.
+struct Network {
+  std::mutex m;
+  std::condition_variable cv;
+  std::map<std::pair<int, int>, std::deque<std::string>> queues;
+};
+
+class LoopTransport : public Transport {
+ public:
+  LoopTransport(Network& n, int rank, int size) : n_(n), rank_(rank), size_(size) {}
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+  std::string host() const override { return "loop" + std::to_string(rank_); }
+  void Send(int to, const std::string& bytes) override {
+    std::lock_guard<std::mutex> lock(n_.m);
+    n_.queues[{rank_, to}].push_back(bytes);
+    n_.cv.notify_all();
+  }
+  std::string Receive(int from) override {
+    std::unique_lock<std::mutex> lock(n_.m);
+    auto& q = n_.queues[{from, rank_}];
+    n_.cv.wait(lock, [&] { return !q.empty(); });
+    std::string bytes = q.front();
+    q.pop_front();
+    return bytes;
+  }
+
+ private:
+  Network& n_;
+  int rank_, size_;
+};
+
+CandidateResult Sphere(const double* x) { return {x[0] * x[0] + x[1] * x[1], CICADA_EVAL_COMPLETE}; }
+
+// A batch of n rows of dimension 2, row i = (i, -0.5 i).
+CandidateBatch Rows(int n) {
+  CandidateBatch b;
+  b.dim = 2;
+  b.EnsureRows(static_cast<size_t>(n));
+  b.EnsureCaptures(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) b.x[i] = {double(i), -0.5 * i};
+  return b;
+}
+
+// A job of `size` ranks: ranks 1.. serve on `make_scorer(rank)`'s scorer in threads; `root` runs
+// as rank 0 after the start-up check, then every rank is stopped.
+struct Job {
+  Network net;
+  std::vector<std::thread> threads;
+  std::vector<std::string> verdicts;
+  Job(int size, const std::function<CandidateResult(int rank, const double*)>& eval,
+      const std::function<Json(int rank)>& fingerprints, const std::function<void(Distribution&)>& root)
+      : verdicts(static_cast<size_t>(size)) {
+    for (int r = 1; r < size; ++r)
+      threads.emplace_back([&, r, size] {
+        LoopTransport t(net, r, size);
+        Distribution d(t);
+        WorkerPool pool(2);
+        LocalScorer s(pool, [&](int, const double* x) { return eval(r, x); },
+                      [](int, std::vector<double>& out) { out = {42.0}; });
+        verdicts[r] = d.StartUp(fingerprints(r), "");
+        if (verdicts[r].empty()) d.Serve(&s, {});
+      });
+    LoopTransport t(net, 0, size);
+    Distribution d(t);
+    verdicts[0] = d.StartUp(fingerprints(0), "");
+    if (verdicts[0].empty()) {
+      try {
+        root(d);
+      } catch (...) {
+        d.Stop();
+        for (auto& th : threads) th.join();
+        throw;
+      }
+    }
+    d.Stop();
+    for (auto& th : threads) th.join();
+  }
+};
+
+Json Same(int) { return {{"sphere", {{"kind", "objective"}, {"version", "1.0.0"}, {"library", "a.so"}, {"hash", "1"}}}}; }
+
+}  // namespace
+
+TEST_CASE("distributed: a batch scored over 3 ranks equals the local scores, captures included") {
+  const int n = 10;
+  CandidateBatch local = Rows(n), spread = Rows(n);
+  local.capture = spread.capture = true;
+  local.best_before = spread.best_before = 20.0;  // rows 0..3 beat it (f = 1.25 i^2)
+  WorkerPool pool(1);
+  LocalScorer here(pool, [](int, const double* x) { return Sphere(x); }, [](int, std::vector<double>& out) { out = {42.0}; });
+  here.Score(local, 0, n);
+  Job job(3, [](int, const double* x) { return Sphere(x); }, Same, [&](Distribution& d) {
+    for (auto& c : spread.captured) c.clear();
+    DistributedScorer(d, here).Score(spread, 0, n);
+  });
+  for (int i = 0; i < n; ++i) {
+    CHECK(spread.f[i] == local.f[i]);
+    CHECK(spread.st[i] == local.st[i]);
+    CHECK(spread.captured[i] == (local.f[i] < 20.0 ? std::vector<double>{42.0} : std::vector<double>{}));
+  }
+}
+
+TEST_CASE("distributed: a rank whose evaluation fails ends the batch with its rank and host, after every answer") {
+  auto eval = [](int rank, const double* x) {
+    if (rank == 2) throw RunError("component 'f': boom");
+    return Sphere(x);
+  };
+  CandidateBatch b = Rows(9);
+  WorkerPool pool(1);
+  LocalScorer here(pool, [](int, const double* x) { return Sphere(x); });
+  std::string error;
+  try {
+    Job job(3, eval, Same, [&](Distribution& d) { d.ScoreBatch(b, 0, 9, here); });
+  } catch (const RunError& e) {
+    error = e.what();
+  }
+  CHECK(error == "rank 2 (host loop2): component 'f': boom");  // and the job ended: every thread joined
+}
+
+TEST_CASE("distributed: another build of a component on one rank is refused on every rank") {
+  auto fingerprints = [](int rank) {
+    Json j = Same(rank);
+    if (rank == 1) j["sphere"]["hash"] = "2";
+    return j;
+  };
+  bool ran = false;
+  Job job(3, [](int, const double* x) { return Sphere(x); }, fingerprints, [&](Distribution&) { ran = true; });
+  CHECK_FALSE(ran);
+  for (const std::string& v : job.verdicts) {
+    CHECK(v.find("component 'sphere' differs") != std::string::npos);
+    CHECK(v.find("rank 1 (host loop1) version 1.0.0 from a.so (hash 2)") != std::string::npos);
+  }
+}

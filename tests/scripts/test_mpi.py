@@ -1,0 +1,199 @@
+"""cicada-mpi (issue 15, docs/mpi.md): the numbers of `cicada run --threads 1` for any ranks x
+threads, a failed or killed rank ends the run with an error naming it and no results folder, and
+ranks that load different plugins are refused at start-up.
+
+Run by ctest (label mpi) with CICADA_CLI, CICADA_MPI (the cicada-mpi executable), MPIEXEC and
+CICADA_SOURCE_DIR in the environment. Each case is small: a few hundred evaluations.
+"""
+import json
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import tempfile
+import unittest
+
+CLI = os.environ.get("CICADA_CLI", "")
+MPI_HOST = os.environ.get("CICADA_MPI", "")
+MPIEXEC = os.environ.get("MPIEXEC", "mpirun")
+SOURCE = os.environ.get("CICADA_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+# Root in CI containers, more ranks than cores, and no network: shared memory between the ranks.
+MPI_FLAGS = ["--allow-run-as-root", "--oversubscribe", "--mca", "btl", "self,vader"]
+TIMEOUT = 120
+
+SPHERE = {
+    "name": "mpi_sphere",
+    "components": {"f": {"type": "sphere", "params": {"dim": 6}}},
+    "simulation": {"t_end": 1.0, "dt": 1.0, "log": ["f.f"]},
+    "task": {"kind": "tune", "objective": {"signal": "f.f"}, "best_signals": True,
+             "optimizer": {"type": "pso", "params": {"swarm_size": 17, "generations": 30}},
+             "max_evaluations": 400, "seed": 5},
+}
+
+# Keys that say how or how fast it ran, not what came out.
+RUN_KEYS = {"ranks", "threads", "wall_time_s", "total_wall_time_s", "evaluations_per_second"}
+
+
+def strip(value):
+    """A metrics.json (or resolved config) without the fields that say how or how fast it ran."""
+    if isinstance(value, dict):
+        return {k: strip(v) for k, v in value.items() if k not in RUN_KEYS}
+    if isinstance(value, list):
+        return [strip(v) for v in value]
+    return value
+
+
+def run(cmd, env=None):
+    full_env = dict(os.environ)
+    full_env.update(env or {})
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=TIMEOUT, env=full_env)
+
+
+def mpirun(ranks, args, env=None):
+    return run([MPIEXEC] + MPI_FLAGS + ["-n", str(ranks), MPI_HOST] + args, env)
+
+
+class MpiCase(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="cicada_mpi_")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def write_config(self, config):
+        path = os.path.join(self.tmp, config["name"] + ".json")
+        with open(path, "w") as f:
+            json.dump(config, f)
+        return path
+
+    def folder_files(self, folder):
+        """Every file of a run folder but the plots, as text (metrics and resolved config stripped)."""
+        out = {}
+        for name in sorted(os.listdir(folder)):
+            if name.endswith(".png"):
+                continue
+            with open(os.path.join(folder, name)) as f:
+                text = f.read()
+            if name.endswith(".json"):
+                out[name] = strip(json.loads(text))
+            elif name.endswith(".md"):  # the stamp line says the host, workers and seconds
+                out[name] = [line for line in text.splitlines() if not line.startswith("Produced by")]
+            else:
+                out[name] = text
+        return out
+
+    def check_same_as_one_thread(self, config, layouts, extra=()):
+        """The run folder of `cicada run --threads 1` against cicada-mpi's for each (ranks, threads)."""
+        reference = os.path.join(self.tmp, "threads1")
+        r = run([CLI, "run", config, "--out", reference, "--threads", "1", "--quiet"] + list(extra))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        want = self.folder_files(reference)
+        for ranks, threads in layouts:
+            out = os.path.join(self.tmp, f"ranks{ranks}x{threads}")
+            r = mpirun(ranks, ["run", config, "--out", out, "--threads", str(threads), "--quiet"] + list(extra))
+            self.assertEqual(r.returncode, 0, r.stderr)
+            got = self.folder_files(out)
+            self.assertEqual(sorted(got), sorted(want), f"{ranks} ranks x {threads} threads: other files")
+            for name in want:
+                self.assertEqual(got[name], want[name], f"{ranks} ranks x {threads} threads: {name} differs")
+            with open(os.path.join(out, "metrics.json")) as f:
+                m = json.load(f)
+            self.assertEqual(m["ranks"], ranks)
+            self.assertEqual(m["threads"], threads)
+        return want
+
+
+class TestTune(MpiCase):
+    def test_sphere_bit_identical(self):
+        # 17 candidates a batch: slices of 9 + 8, and 6 + 6 + 5 (3 ranks), unequal on purpose
+        want = self.check_same_as_one_thread(self.write_config(SPHERE), [(2, 1), (3, 1), (2, 2)])
+        self.assertIn("best_signals.csv", want)  # captures travel back from the ranks too
+        self.assertEqual(want["metrics.json"]["evaluations"], 400)
+
+
+class TestTuneClosedLoop(MpiCase):
+    def test_narx_pid_bit_identical(self):
+        config = os.path.join(SOURCE, "configs", "quickstart_narx_pid_pso.json")
+        extra = ["--set", "task.max_evaluations=150", "--set", "task.best_signals=true"]
+        self.check_same_as_one_thread(config, [(2, 1), (3, 2)], extra)
+
+
+class TestCompare(MpiCase):
+    def test_grouped_bit_identical(self):
+        config = os.path.join(SOURCE, "configs", "compare_grouped_cpso_pso_ga.json")
+        extra = ["--set", "task.runs=3", "--set", "task.max_evaluations=300"]
+        want = self.check_same_as_one_thread(config, [(2, 1), (3, 1)], extra)
+        self.assertEqual(len(want["metrics.json"]["methods"]), 4)
+
+
+class TestFaults(MpiCase):
+    def assert_no_results(self, out):
+        self.assertFalse(os.path.exists(out), "a results folder was written")
+        visible = [n for n in os.listdir(self.tmp) if not n.startswith(".")]
+        self.assertEqual(sorted(visible), ["mpi_sphere.json"], "something that looks like results was left")
+        for hidden in set(os.listdir(self.tmp)) - set(visible):  # rank 0 killed: its staging says partial
+            self.assertIn(".partial-", hidden)
+
+    def test_failed_rank_names_rank_and_host(self):
+        config, out = self.write_config(SPHERE), os.path.join(self.tmp, "out")
+        r = mpirun(3, ["run", config, "--out", out, "--quiet"], {"CICADA_TEST_FAIL_RANK": "2"})
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn(f"error: rank 2 (host {socket.gethostname()}): evaluation failed", r.stderr)
+        self.assert_no_results(out)
+
+    def test_killed_rank_ends_run(self):
+        config, out = self.write_config(SPHERE), os.path.join(self.tmp, "out")
+        r = mpirun(2, ["run", config, "--out", out, "--quiet"], {"CICADA_TEST_KILL_RANK": "1"})
+        self.assertNotEqual(r.returncode, 0, r.stderr)
+        # mpirun's own report: "process rank 1 with PID ... on node HOST exited on signal 9 (Killed)"
+        self.assertRegex(r.stderr, r"rank 1 .*on node \S+ exited on signal 9")
+        self.assert_no_results(out)
+
+
+class TestStartUpCheck(MpiCase):
+    def other_install(self, change):
+        """A copy of cicada-mpi whose plugin folder is the build's, with `change` applied to the
+        library that provides sphere (cicada_test_functions.so)."""
+        bin_dir = os.path.join(self.tmp, "other", "bin")
+        plugins = os.path.join(self.tmp, "other", "lib", "cicada", "plugins")
+        os.makedirs(bin_dir)
+        os.makedirs(plugins)
+        shutil.copy(MPI_HOST, bin_dir)
+        built = os.path.join(os.path.dirname(os.path.dirname(MPI_HOST)), "lib", "cicada", "plugins")
+        for name in os.listdir(built):
+            if name != "cicada_test_functions.so":
+                os.symlink(os.path.join(built, name), os.path.join(plugins, name))
+        change(os.path.join(built, "cicada_test_functions.so"), os.path.join(plugins, "cicada_test_functions.so"))
+        return os.path.join(bin_dir, os.path.basename(MPI_HOST))
+
+    def mpmd(self, other):
+        config, out = self.write_config(SPHERE), os.path.join(self.tmp, "out")
+        args = ["run", config, "--out", out, "--quiet"]
+        r = run([MPIEXEC] + MPI_FLAGS + ["-n", "1", MPI_HOST] + args + [":", "-n", "1", other] + args)
+        self.assertFalse(os.path.exists(out))
+        return r
+
+    def test_other_build_of_a_plugin_is_refused(self):
+        def rebuilt(src, dst):  # the same component and version, other bytes
+            shutil.copy(src, dst)
+            with open(dst, "ab") as f:
+                f.write(b"\0")
+        r = self.mpmd(self.other_install(rebuilt))
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("component '", r.stderr)
+        self.assertIn(f"differs: rank 0 loaded version", r.stderr)
+        self.assertIn(f"rank 1 (host {socket.gethostname()}) version", r.stderr)
+
+    def test_missing_plugin_is_refused(self):
+        r = self.mpmd(self.other_install(lambda src, dst: None))
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn(f"error: rank 1 (host {socket.gethostname()}) could not load the experiment", r.stderr)
+        self.assertIn("sphere", r.stderr)
+
+
+if __name__ == "__main__":
+    if not MPI_HOST or not os.path.exists(MPI_HOST) or not shutil.which(MPIEXEC):
+        print("skipped: cicada-mpi or mpirun is missing (MPI was not found at configure time: install libopenmpi-dev)")
+        sys.exit(77)
+    unittest.main(verbosity=2)
