@@ -1,6 +1,9 @@
 #include "mpi_transport.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <climits>
+#include <thread>
 
 #include <mpi.h>
 
@@ -31,9 +34,32 @@ void MpiTransport::Send(int to, const std::string& bytes) {
   MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, 0, MPI_COMM_WORLD);
 }
 
-std::string MpiTransport::Receive(int from) {
+namespace {
+
+// Waits until a message from `from` is there. Open MPI's blocking probe spins its core at 100 %
+// for as long as it waits, taking it from the ranks (and threads) that work whenever the machine
+// has more of them than cores. So: poll for the first 200 us (the answer of a cheap batch comes
+// that soon), then sleep between polls, 20 us growing to 1 ms (under 1 % of a batch of
+// millisecond evaluations).
+MPI_Status WaitFor(int from) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto nap = std::chrono::microseconds(20);
   MPI_Status status;
-  MPI_Probe(from, 0, MPI_COMM_WORLD, &status);
+  int arrived = 0;
+  while (true) {
+    MPI_Iprobe(from, 0, MPI_COMM_WORLD, &arrived, &status);
+    if (arrived) return status;
+    if (Clock::now() - start < std::chrono::microseconds(200)) continue;
+    std::this_thread::sleep_for(nap);
+    nap = std::min(nap * 2, std::chrono::microseconds(1000));
+  }
+}
+
+}  // namespace
+
+std::string MpiTransport::Receive(int from) {
+  MPI_Status status = WaitFor(from);
   int n = 0;
   MPI_Get_count(&status, MPI_BYTE, &n);
   std::string bytes(static_cast<size_t>(n), '\0');

@@ -124,7 +124,7 @@ Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro, Check
   dopt.label = plan.name;
   const std::optional<TuneState> saved = SetUpCheckpoint(t, checkpoint, ro, dopt);
   dopt.resume_from = saved ? &*saved : nullptr;
-  if (t.best_signals) dopt.capture = [](int, std::vector<double>&) {};  // the scorer captures; this says "keep them"
+  dopt.capture = workers.Capture(e);  // the scorer's (on every rank); the driver keeps what it took
   std::optional<DistributedScorer> spread;
   if (ro.distribution) spread.emplace(*ro.distribution, workers.scorer);
   BatchScorer& scorer = spread ? static_cast<BatchScorer&>(*spread) : workers.scorer;
