@@ -33,7 +33,7 @@ struct Loaded {
 Loaded Load(int argc, char** argv, bool root, RunCommand& rc, PluginRegistry& registry) {
   CLI::App app{"cicada-mpi: run a cicada experiment across the ranks of an MPI job"};
   app.require_subcommand(1);
-  auto* run = AddRunCommand(app, rc);
+  AddRunCommand(app, rc);
   Loaded l;
   std::ostringstream quiet_err;
   std::ostream& err = root ? std::cerr : quiet_err;
@@ -45,7 +45,6 @@ Loaded Load(int argc, char** argv, bool root, RunCommand& rc, PluginRegistry& re
     if (l.error.empty()) l.error = "nothing to run";
     return l;
   }
-  (void)run;
   ApplyRunCommand(rc);
   if (!root) rc.ro.quiet = true;
   l.status = ReportErrors([&] {
