@@ -123,7 +123,7 @@ class TestCompare(MpiCase):
     def test_grouped_bit_identical(self):
         config = os.path.join(SOURCE, "configs", "compare_grouped_cpso_pso_ga.json")
         extra = ["--set", "task.runs=3", "--set", "task.max_evaluations=300"]
-        want = self.check_same_as_one_thread(config, [(2, 1), (3, 1)], extra)
+        want = self.check_same_as_one_thread(config, [(2, 1), (3, 2)], extra)
         self.assertEqual(len(want["metrics.json"]["methods"]), 4)
 
 
