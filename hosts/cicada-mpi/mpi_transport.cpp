@@ -8,6 +8,7 @@
 #include <mpi.h>
 
 #include "cicada/runtime/diagnostics.hpp"
+#include "cicada/runtime/interrupt.hpp"
 
 namespace cicada::host {
 
@@ -40,8 +41,10 @@ namespace {
 // for as long as it waits, taking it from the ranks (and threads) that work whenever the machine
 // has more of them than cores. So: poll for the first 200 us (the answer of a cheap batch comes
 // that soon), then sleep between polls, 20 us growing to 1 ms (under 1 % of a batch of
-// millisecond evaluations).
-MPI_Status WaitFor(int from) {
+// millisecond evaluations). Rank 0 also stops waiting on a stop signal (interrupt.hpp): when a
+// rank dies, mpirun sends the others SIGTERM before SIGKILL, and rank 0 then unwinds and
+// removes its half-written run folder instead of being killed with it.
+MPI_Status WaitFor(int from, bool root) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   auto nap = std::chrono::microseconds(20);
@@ -50,6 +53,7 @@ MPI_Status WaitFor(int from) {
   while (true) {
     MPI_Iprobe(from, 0, MPI_COMM_WORLD, &arrived, &status);
     if (arrived) return status;
+    if (root) runtime::ThrowIfStopRequested();
     if (Clock::now() - start < std::chrono::microseconds(200)) continue;
     std::this_thread::sleep_for(nap);
     nap = std::min(nap * 2, std::chrono::microseconds(1000));
@@ -59,7 +63,7 @@ MPI_Status WaitFor(int from) {
 }  // namespace
 
 std::string MpiTransport::Receive(int from) {
-  MPI_Status status = WaitFor(from);
+  MPI_Status status = WaitFor(from, rank_ == 0);
   int n = 0;
   MPI_Get_count(&status, MPI_BYTE, &n);
   std::string bytes(static_cast<size_t>(n), '\0');

@@ -2,9 +2,11 @@
 #include "cicada/runtime/distribution.hpp"
 
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 
+#include "cicada/runtime/interrupt.hpp"
 #include "distributed/message.hpp"
 
 namespace cicada::runtime {
@@ -88,6 +90,16 @@ std::string Distribution::StartUp(const Json& fingerprints, const std::string& l
   return verdict;
 }
 
+std::string Distribution::Await(int r) {
+  try {
+    return t_.Receive(r);
+  } catch (const Interrupted& e) {  // mpirun's SIGTERM after a rank died, or the user's signal
+    std::fprintf(stderr, "error: stopped while waiting for %s (%s); a rank that died is named by mpirun\n",
+                 Name(r).c_str(), e.what());
+    throw;
+  }
+}
+
 void Distribution::Stop() {
   if (!root() || stopped_) return;
   stopped_ = true;
@@ -116,7 +128,7 @@ void Distribution::ScoreBatch(CandidateBatch& b, int begin, int end, BatchScorer
   std::string remote_error;  // every answer is read before throwing, so no rank is left mid-send
   for (int r = 1; r < R; ++r) {
     if (lo(r + 1) == lo(r)) continue;
-    const std::string bytes = t_.Receive(r);
+    const std::string bytes = Await(r);
     MessageReader m(bytes);
     if (m.kind() == MessageKind::Error) {
       if (remote_error.empty()) remote_error = Name(r) + ": " + m.GetText();
@@ -154,7 +166,7 @@ void Distribution::RunJobs(const std::vector<int>& jobs, const std::function<voi
   }
   for (int r = 1; r < R; ++r) {  // every answer is read before throwing
     if (lists[r].empty()) continue;
-    const std::string bytes = t_.Receive(r);
+    const std::string bytes = Await(r);
     MessageReader m(bytes);
     const std::string text = m.GetText();
     if (error) continue;

@@ -73,6 +73,9 @@ class Distribution {
   std::string Name(int rank) const;  // "rank 2 (host node07)"
 
  private:
+  // Rank 0: the next message of rank r; a stop while waiting (Interrupted) names r on stderr.
+  std::string Await(int r);
+
   Transport& t_;
   std::vector<std::string> hosts_;  // per rank, after StartUp
   bool stopped_ = false;
