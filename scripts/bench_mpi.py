@@ -23,7 +23,8 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-MPI_FLAGS = ["--allow-run-as-root", "--oversubscribe", "--mca", "btl", "self,vader"]
+MPI_FLAGS = ["--allow-run-as-root", "--oversubscribe", "--mca", "btl", "self,vader",
+             "--mca", "btl_vader_single_copy_mechanism", "none"]
 SPHERE = {
     "name": "bench_mpi_sphere",
     "components": {"f": {"type": "sphere", "params": {"dim": 10}}},

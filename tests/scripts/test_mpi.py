@@ -18,8 +18,10 @@ CLI = os.environ.get("CICADA_CLI", "")
 MPI_HOST = os.environ.get("CICADA_MPI", "")
 MPIEXEC = os.environ.get("MPIEXEC", "mpirun")
 SOURCE = os.environ.get("CICADA_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
-# Root in CI containers, more ranks than cores, and no network: shared memory between the ranks.
-MPI_FLAGS = ["--allow-run-as-root", "--oversubscribe", "--mca", "btl", "self,vader"]
+# Root in CI containers, more ranks than cores, and no network: shared memory between the ranks,
+# without the cross-memory attach (ptrace) that containers often forbid.
+MPI_FLAGS = ["--allow-run-as-root", "--oversubscribe", "--mca", "btl", "self,vader",
+             "--mca", "btl_vader_single_copy_mechanism", "none"]
 TIMEOUT = 120
 
 SPHERE = {
