@@ -169,16 +169,15 @@ void Distribution::RunJobs(const std::vector<int>& jobs, const std::function<voi
     const std::string bytes = Await(r);
     MessageReader m(bytes);
     const std::string text = m.GetText();
-    if (error) continue;
     if (m.kind() == MessageKind::Error) {
-      error = std::make_exception_ptr(RunError(Name(r) + ": " + text));
+      if (!error) error = std::make_exception_ptr(RunError(Name(r) + ": " + text));
       continue;
     }
-    try {
+    try {  // after a failure elsewhere too: the records go into the checkpoint, for --resume
       const Json records = Json::parse(text);
       for (size_t i = 0; i < lists[r].size(); ++i) accept(lists[r][i], records.at(i));
     } catch (...) {
-      error = std::current_exception();
+      if (!error) error = std::current_exception();
     }
   }
   if (error) std::rethrow_exception(error);
