@@ -6,6 +6,7 @@
 // the others evaluate for it (distribution.hpp) and write nothing. Rank 0 alone prints and
 // writes the run folder. Exit status as cicada's (0, 1 a run failed, 2 bad input); mpirun
 // passes rank 0's on. docs/mpi.md.
+#include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -55,9 +56,30 @@ Loaded Load(int argc, char** argv, bool root, RunCommand& rc, PluginRegistry& re
   return l;
 }
 
+// CICADA_MPI_HAND_OUT: how a tune's batches go out (docs/mpi.md). Unset or "auto": chosen per
+// batch by its cost; "static" or "dynamic" force one way, to diagnose or to measure.
+bool SetHandOut(Distribution& d) {
+  const char* v = std::getenv("CICADA_MPI_HAND_OUT");
+  const std::string mode = v ? v : "";
+  if (mode.empty() || mode == "auto") d.SetHandOut(HandOutMode::Auto);
+  else if (mode == "static") d.SetHandOut(HandOutMode::Static);
+  else if (mode == "dynamic") d.SetHandOut(HandOutMode::Dynamic);
+  else {
+    std::cerr << "error: CICADA_MPI_HAND_OUT='" << mode << "': expected auto, static or dynamic\n";
+    return false;
+  }
+  return true;
+}
+
 // Rank 0: the run, then the stop for the other ranks on every path.
 int RunRoot(const Experiment& e, RunCommand& rc, Distribution& d) {
+  if (!SetHandOut(d)) {
+    d.Stop();
+    return kBadInput;
+  }
   if (d.size() > 1) rc.ro.distribution = &d;
+  if (const std::string crowded = d.CrowdedRanks(e.task.threads); !crowded.empty())
+    std::cerr << "warning: " << crowded << "\n";
   if (rc.out_dir.empty()) rc.out_dir = "runs/" + e.plan.name;
   const int status = ReportErrors([&] {
     const Json m = RunExperiment(e, rc.out_dir, rc.ro);

@@ -6,6 +6,9 @@
 #include <thread>
 
 #include <mpi.h>
+#ifdef __linux__
+#include <sched.h>
+#endif
 
 #include "cicada/runtime/diagnostics.hpp"
 #include "cicada/runtime/interrupt.hpp"
@@ -40,10 +43,11 @@ namespace {
 // Waits until a message from `from` is there. Open MPI's blocking probe spins its core at 100 %
 // for as long as it waits, taking it from the ranks (and threads) that work whenever the machine
 // has more of them than cores. So: poll for the first 200 us (the answer of a cheap batch comes
-// that soon), then sleep between polls, 20 us growing to 1 ms (under 1 % of a batch of
-// millisecond evaluations). Rank 0 also stops waiting on a stop signal (interrupt.hpp): when a
-// rank dies, mpirun sends the others SIGTERM before SIGKILL, and rank 0 then unwinds and
-// removes its half-written run folder instead of being killed with it.
+// that soon), then sleep between polls, 20 us growing to 200 us (so a rank waiting for the
+// next batch starts it within about 0.2 ms, while its polls cost well under 1 % of a core).
+// Rank 0 also stops waiting on a stop signal (interrupt.hpp): when a rank dies, mpirun sends the
+// others SIGTERM before SIGKILL, and rank 0 then unwinds and removes its half-written run folder
+// instead of being killed with it.
 MPI_Status WaitFor(int from, bool root) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
@@ -56,7 +60,7 @@ MPI_Status WaitFor(int from, bool root) {
     if (root) runtime::ThrowIfStopRequested();
     if (Clock::now() - start < std::chrono::microseconds(200)) continue;
     std::this_thread::sleep_for(nap);
-    nap = std::min(nap * 2, std::chrono::microseconds(1000));
+    nap = std::min(nap * 2, std::chrono::microseconds(200));
   }
 }
 
@@ -69,6 +73,23 @@ std::string MpiTransport::Receive(int from) {
   std::string bytes(static_cast<size_t>(n), '\0');
   MPI_Recv(bytes.data(), n, MPI_BYTE, from, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
   return bytes;
+}
+
+int MpiTransport::cpus() const {
+#ifdef __linux__
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return CPU_COUNT(&set);
+#endif
+  return 0;
+}
+
+bool MpiTransport::Poll(int& from) {
+  int arrived = 0;
+  MPI_Status status;
+  MPI_Iprobe(MPI_ANY_SOURCE, 0, MPI_COMM_WORLD, &arrived, &status);
+  if (arrived) from = status.MPI_SOURCE;
+  return arrived != 0;
 }
 
 }  // namespace cicada::host

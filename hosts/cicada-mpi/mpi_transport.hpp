@@ -25,6 +25,8 @@ class MpiTransport : public runtime::Transport {
   std::string host() const override { return host_; }
   void Send(int to, const std::string& bytes) override;
   std::string Receive(int from) override;
+  bool Poll(int& from) override;
+  int cpus() const override;
 
  private:
   int rank_ = 0, size_ = 1;

@@ -1,6 +1,9 @@
 // The distributed protocol (distribution.hpp) without MPI: the ranks of a job as threads of this
 // process over an in-memory transport, so that it also runs under ASan and TSan.
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
+#include <array>
 #include <deque>
 #include <map>
 #include <mutex>
@@ -41,6 +44,15 @@ class LoopTransport : public Transport {
     q.pop_front();
     return bytes;
   }
+  bool Poll(int& from) override {
+    std::lock_guard<std::mutex> lock(n_.m);
+    for (auto& [pair, q] : n_.queues)
+      if (pair.second == rank_ && !q.empty()) {
+        from = pair.first;
+        return true;
+      }
+    return false;
+  }
 
  private:
   Network& n_;
@@ -66,7 +78,8 @@ struct Job {
   std::vector<std::thread> threads;
   std::vector<std::string> verdicts;
   Job(int size, const std::function<CandidateResult(int rank, const double*)>& eval,
-      const std::function<Json(int rank)>& fingerprints, const std::function<void(Distribution&)>& root)
+      const std::function<Json(int rank)>& fingerprints, const std::function<void(Distribution&)>& root,
+      const std::function<Json(int rank, const std::vector<int>&)>& jobs = {})
       : verdicts(static_cast<size_t>(size)) {
     for (int r = 1; r < size; ++r)
       threads.emplace_back([&, r, size] {
@@ -76,7 +89,9 @@ struct Job {
         LocalScorer s(pool, [&](int, const double* x) { return eval(r, x); },
                       [](int, std::vector<double>& out) { out = {42.0}; });
         verdicts[r] = d.StartUp(fingerprints(r), "");
-        if (verdicts[r].empty()) d.Serve(&s, {});
+        std::function<Json(const std::vector<int>&)> serve_jobs;
+        if (jobs) serve_jobs = [&, r](const std::vector<int>& list) { return jobs(r, list); };
+        if (verdicts[r].empty()) d.Serve(&s, serve_jobs);
       });
     LoopTransport t(net, 0, size);
     Distribution d(t);
@@ -148,4 +163,121 @@ TEST_CASE("distributed: another build of a component on one rank is refused on e
     CHECK(v.find("component 'sphere' differs") != std::string::npos);
     CHECK(v.find("rank 1 (host loop1) version 1.0.0 from a.so (hash 2)") != std::string::npos);
   }
+}
+
+TEST_CASE("distributed: a batch handed out in chunks equals the local scores, captures included") {
+  const int n = 23;
+  CandidateBatch local = Rows(n), spread = Rows(n);
+  local.capture = spread.capture = true;
+  local.best_before = spread.best_before = 20.0;
+  WorkerPool pool(1);
+  LocalScorer here(pool, [](int, const double* x) { return Sphere(x); }, [](int, std::vector<double>& out) { out = {42.0}; });
+  here.Score(local, 0, n);
+  Job job(3, [](int, const double* x) { return Sphere(x); }, Same, [&](Distribution& d) {
+    d.SetHandOut(HandOutMode::Dynamic);
+    for (int round = 0; round < 3; ++round) {  // the same lane and the same ranks, batch after batch
+      for (auto& c : spread.captured) c.clear();
+      for (auto& f : spread.f) f = -1;
+      DistributedScorer(d, here).Score(spread, 0, n);
+      for (int i = 0; i < n; ++i) {
+        CHECK(spread.f[i] == local.f[i]);
+        CHECK(spread.st[i] == local.st[i]);
+        CHECK(spread.captured[i] == (local.f[i] < 20.0 ? std::vector<double>{42.0} : std::vector<double>{}));
+      }
+    }
+  });
+}
+
+TEST_CASE("distributed: in chunks, a slow rank scores fewer rows than its even share") {
+  // Rank 2 takes 20 ms a row, the others 1 ms. Evenly, each rank would score 10 of 30 rows.
+  std::array<std::atomic<int>, 3> scored{};
+  auto eval = [&](int rank, const double* x) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(rank == 2 ? 20 : 1));
+    ++scored[rank];
+    return Sphere(x);
+  };
+  CandidateBatch b = Rows(30);
+  WorkerPool pool(1);
+  LocalScorer here(pool, [&](int, const double* x) { return eval(0, x); });
+  Job job(3, eval, Same, [&](Distribution& d) {
+    d.SetHandOut(HandOutMode::Dynamic);
+    d.ScoreBatch(b, 0, 30, here);
+  });
+  CHECK(scored[0] + scored[1] + scored[2] == 30);
+  CHECK(scored[2] < 10);
+  CHECK(scored[0] > 0);
+  for (int i = 0; i < 30; ++i) CHECK(b.f[i] == Sphere(b.x[i].data()).fitness);
+}
+
+TEST_CASE("distributed: in chunks, a rank whose evaluation fails ends the batch with its rank and host") {
+  auto eval = [](int rank, const double* x) {
+    if (rank == 2) throw RunError("component 'f': boom");
+    return Sphere(x);
+  };
+  CandidateBatch b = Rows(40);
+  WorkerPool pool(1);
+  LocalScorer here(pool, [](int, const double* x) { return Sphere(x); });
+  std::string error;
+  try {
+    Job job(3, eval, Same, [&](Distribution& d) {
+      d.SetHandOut(HandOutMode::Dynamic);
+      d.ScoreBatch(b, 0, 40, here);
+    });
+  } catch (const RunError& e) {
+    error = e.what();
+  }
+  CHECK(error == "rank 2 (host loop2): component 'f': boom");
+}
+
+TEST_CASE("distributed: compare jobs go to whoever is idle, each run once, its record accepted once") {
+  const std::vector<int> jobs = {0, 1, 2, 3, 5, 8, 13, 21, 34};  // what a resumed compare still lacks
+  std::map<int, int> accepted, here;  // job -> times
+  auto serve_jobs = [](int rank, const std::vector<int>& list) {
+    Json out = Json::array();
+    for (int j : list) out.push_back({{"job", j}, {"rank", rank}});
+    return out;
+  };
+  Job job(3, [](int, const double* x) { return Sphere(x); }, Same, [&](Distribution& d) {
+    d.RunJobs(jobs, 2, [&](const std::vector<int>& mine) {
+      CHECK(mine.size() <= 2);
+      for (int j : mine) ++here[j];
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }, [&](int j, const Json& record) {
+      CHECK(record["job"] == j);
+      CHECK(record["rank"] != 0);
+      ++accepted[j];
+    });
+  }, serve_jobs);
+  CHECK(accepted.size() + here.size() == jobs.size());  // no job elsewhere, none in both
+  for (int j : jobs) CHECK((accepted.count(j) ? accepted[j] : 0) + (here.count(j) ? here[j] : 0) == 1);
+  CHECK(!accepted.empty());
+}
+
+TEST_CASE("distributed: auto times both ways and keeps the faster: chunks, when a rank is slow") {
+  // Rank 2 takes 20 ms a row, the others 1 ms. Evenly, each rank scores 10 of 30 rows and a batch
+  // takes rank 2's 100 ms; in chunks, rank 2 scores a few and a batch takes about half as long.
+  // Auto sends two batches evenly, two in chunks, then keeps chunks.
+  std::array<std::atomic<int>, 3> scored{};
+  auto eval = [&](int rank, const double* x) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(rank == 2 ? 20 : 1));
+    ++scored[rank];
+    return Sphere(x);
+  };
+  CandidateBatch b = Rows(30);
+  WorkerPool pool(1);
+  LocalScorer here(pool, [&](int, const double* x) { return eval(0, x); });
+  std::vector<int> slow;  // rank 2's rows per batch
+  Job job(3, eval, Same, [&](Distribution& d) {
+    for (int batch = 0; batch < 6; ++batch) {
+      const int before = scored[2];
+      d.ScoreBatch(b, 0, 30, here);
+      slow.push_back(scored[2] - before);
+    }
+  });
+  REQUIRE(slow.size() == 6);
+  CHECK(slow[0] == 10);  // even
+  CHECK(slow[1] == 10);
+  CHECK(slow[4] < 10);  // chunks, kept
+  CHECK(slow[5] < 10);
+  CHECK(scored[0] + scored[1] + scored[2] == 180);
 }

@@ -86,19 +86,23 @@ class MpiCase(unittest.TestCase):
         return out
 
     def check_same_as_one_thread(self, config, layouts, extra=()):
-        """The run folder of `cicada run --threads 1` against cicada-mpi's for each (ranks, threads)."""
+        """The run folder of `cicada run --threads 1` against cicada-mpi's for each (ranks, threads)
+        or (ranks, threads, hand-out mode: CICADA_MPI_HAND_OUT)."""
         reference = os.path.join(self.tmp, "threads1")
         r = run([CLI, "run", config, "--out", reference, "--threads", "1", "--quiet"] + list(extra))
         self.assertEqual(r.returncode, 0, r.stderr)
         want = self.folder_files(reference)
-        for ranks, threads in layouts:
-            out = os.path.join(self.tmp, f"ranks{ranks}x{threads}")
-            r = mpirun(ranks, ["run", config, "--out", out, "--threads", str(threads), "--quiet"] + list(extra))
+        for layout in layouts:
+            ranks, threads, mode = (tuple(layout) + ("auto",))[:3]
+            out = os.path.join(self.tmp, f"ranks{ranks}x{threads}_{mode}")
+            r = mpirun(ranks, ["run", config, "--out", out, "--threads", str(threads), "--quiet"] + list(extra),
+                       {"CICADA_MPI_HAND_OUT": mode})
             self.assertEqual(r.returncode, 0, r.stderr)
             got = self.folder_files(out)
-            self.assertEqual(sorted(got), sorted(want), f"{ranks} ranks x {threads} threads: other files")
+            what = f"{ranks} ranks x {threads} threads, {mode} hand-out"
+            self.assertEqual(sorted(got), sorted(want), f"{what}: other files")
             for name in want:
-                self.assertEqual(got[name], want[name], f"{ranks} ranks x {threads} threads: {name} differs")
+                self.assertEqual(got[name], want[name], f"{what}: {name} differs")
             with open(os.path.join(out, "metrics.json")) as f:
                 m = json.load(f)
             self.assertEqual(m["ranks"], ranks)
@@ -108,8 +112,11 @@ class MpiCase(unittest.TestCase):
 
 class TestTune(MpiCase):
     def test_sphere_bit_identical(self):
-        # 17 candidates a batch: slices of 9 + 8, and 6 + 6 + 5 (3 ranks), unequal on purpose
-        want = self.check_same_as_one_thread(self.write_config(SPHERE), [(2, 1), (3, 1), (2, 2)])
+        # 17 candidates a batch: even slices of 9 + 8, and 6 + 6 + 5 (3 ranks), unequal on purpose;
+        # in chunks, whoever is idle takes the next ones, so who scores what differs from run to run
+        layouts = [(2, 1, "static"), (3, 1, "static"), (2, 2, "static"),
+                   (2, 1, "dynamic"), (3, 1, "dynamic"), (3, 2, "dynamic")]
+        want = self.check_same_as_one_thread(self.write_config(SPHERE), layouts)
         self.assertIn("best_signals.csv", want)  # captures travel back from the ranks too
         self.assertEqual(want["metrics.json"]["evaluations"], 400)
 
@@ -118,7 +125,15 @@ class TestTuneClosedLoop(MpiCase):
     def test_narx_pid_bit_identical(self):
         config = os.path.join(SOURCE, "configs", "quickstart_narx_pid_pso.json")
         extra = ["--set", "task.max_evaluations=150", "--set", "task.best_signals=true"]
-        self.check_same_as_one_thread(config, [(2, 1), (3, 2)], extra)
+        self.check_same_as_one_thread(config, [(2, 1), (3, 2, "dynamic"), (2, 1, "static")], extra)
+
+    def test_bad_hand_out_mode_is_refused(self):
+        config = os.path.join(SOURCE, "configs", "quickstart_narx_pid_pso.json")
+        out = os.path.join(self.tmp, "out")
+        r = mpirun(2, ["run", config, "--out", out, "--quiet"], {"CICADA_MPI_HAND_OUT": "round_robin"})
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("CICADA_MPI_HAND_OUT='round_robin': expected auto, static or dynamic", r.stderr)
+        self.assertFalse(os.path.exists(out))
 
 
 class TestCompare(MpiCase):
@@ -138,19 +153,25 @@ class TestFaults(MpiCase):
             self.assertIn(".partial-", hidden)
 
     def test_failed_rank_names_rank_and_host(self):
-        config, out = self.write_config(SPHERE), os.path.join(self.tmp, "out")
-        r = mpirun(3, ["run", config, "--out", out, "--quiet"], {"CICADA_TEST_FAIL_RANK": "2"})
-        self.assertEqual(r.returncode, 1, r.stderr)
-        self.assertIn(f"error: rank 2 (host {socket.gethostname()}): evaluation failed", r.stderr)
-        self.assert_no_results(out)
+        for mode in ("static", "dynamic"):
+            with self.subTest(mode=mode):
+                config, out = self.write_config(SPHERE), os.path.join(self.tmp, "out")
+                r = mpirun(3, ["run", config, "--out", out, "--quiet"],
+                           {"CICADA_TEST_FAIL_RANK": "2", "CICADA_MPI_HAND_OUT": mode})
+                self.assertEqual(r.returncode, 1, r.stderr)
+                self.assertIn(f"error: rank 2 (host {socket.gethostname()}): evaluation failed", r.stderr)
+                self.assert_no_results(out)
 
     def test_killed_rank_ends_run(self):
-        config, out = self.write_config(SPHERE), os.path.join(self.tmp, "out")
-        r = mpirun(2, ["run", config, "--out", out, "--quiet"], {"CICADA_TEST_KILL_RANK": "1"})
-        self.assertNotEqual(r.returncode, 0, r.stderr)
-        # mpirun's own report: "process rank 1 with PID ... on node HOST exited on signal 9 (Killed)"
-        self.assertRegex(r.stderr, r"rank 1 .*on node \S+ exited on signal 9")
-        self.assert_no_results(out)
+        for mode in ("static", "dynamic"):
+            with self.subTest(mode=mode):
+                config, out = self.write_config(SPHERE), os.path.join(self.tmp, "out")
+                r = mpirun(2, ["run", config, "--out", out, "--quiet"],
+                           {"CICADA_TEST_KILL_RANK": "1", "CICADA_MPI_HAND_OUT": mode})
+                self.assertNotEqual(r.returncode, 0, r.stderr)
+                # mpirun's own report: "process rank 1 with PID ... on node HOST exited on signal 9 (Killed)"
+                self.assertRegex(r.stderr, r"rank 1 .*on node \S+ exited on signal 9")
+                self.assert_no_results(out)
 
 
 class TestStartUpCheck(MpiCase):

@@ -1,17 +1,27 @@
 // The protocol of a distributed run (distribution.hpp): start-up check, batches, job lists, stop.
 #include "cicada/runtime/distribution.hpp"
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <thread>
+#include <utility>
 
 #include "cicada/runtime/interrupt.hpp"
+#include "distributed/hand_out.hpp"
+#include "distributed/local_lane.hpp"
 #include "distributed/message.hpp"
 
 namespace cicada::runtime {
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // Test hooks (tests/scripts/test_mpi.py): the rank named by CICADA_TEST_KILL_RANK kills itself
 // (SIGKILL) at its first request, the one named by CICADA_TEST_FAIL_RANK fails it, so that the
@@ -54,15 +64,29 @@ std::string CompareFingerprints(const Json& mine, const Json& theirs, const std:
 
 }  // namespace
 
+Distribution::Distribution(Transport& t) : t_(t) {}
+Distribution::~Distribution() = default;
+
 std::string Distribution::Name(int r) const {
   const std::string host = r < static_cast<int>(hosts_.size()) ? hosts_[r] : "?";
   return "rank " + std::to_string(r) + " (host " + host + ")";
+}
+
+std::string Distribution::CrowdedRanks(int threads) const {
+  for (int r = 0; r < static_cast<int>(cpus_.size()); ++r)
+    if (cpus_[r] > 0 && cpus_[r] < threads)
+      return Name(r) + " may run on " + std::to_string(cpus_[r]) + " CPU(s) but has " + std::to_string(threads) +
+             " threads, which will share them: bind each rank to as many cores as --threads (mpirun --map-by slot:PE=" +
+             std::to_string(threads) + ", or --bind-to none; Slurm: --cpus-per-task=" + std::to_string(threads) +
+             "; docs/mpi.md)";
+  return "";
 }
 
 std::string Distribution::StartUp(const Json& fingerprints, const std::string& load_error) {
   if (!root()) {
     MessageWriter w(MessageKind::Hello);
     w.PutText(t_.host());
+    w.Put<int32_t>(t_.cpus());
     w.PutText(load_error);
     w.PutText(fingerprints.dump());
     t_.Send(0, w.bytes());
@@ -72,11 +96,14 @@ std::string Distribution::StartUp(const Json& fingerprints, const std::string& l
   }
   hosts_.assign(static_cast<size_t>(size()), "?");
   hosts_[0] = t_.host();
+  cpus_.assign(static_cast<size_t>(size()), 0);
+  cpus_[0] = t_.cpus();
   std::string verdict = load_error.empty() ? "" : "rank 0 could not load the experiment";
   for (int r = 1; r < size(); ++r) {
     const std::string bytes = t_.Receive(r);
     MessageReader h(bytes);
     hosts_[r] = h.GetText();
+    cpus_[r] = h.Get<int32_t>();
     const std::string error = h.GetText();
     const Json theirs = Json::parse(h.GetText());
     if (!verdict.empty()) continue;
@@ -107,21 +134,70 @@ void Distribution::Stop() {
   for (int r = 1; r < size(); ++r) t_.Send(r, stop);
 }
 
+// Auto: each way is timed (seconds per row of its batches, an exponential average) and the
+// faster one kept: two even batches first, then two in chunks, then the faster, trying the other
+// again every kRetry-th batch (so that a change, say flights that begin to diverge, is seen).
+// Batches whose even share takes under kDynamicShareSeconds always go out evenly.
+bool Distribution::ChunksNext(int n) {
+  constexpr int kTries = 2, kRetry = 16;
+  if (mode_ != HandOutMode::Auto) return mode_ == HandOutMode::Dynamic;
+  if (seconds_per_row_ < 0 || seconds_per_row_ * n / size() < kDynamicShareSeconds) return false;
+  if (even_.batches < kTries) return false;
+  if (chunks_.batches < kTries) return true;
+  const bool faster = chunks_.seconds_per_row < even_.seconds_per_row;
+  return ++auto_batches_ % kRetry == 0 ? !faster : faster;
+}
+
 void Distribution::ScoreBatch(CandidateBatch& b, int begin, int end, BatchScorer& local) {
+  const int n = end - begin;
+  if (n <= 0) return;
+  const bool chunks = ChunksNext(n);
+  const auto start = Clock::now();
+  if (chunks) ScoreInChunks(b, begin, end, local);
+  else ScoreEvenly(b, begin, end, local);
+  WayTime& way = chunks ? chunks_ : even_;
+  const double per_row = Since(start) / n;
+  way.seconds_per_row = way.batches++ == 0 ? per_row : way.seconds_per_row + 0.3 * (per_row - way.seconds_per_row);
+}
+
+namespace {
+
+// A Batch request: rows [first, last) of b.
+std::string BatchRequest(const CandidateBatch& b, int first, int last) {
+  MessageWriter w(MessageKind::Batch);
+  w.Put<int32_t>(last - first);
+  w.Put<uint8_t>(b.capture);
+  w.Put<double>(b.best_before);
+  for (int i = first; i < last; ++i) w.PutDoubles(b.x[i].data(), b.x[i].size());
+  return w.bytes();
+}
+
+// A Scores answer into rows [first, last) of b.
+void ReadScores(MessageReader& m, CandidateBatch& b, int first, int last) {
+  std::vector<double> values;
+  for (int i = first; i < last; ++i) {
+    b.f[i] = m.Get<double>();
+    b.st[i] = m.Get<int32_t>();
+    m.GetDoubles(values);
+    if (!values.empty() && b.capture) b.captured[i].swap(values);
+  }
+}
+
+
+}  // namespace
+
+// One message per rank, an even contiguous slice each (rank 0 keeps the first): the fewest
+// messages, for batches too cheap to be worth a second thread.
+void Distribution::ScoreEvenly(CandidateBatch& b, int begin, int end, BatchScorer& local) {
   const int n = end - begin, R = size();
   auto lo = [&](int r) { return begin + static_cast<int>(static_cast<int64_t>(n) * r / R); };
-  for (int r = 1; r < R; ++r) {
-    if (lo(r + 1) == lo(r)) continue;  // an empty slice is neither sent nor answered
-    MessageWriter w(MessageKind::Batch);
-    w.Put<int32_t>(lo(r + 1) - lo(r));
-    w.Put<uint8_t>(b.capture);
-    w.Put<double>(b.best_before);
-    for (int i = lo(r); i < lo(r + 1); ++i) w.PutDoubles(b.x[i].data(), b.x[i].size());
-    t_.Send(r, w.bytes());
-  }
+  for (int r = 1; r < R; ++r)
+    if (lo(r + 1) > lo(r)) t_.Send(r, BatchRequest(b, lo(r), lo(r + 1)));  // an empty slice is neither sent nor answered
   std::exception_ptr local_error;
+  const auto start = Clock::now();
   try {
     local.Score(b, lo(0), lo(1));
+    if (lo(1) > lo(0)) seconds_per_row_ = Since(start) / (lo(1) - lo(0));
   } catch (...) {
     local_error = std::current_exception();
   }
@@ -134,53 +210,118 @@ void Distribution::ScoreBatch(CandidateBatch& b, int begin, int end, BatchScorer
       if (remote_error.empty()) remote_error = Name(r) + ": " + m.GetText();
       continue;
     }
-    std::vector<double> values;
-    for (int i = lo(r); i < lo(r + 1); ++i) {
-      b.f[i] = m.Get<double>();
-      b.st[i] = m.Get<int32_t>();
-      m.GetDoubles(values);
-      if (!values.empty() && b.capture) b.captured[i].swap(values);
-    }
+    ReadScores(m, b, lo(r), lo(r + 1));
   }
   if (local_error) std::rethrow_exception(local_error);
   if (!remote_error.empty()) throw RunError(remote_error);
 }
 
-void Distribution::RunJobs(const std::vector<int>& jobs, const std::function<void(const std::vector<int>&)>& run_here,
+// Chunks to whoever is idle. The smallest chunk is a rank's threads' worth of rows, and at least
+// a quarter of a millisecond of work, so that messages stay a small part of it.
+void Distribution::ScoreInChunks(CandidateBatch& b, int begin, int end, BatchScorer& local) {
+  int least = local.lanes();
+  if (seconds_per_row_ > 0) least = std::max(least, static_cast<int>(std::ceil(2.5e-4 / seconds_per_row_)));
+  HandOut h(begin, end, size(), least, true);
+  double seconds = 0;
+  int rows = 0;
+  // Rank 0's main thread looks for answers this often: a twentieth of a row, so that a rank waits
+  // for its next chunk about 2.5 % of a row, and the looking costs little of the cores.
+  const double nap = seconds_per_row_ > 0 ? std::clamp(0.05 * seconds_per_row_, 2e-5, 1e-3) : 5e-5;
+  Spread(h, nap, [&](int first, int last) { return BatchRequest(b, first, last); },
+         [&](MessageReader& m, int first, int last) { ReadScores(m, b, first, last); },
+         [&](int first, int last) {
+           const auto start = Clock::now();
+           local.Score(b, first, last);
+           seconds += Since(start);
+           rows += last - first;
+         });
+  if (rows > 0) seconds_per_row_ = seconds / rows;
+}
+
+void Distribution::RunJobs(const std::vector<int>& jobs, int per_claim,
+                           const std::function<void(const std::vector<int>&)>& run_here,
                            const std::function<void(int job, const Json& record)>& accept) {
+  auto list = [&](int first, int last) { return std::vector<int>(jobs.begin() + first, jobs.begin() + last); };
+  HandOut h(0, static_cast<int>(jobs.size()), size(), per_claim, false);
+  Spread(h, 1e-3, [&](int first, int last) {
+           MessageWriter w(MessageKind::Jobs);
+           w.Put<uint64_t>(static_cast<uint64_t>(last - first));
+           for (int i = first; i < last; ++i) w.Put<int32_t>(jobs[i]);
+           return w.bytes();
+         },
+         [&](MessageReader& m, int first, int last) {  // into the checkpoint too, for --resume
+           const Json records = Json::parse(m.GetText());
+           for (int i = first; i < last; ++i) accept(jobs[i], records.at(i - first));
+         },
+         [&](int first, int last) { run_here(list(first, last)); });
+}
+
+void Distribution::Spread(HandOut& h, double nap, const std::function<std::string(int, int)>& request,
+                          const std::function<void(MessageReader&, int, int)>& answer,
+                          const std::function<void(int, int)>& here) {
   const int R = size();
-  std::vector<std::vector<int>> lists(static_cast<size_t>(R));
-  for (size_t i = 0; i < jobs.size(); ++i) lists[i % R].push_back(jobs[i]);
-  for (int r = 1; r < R; ++r) {
-    if (lists[r].empty()) continue;
-    MessageWriter w(MessageKind::Jobs);
-    w.Put<uint64_t>(lists[r].size());
-    for (int j : lists[r]) w.Put<int32_t>(j);
-    t_.Send(r, w.bytes());
-  }
-  std::exception_ptr error;
-  try {
-    run_here(lists[0]);
-  } catch (...) {
-    error = std::current_exception();
-  }
-  for (int r = 1; r < R; ++r) {  // every answer is read before throwing
-    if (lists[r].empty()) continue;
-    const std::string bytes = Await(r);
-    MessageReader m(bytes);
-    const std::string text = m.GetText();
-    if (m.kind() == MessageKind::Error) {
-      if (!error) error = std::make_exception_ptr(RunError(Name(r) + ": " + text));
+  std::vector<std::pair<int, int>> due(static_cast<size_t>(R), {0, 0});  // per rank: its chunk out
+  int outstanding = 0;
+  auto give = [&](int r) {
+    int first, last;
+    if (!h.Claim(first, last)) return;
+    t_.Send(r, request(first, last));
+    due[r] = {first, last};
+    ++outstanding;
+  };
+  for (int r = 1; r < R; ++r) give(r);
+  if (!lane_) lane_ = std::make_unique<LocalLane>();
+  lane_->Start([&] {
+    try {
+      int first, last;
+      while (h.Claim(first, last)) here(first, last);
+    } catch (...) {
+      h.Abort();  // the batch fails: hand out no more
+      throw;
+    }
+  });
+  std::string remote_error;
+  std::exception_ptr answer_error;
+  while (outstanding > 0 || !lane_->Finished()) {
+    int r = 0;
+    if (outstanding > 0 && t_.Poll(r)) {
+      const std::string bytes = t_.Receive(r);
+      MessageReader m(bytes);
+      --outstanding;
+      const std::pair<int, int> chunk = std::exchange(due[r], {0, 0});
+      if (m.kind() == MessageKind::Error) {
+        if (remote_error.empty()) remote_error = Name(r) + ": " + m.GetText();
+        h.Abort();
+        continue;
+      }
+      try {
+        answer(m, chunk.first, chunk.second);
+      } catch (...) {
+        if (!answer_error) answer_error = std::current_exception();
+        h.Abort();
+        continue;
+      }
+      give(r);
       continue;
     }
-    try {  // after a failure elsewhere too: the records go into the checkpoint, for --resume
-      const Json records = Json::parse(text);
-      for (size_t i = 0; i < lists[r].size(); ++i) accept(lists[r][i], records.at(i));
-    } catch (...) {
-      if (!error) error = std::current_exception();
+    if (StopRequested()) {  // mpirun's SIGTERM after a rank died, or the user's signal
+      h.Abort();
+      try {
+        lane_->Wait();
+      } catch (...) {  // Interrupted, most likely: the stop is what is reported
+      }
+      for (int q = 1; q < R && outstanding > 0; ++q)
+        if (due[q].second > due[q].first) {
+          std::fprintf(stderr, "error: stopped while waiting for %s; a rank that died is named by mpirun\n", Name(q).c_str());
+          break;
+        }
+      ThrowIfStopRequested();
     }
+    std::this_thread::sleep_for(std::chrono::duration<double>(nap));
   }
-  if (error) std::rethrow_exception(error);
+  lane_->Wait();  // rethrows rank 0's own failure first
+  if (answer_error) std::rethrow_exception(answer_error);
+  if (!remote_error.empty()) throw RunError(remote_error);
 }
 
 namespace {

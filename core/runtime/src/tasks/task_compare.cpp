@@ -472,7 +472,7 @@ std::vector<RunRecord> RunAll(const TaskSpec& t, const std::string& name, Worker
   if (!dist) {
     RunOnPool(pool, todo, run_one);
   } else {  // records travel as the checkpoint's entries: every double exact
-    dist->RunJobs(todo, [&](const std::vector<int>& mine) { RunOnPool(pool, mine, run_one); },
+    dist->RunJobs(todo, pool.size(), [&](const std::vector<int>& mine) { RunOnPool(pool, mine, run_one); },
                   [&](int j, const Json& record) {
                     runs[j] = RecordFromJson(record);
                     checkpoint.Save(EntryName(j / R, j % R), record);

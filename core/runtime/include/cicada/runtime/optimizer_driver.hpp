@@ -53,6 +53,7 @@ class BatchScorer {
  public:
   virtual ~BatchScorer() = default;
   virtual void Score(CandidateBatch& b, int begin, int end) = 0;
+  virtual int lanes() const { return 1; }  // how many rows it scores at once (its threads)
 };
 
 // The worker pool's scorer: each row on some worker, with that worker's evaluator and capture.
@@ -62,6 +63,7 @@ class LocalScorer : public BatchScorer {
               std::function<void(int worker, std::vector<double>& out)> capture = {})
       : pool_(pool), evaluate_(std::move(evaluate)), capture_(std::move(capture)) {}
   void Score(CandidateBatch& b, int begin, int end) override;
+  int lanes() const override { return pool_.size(); }
 
  private:
   WorkerPool& pool_;
