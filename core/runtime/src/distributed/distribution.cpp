@@ -183,11 +183,10 @@ void ReadScores(MessageReader& m, CandidateBatch& b, int first, int last) {
   }
 }
 
-
 }  // namespace
 
 // One message per rank, an even contiguous slice each (rank 0 keeps the first): the fewest
-// messages, for batches too cheap to be worth a second thread.
+// messages, and no second thread.
 void Distribution::ScoreEvenly(CandidateBatch& b, int begin, int end, BatchScorer& local) {
   const int n = end - begin, R = size();
   auto lo = [&](int r) { return begin + static_cast<int>(static_cast<int64_t>(n) * r / R); };
@@ -304,24 +303,29 @@ void Distribution::Spread(HandOut& h, double nap, const std::function<std::strin
       give(r);
       continue;
     }
-    if (StopRequested()) {  // mpirun's SIGTERM after a rank died, or the user's signal
-      h.Abort();
-      try {
-        lane_->Wait();
-      } catch (...) {  // Interrupted, most likely: the stop is what is reported
-      }
-      for (int q = 1; q < R && outstanding > 0; ++q)
-        if (due[q].second > due[q].first) {
-          std::fprintf(stderr, "error: stopped while waiting for %s; a rank that died is named by mpirun\n", Name(q).c_str());
-          break;
-        }
-      ThrowIfStopRequested();
-    }
+    if (StopRequested()) StopSpreading(h, due);
     std::this_thread::sleep_for(std::chrono::duration<double>(nap));
   }
   lane_->Wait();  // rethrows rank 0's own failure first
   if (answer_error) std::rethrow_exception(answer_error);
   if (!remote_error.empty()) throw RunError(remote_error);
+}
+
+// A stop (mpirun's SIGTERM after a rank died, or the user's signal) while chunks are out: hand out
+// no more, let rank 0's lane finish what it holds (it references the batch), name a rank still
+// awaited, and throw Interrupted without waiting for the others (one may be dead).
+void Distribution::StopSpreading(HandOut& h, const std::vector<std::pair<int, int>>& due) {
+  h.Abort();
+  try {
+    lane_->Wait();
+  } catch (...) {  // Interrupted, most likely: the stop is what is reported
+  }
+  for (int r = 1; r < size(); ++r)
+    if (due[r].second > due[r].first) {
+      std::fprintf(stderr, "error: stopped while waiting for %s; a rank that died is named by mpirun\n", Name(r).c_str());
+      break;
+    }
+  throw Interrupted(StopSignal());
 }
 
 namespace {

@@ -19,6 +19,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cicada/runtime/json_document.hpp"
@@ -109,6 +110,7 @@ class Distribution {
   // nothing is due any more.
   void Spread(HandOut& h, double nap, const std::function<std::string(int, int)>& request,
               const std::function<void(MessageReader&, int, int)>& answer, const std::function<void(int, int)>& here);
+  [[noreturn]] void StopSpreading(HandOut& h, const std::vector<std::pair<int, int>>& due);
 
   Transport& t_;
   std::vector<std::string> hosts_;  // per rank, after StartUp
