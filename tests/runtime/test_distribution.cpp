@@ -114,40 +114,51 @@ Json Same(int) { return {{"sphere", {{"kind", "objective"}, {"version", "1.0.0"}
 
 }  // namespace
 
-TEST_CASE("distributed: a batch scored over 3 ranks equals the local scores, captures included") {
-  const int n = 10;
+TEST_CASE("distributed: a batch scored over 3 ranks equals the local scores, captures included, evenly and in chunks") {
+  const int n = 23;
   CandidateBatch local = Rows(n), spread = Rows(n);
   local.capture = spread.capture = true;
   local.best_before = spread.best_before = 20.0;  // rows 0..3 beat it (f = 1.25 i^2)
   WorkerPool pool(1);
   LocalScorer here(pool, [](int, const double* x) { return Sphere(x); }, [](int, std::vector<double>& out) { out = {42.0}; });
   here.Score(local, 0, n);
-  Job job(3, [](int, const double* x) { return Sphere(x); }, Same, [&](Distribution& d) {
-    for (auto& c : spread.captured) c.clear();
-    DistributedScorer(d, here).Score(spread, 0, n);
-  });
-  for (int i = 0; i < n; ++i) {
-    CHECK(spread.f[i] == local.f[i]);
-    CHECK(spread.st[i] == local.st[i]);
-    CHECK(spread.captured[i] == (local.f[i] < 20.0 ? std::vector<double>{42.0} : std::vector<double>{}));
+  for (HandOutMode mode : {HandOutMode::Static, HandOutMode::Dynamic}) {
+    Job job(3, [](int, const double* x) { return Sphere(x); }, Same, [&](Distribution& d) {
+      d.SetHandOut(mode);
+      for (int round = 0; round < 3; ++round) {  // the same ranks (and lane), batch after batch
+        for (auto& c : spread.captured) c.clear();
+        for (auto& f : spread.f) f = -1;
+        DistributedScorer(d, here).Score(spread, 0, n);
+        for (int i = 0; i < n; ++i) {
+          CHECK(spread.f[i] == local.f[i]);
+          CHECK(spread.st[i] == local.st[i]);
+          CHECK(spread.captured[i] == (local.f[i] < 20.0 ? std::vector<double>{42.0} : std::vector<double>{}));
+        }
+      }
+    });
   }
 }
 
-TEST_CASE("distributed: a rank whose evaluation fails ends the batch with its rank and host, after every answer") {
+TEST_CASE("distributed: a rank whose evaluation fails ends the batch with its rank and host, evenly and in chunks") {
   auto eval = [](int rank, const double* x) {
     if (rank == 2) throw RunError("component 'f': boom");
     return Sphere(x);
   };
-  CandidateBatch b = Rows(9);
-  WorkerPool pool(1);
-  LocalScorer here(pool, [](int, const double* x) { return Sphere(x); });
-  std::string error;
-  try {
-    Job job(3, eval, Same, [&](Distribution& d) { d.ScoreBatch(b, 0, 9, here); });
-  } catch (const RunError& e) {
-    error = e.what();
+  for (HandOutMode mode : {HandOutMode::Static, HandOutMode::Dynamic}) {
+    CandidateBatch b = Rows(40);
+    WorkerPool pool(1);
+    LocalScorer here(pool, [](int, const double* x) { return Sphere(x); });
+    std::string error;
+    try {
+      Job job(3, eval, Same, [&](Distribution& d) {
+        d.SetHandOut(mode);
+        d.ScoreBatch(b, 0, 40, here);
+      });
+    } catch (const RunError& e) {
+      error = e.what();
+    }
+    CHECK(error == "rank 2 (host loop2): component 'f': boom");  // and the job ended: every thread joined
   }
-  CHECK(error == "rank 2 (host loop2): component 'f': boom");  // and the job ended: every thread joined
 }
 
 TEST_CASE("distributed: another build of a component on one rank is refused on every rank") {
@@ -165,37 +176,21 @@ TEST_CASE("distributed: another build of a component on one rank is refused on e
   }
 }
 
-TEST_CASE("distributed: a batch handed out in chunks equals the local scores, captures included") {
-  const int n = 23;
-  CandidateBatch local = Rows(n), spread = Rows(n);
-  local.capture = spread.capture = true;
-  local.best_before = spread.best_before = 20.0;
-  WorkerPool pool(1);
-  LocalScorer here(pool, [](int, const double* x) { return Sphere(x); }, [](int, std::vector<double>& out) { out = {42.0}; });
-  here.Score(local, 0, n);
-  Job job(3, [](int, const double* x) { return Sphere(x); }, Same, [&](Distribution& d) {
-    d.SetHandOut(HandOutMode::Dynamic);
-    for (int round = 0; round < 3; ++round) {  // the same lane and the same ranks, batch after batch
-      for (auto& c : spread.captured) c.clear();
-      for (auto& f : spread.f) f = -1;
-      DistributedScorer(d, here).Score(spread, 0, n);
-      for (int i = 0; i < n; ++i) {
-        CHECK(spread.f[i] == local.f[i]);
-        CHECK(spread.st[i] == local.st[i]);
-        CHECK(spread.captured[i] == (local.f[i] < 20.0 ? std::vector<double>{42.0} : std::vector<double>{}));
-      }
-    }
-  });
-}
-
-TEST_CASE("distributed: in chunks, a slow rank scores fewer rows than its even share") {
-  // Rank 2 takes 20 ms a row, the others 1 ms. Evenly, each rank would score 10 of 30 rows.
+// Three ranks of which rank 2 takes 20 ms a row and the others 1 ms; counts who scored how many.
+struct SlowRank {
   std::array<std::atomic<int>, 3> scored{};
-  auto eval = [&](int rank, const double* x) {
+  CandidateResult operator()(int rank, const double* x) {
     std::this_thread::sleep_for(std::chrono::milliseconds(rank == 2 ? 20 : 1));
     ++scored[rank];
     return Sphere(x);
-  };
+  }
+};
+
+TEST_CASE("distributed: in chunks, a slow rank scores fewer rows than its even share") {
+  // Evenly, each rank would score 10 of 30 rows.
+  SlowRank slow;
+  auto eval = [&](int rank, const double* x) { return slow(rank, x); };
+  auto& scored = slow.scored;
   CandidateBatch b = Rows(30);
   WorkerPool pool(1);
   LocalScorer here(pool, [&](int, const double* x) { return eval(0, x); });
@@ -207,26 +202,6 @@ TEST_CASE("distributed: in chunks, a slow rank scores fewer rows than its even s
   CHECK(scored[2] < 10);
   CHECK(scored[0] > 0);
   for (int i = 0; i < 30; ++i) CHECK(b.f[i] == Sphere(b.x[i].data()).fitness);
-}
-
-TEST_CASE("distributed: in chunks, a rank whose evaluation fails ends the batch with its rank and host") {
-  auto eval = [](int rank, const double* x) {
-    if (rank == 2) throw RunError("component 'f': boom");
-    return Sphere(x);
-  };
-  CandidateBatch b = Rows(40);
-  WorkerPool pool(1);
-  LocalScorer here(pool, [](int, const double* x) { return Sphere(x); });
-  std::string error;
-  try {
-    Job job(3, eval, Same, [&](Distribution& d) {
-      d.SetHandOut(HandOutMode::Dynamic);
-      d.ScoreBatch(b, 0, 40, here);
-    });
-  } catch (const RunError& e) {
-    error = e.what();
-  }
-  CHECK(error == "rank 2 (host loop2): component 'f': boom");
 }
 
 TEST_CASE("distributed: compare jobs go to whoever is idle, each run once, its record accepted once") {
@@ -254,15 +229,12 @@ TEST_CASE("distributed: compare jobs go to whoever is idle, each run once, its r
 }
 
 TEST_CASE("distributed: auto times both ways and keeps the faster: chunks, when a rank is slow") {
-  // Rank 2 takes 20 ms a row, the others 1 ms. Evenly, each rank scores 10 of 30 rows and a batch
-  // takes rank 2's 100 ms; in chunks, rank 2 scores a few and a batch takes about half as long.
-  // Auto sends two batches evenly, two in chunks, then keeps chunks.
-  std::array<std::atomic<int>, 3> scored{};
-  auto eval = [&](int rank, const double* x) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(rank == 2 ? 20 : 1));
-    ++scored[rank];
-    return Sphere(x);
-  };
+  // Evenly, each rank scores 10 of 30 rows and a batch takes rank 2's 100 ms; in chunks, rank 2
+  // scores a few and a batch takes about half as long. Auto sends two batches evenly, two in
+  // chunks, then keeps chunks.
+  SlowRank slow_rank;
+  auto eval = [&](int rank, const double* x) { return slow_rank(rank, x); };
+  auto& scored = slow_rank.scored;
   CandidateBatch b = Rows(30);
   WorkerPool pool(1);
   LocalScorer here(pool, [&](int, const double* x) { return eval(0, x); });
