@@ -134,18 +134,22 @@ void Distribution::Stop() {
   for (int r = 1; r < size(); ++r) t_.Send(r, stop);
 }
 
-// Auto: each way is timed (seconds per row of its batches, an exponential average) and the
-// faster one kept: two even batches first, then two in chunks, then the faster, trying the other
-// again every kRetry-th batch (so that a change, say flights that begin to diverge, is seen).
-// Batches whose even share takes under kDynamicShareSeconds always go out evenly.
+// Auto: each way is timed (seconds per row of its batches, an exponential average): two even
+// batches first, then two in chunks, then the way in use is kept unless the other is faster by
+// more than kMargin (so that the machine's drift does not flip it back and forth), trying the
+// other again every kRetry-th batch (so that a change, say flights that begin to diverge, is
+// seen). Batches whose even share takes under kDynamicShareSeconds always go out evenly.
 bool Distribution::ChunksNext(int n) {
   constexpr int kTries = 2, kRetry = 16;
+  constexpr double kMargin = 0.03;
   if (mode_ != HandOutMode::Auto) return mode_ == HandOutMode::Dynamic;
   if (seconds_per_row_ < 0 || seconds_per_row_ * n / size() < kDynamicShareSeconds) return false;
   if (even_.batches < kTries) return false;
   if (chunks_.batches < kTries) return true;
-  const bool faster = chunks_.seconds_per_row < even_.seconds_per_row;
-  return ++auto_batches_ % kRetry == 0 ? !faster : faster;
+  const double now = in_chunks_ ? chunks_.seconds_per_row : even_.seconds_per_row;
+  const double other = in_chunks_ ? even_.seconds_per_row : chunks_.seconds_per_row;
+  if (other < (1 - kMargin) * now) in_chunks_ = !in_chunks_;
+  return ++auto_batches_ % kRetry == 0 ? !in_chunks_ : in_chunks_;
 }
 
 void Distribution::ScoreBatch(CandidateBatch& b, int begin, int end, BatchScorer& local) {

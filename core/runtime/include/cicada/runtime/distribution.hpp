@@ -48,9 +48,10 @@ class Transport {
   virtual int cpus() const { return 0; }
 };
 
-// How a tune's batches go out: Auto times both ways and keeps the faster (evenly while a rank's
-// even share takes under kDynamicShareSeconds); Static and Dynamic force one way (tests, and
-// CICADA_MPI_HAND_OUT for diagnosis: docs/mpi.md). Compare jobs always go out dynamically.
+// How a tune's batches go out: Auto times both ways and keeps the faster, switching only for a
+// clear (3 %) gain, and always evenly while a rank's even share takes under kDynamicShareSeconds;
+// Static and Dynamic force one way (tests, and CICADA_MPI_HAND_OUT for diagnosis: docs/mpi.md).
+// Compare jobs always go out dynamically.
 enum class HandOutMode { Auto, Static, Dynamic };
 inline constexpr double kDynamicShareSeconds = 1e-3;
 
@@ -123,6 +124,7 @@ class Distribution {
     long batches = 0;
   };
   WayTime even_, chunks_;
+  bool in_chunks_ = false;  // Auto's way in use
   long auto_batches_ = 0;
   std::unique_ptr<LocalLane> lane_;  // rank 0's second thread, made on first need
 };
