@@ -56,8 +56,9 @@ Loaded Load(int argc, char** argv, bool root, RunCommand& rc, PluginRegistry& re
   return l;
 }
 
-// CICADA_MPI_HAND_OUT: how a tune's batches go out (docs/mpi.md). Unset or "auto": chosen per
-// batch by its cost; "static" or "dynamic" force one way, to diagnose or to measure.
+// CICADA_MPI_HAND_OUT: how a tune's batches go out (docs/mpi.md). Unset or "auto": rank 0 times
+// even slices and chunks and keeps the faster; "static" or "dynamic" force one way, to diagnose
+// or to measure.
 bool SetHandOut(Distribution& d) {
   const char* v = std::getenv("CICADA_MPI_HAND_OUT");
   const std::string mode = v ? v : "";

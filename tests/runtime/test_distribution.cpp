@@ -176,27 +176,28 @@ TEST_CASE("distributed: another build of a component on one rank is refused on e
   }
 }
 
-// Three ranks of which rank 2 takes 20 ms a row and the others 1 ms; counts who scored how many.
+// Three ranks of which rank 2 takes 20 ms a row and the others 1 ms; counts who scored how
+// many. `eval` is every rank's evaluator, `here` rank 0's scorer, `b` a batch of 30 rows.
 struct SlowRank {
   std::array<std::atomic<int>, 3> scored{};
-  CandidateResult operator()(int rank, const double* x) {
+  std::function<CandidateResult(int, const double*)> eval = [this](int rank, const double* x) {
     std::this_thread::sleep_for(std::chrono::milliseconds(rank == 2 ? 20 : 1));
     ++scored[rank];
     return Sphere(x);
-  }
+  };
+  CandidateBatch b = Rows(30);
+  WorkerPool pool{1};
+  LocalScorer here{pool, [this](int, const double* x) { return eval(0, x); }};
 };
 
 TEST_CASE("distributed: in chunks, a slow rank scores fewer rows than its even share") {
   // Evenly, each rank would score 10 of 30 rows.
   SlowRank slow;
-  auto eval = [&](int rank, const double* x) { return slow(rank, x); };
   auto& scored = slow.scored;
-  CandidateBatch b = Rows(30);
-  WorkerPool pool(1);
-  LocalScorer here(pool, [&](int, const double* x) { return eval(0, x); });
-  Job job(3, eval, Same, [&](Distribution& d) {
+  CandidateBatch& b = slow.b;
+  Job job(3, slow.eval, Same, [&](Distribution& d) {
     d.SetHandOut(HandOutMode::Dynamic);
-    d.ScoreBatch(b, 0, 30, here);
+    d.ScoreBatch(b, 0, 30, slow.here);
   });
   CHECK(scored[0] + scored[1] + scored[2] == 30);
   CHECK(scored[2] < 10);
@@ -233,16 +234,12 @@ TEST_CASE("distributed: auto times both ways and keeps the faster: chunks, when 
   // scores a few and a batch takes about half as long. Auto sends two batches evenly, two in
   // chunks, then keeps chunks.
   SlowRank slow_rank;
-  auto eval = [&](int rank, const double* x) { return slow_rank(rank, x); };
   auto& scored = slow_rank.scored;
-  CandidateBatch b = Rows(30);
-  WorkerPool pool(1);
-  LocalScorer here(pool, [&](int, const double* x) { return eval(0, x); });
   std::vector<int> slow;  // rank 2's rows per batch
-  Job job(3, eval, Same, [&](Distribution& d) {
+  Job job(3, slow_rank.eval, Same, [&](Distribution& d) {
     for (int batch = 0; batch < 6; ++batch) {
       const int before = scored[2];
-      d.ScoreBatch(b, 0, 30, here);
+      d.ScoreBatch(slow_rank.b, 0, 30, slow_rank.here);
       slow.push_back(scored[2] - before);
     }
   });

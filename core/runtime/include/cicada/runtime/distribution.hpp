@@ -11,9 +11,10 @@
 // error. A batch goes out in one message per rank (an even slice each), or in chunks to
 // whichever rank is idle (hand_out.hpp), rank 0 scoring its own on a second thread, so that
 // ranks of unequal speed, or candidates of unequal cost, finish together; rank 0 times both
-// ways and keeps the faster (cheap batches always go out evenly). Rank 0 folds the batch in ask order, whoever scored which row. A
-// compare: the (method, run) pairs go out the same way, a few at a time to whoever is idle.
-// Rank 0 alone prints progress and writes results.
+// ways and keeps the faster (cheap batches always go out evenly). Rank 0 folds the batch in ask
+// order, whoever scored which row. A compare: the (method, run) pairs go out in chunks, a rank's
+// threads' worth at a time to whichever rank is idle. Rank 0 alone prints progress and writes
+// results.
 #pragma once
 
 #include <functional>
