@@ -1,9 +1,11 @@
 #include "cicada/runtime/output_target.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
+#include <climits>
+#include <cstdio>
 #include <cstdlib>
-#include <fstream>
 
 #include <signal.h>
 #include <unistd.h>
@@ -11,6 +13,7 @@
 #include <boost/filesystem.hpp>
 
 #include "cicada/runtime/diagnostics.hpp"
+#include "cicada/runtime/file_writing.hpp"
 
 namespace cicada::runtime {
 
@@ -37,9 +40,49 @@ bool IsWithin(const fs::path& p, const fs::path& dir) {
   throw ConfigError("refusing to write results to " + target + ": " + why);
 }
 
+std::string Reader(const RunInput& in) { return in.reader.empty() ? "" : " (" + in.reader + ")"; }
+
 bool IsEmptyFolder(const fs::path& p) {
   boost::system::error_code ec;
   return fs::is_empty(p, ec) && !ec;
+}
+
+// ".NAME.partial-<pid>-<n>.old" beside the target, the longest sibling a run makes: a Linux pid
+// has at most 7 digits (PID_MAX_LIMIT 2^22), n at most 6 (a million runs in one process).
+constexpr size_t kStagingExtra = 1 + 9 + 7 + 1 + 6 + 4;
+
+// The nearest folder of p (itself or an ancestor) that exists: where the missing ones get made.
+fs::path NearestExisting(fs::path p) {
+  boost::system::error_code ec;
+  while (!p.empty() && !fs::exists(fs::symlink_status(p, ec)) && p != p.root_path()) p = p.parent_path();
+  return p;
+}
+
+// Refuses, up front, a name the file system cannot hold once the staging suffix is added, and a
+// parent folder this process cannot write in (a rename there is how the results arrive).
+void CheckRoomAndAccess(const std::string& target) {
+  const fs::path t(target);
+  const fs::path base = NearestExisting(t.parent_path());
+  long name_max = ::pathconf(base.c_str(), _PC_NAME_MAX);
+  if (name_max <= 0) name_max = 255;
+  const size_t name = t.filename().string().size();
+  if (name + kStagingExtra > static_cast<size_t>(name_max))
+    Refuse(target, "its name is " + std::to_string(name) + " characters long; with the " + std::to_string(kStagingExtra) +
+                       " characters its staging name adds (.NAME.partial-PID-N.old) it would pass the file system's limit of " +
+                       std::to_string(name_max) + "; give --out a name of at most " +
+                       std::to_string(name_max - static_cast<long>(kStagingExtra)) + " characters");
+  if (target.size() + kStagingExtra + 1 + 255 > PATH_MAX)
+    Refuse(target, "the path is " + std::to_string(target.size()) +
+                       " characters long; with its staging name and the files in it, it would pass the system's limit of " +
+                       std::to_string(PATH_MAX) + " characters");
+  boost::system::error_code ec;
+  if (!fs::is_directory(base, ec)) Refuse(target, base.string() + " is not a folder");
+  if (::access(base.c_str(), W_OK | X_OK) != 0)
+    Refuse(target, "cannot write in " + base.string() + ": " + FileErrorText(errno));
+}
+
+bool AllDigits(const std::string& s, size_t most) {
+  return !s.empty() && s.size() <= most && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
 bool ProcessGone(long pid) { return pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH; }
@@ -49,10 +92,19 @@ bool ProcessGone(long pid) { return pid > 0 && ::kill(static_cast<pid_t>(pid), 0
 std::string ResolveTarget(const std::string& path) {
   fs::path t = fs::absolute(path).lexically_normal();
   while (!t.empty() && (t.filename() == "." || t.filename().empty()) && t != t.root_path()) t = t.parent_path();
-  return t.string();
+  boost::system::error_code ec;
+  if (!fs::is_symlink(fs::symlink_status(t, ec))) return t.string();
+  // The link is the user's: results go where it points, and the link stays as it is.
+  const fs::path to = fs::canonical(t, ec);
+  if (ec) {
+    const fs::path says = fs::read_symlink(t, ec);
+    Refuse(t.string(), "it is a symbolic link to " + says.string() +
+                           ", which does not exist (or is a loop of links); create what it points to, or give --out a real path");
+  }
+  return to.string();
 }
 
-void CheckRunFolderTarget(const std::string& target, const std::vector<std::string>& inputs) {
+void CheckRunFolderTarget(const std::string& target, const std::vector<RunInput>& inputs) {
   const fs::path t = Real(target);
   if (t == t.root_path()) Refuse(target, "it is the root folder");
   if (const char* home = std::getenv("HOME"))
@@ -61,9 +113,10 @@ void CheckRunFolderTarget(const std::string& target, const std::vector<std::stri
   const fs::path cwd = fs::current_path(ec);
   if (!ec && IsWithin(Real(cwd), t))
     Refuse(target, "it is the current folder or one that contains it; give --out a folder of its own");
-  for (const std::string& in : inputs)
-    if (!in.empty() && IsWithin(Real(fs::absolute(in)), t))
-      Refuse(target, "it contains " + in + ", which this run reads");
+  for (const RunInput& in : inputs)
+    if (!in.path.empty() && IsWithin(Real(fs::absolute(in.path)), t))
+      Refuse(target, "it contains " + in.path + ", which this run reads" + Reader(in) + "; give --out another folder");
+  CheckRoomAndAccess(target);
   const fs::file_status st = fs::status(t, ec);
   if (!fs::exists(st)) return;
   if (!fs::is_directory(st)) Refuse(target, "it exists and is not a folder");
@@ -76,10 +129,12 @@ void CheckRunFolderTarget(const std::string& target, const std::vector<std::stri
                      " in it); choose another --out, or remove it yourself");
 }
 
-void CheckOutputFileTarget(const std::string& target, const std::vector<std::string>& inputs) {
+void CheckOutputFileTarget(const std::string& target, const std::vector<RunInput>& inputs) {
   const fs::path t = Real(target);
-  for (const std::string& in : inputs)
-    if (!in.empty() && Real(fs::absolute(in)) == t) Refuse(target, "it is " + in + ", which this run reads");
+  for (const RunInput& in : inputs)
+    if (!in.path.empty() && Real(fs::absolute(in.path)) == t)
+      Refuse(target, "it is " + in.path + ", which this run reads" + Reader(in));
+  CheckRoomAndAccess(target);
   boost::system::error_code ec;
   const fs::file_status st = fs::status(t, ec);
   if (!fs::exists(st)) return;
@@ -100,8 +155,10 @@ void RemoveStalePartials(const std::string& target) {
     std::string rest = n.substr(prefix.size());
     const bool old = rest.size() > 4 && rest.compare(rest.size() - 4, 4, ".old") == 0;
     if (old) rest.resize(rest.size() - 4);
-    if (rest.empty() || !std::all_of(rest.begin(), rest.end(), ::isdigit) || rest.size() > 9) continue;
-    const long pid = std::stol(rest);
+    const std::string pid_text = rest.substr(0, rest.find('-'));  // <pid>, or <pid>-<n>
+    const std::string run = rest.size() > pid_text.size() ? rest.substr(pid_text.size() + 1) : "0";
+    if (!AllDigits(pid_text, 9) || !AllDigits(run, 10)) continue;
+    const long pid = std::stol(pid_text);
     if (pid != ::getpid() && !ProcessGone(pid)) continue;  // a live run (or not ours to judge)
     stale.push_back(it->path());
   }
@@ -113,23 +170,21 @@ void RemoveStalePartials(const std::string& target) {
   }
 }
 
-void WriteFileAtomically(const std::string& target, const std::string& content) {
+std::string StagingPath(const std::string& target) {
+  static std::atomic<unsigned long> runs{0};  // per process: threads with one target never share a name
   const fs::path t(target);
-  const fs::path tmp = t.parent_path() / ("." + t.filename().string() + ".partial-" + std::to_string(::getpid()));
-  boost::system::error_code ec;
-  {
-    std::ofstream out(tmp.string(), std::ios::binary);
-    out << content;
-    out.close();
-    if (!out) {
-      fs::remove(tmp, ec);
-      throw RunError("cannot write " + target);
-    }
-  }
-  fs::rename(tmp, t, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw RunError("cannot write " + target + ": " + ec.message());
+  return (t.parent_path() / ("." + t.filename().string() + ".partial-" + std::to_string(::getpid()) + "-" +
+                             std::to_string(++runs)))
+      .string();
+}
+
+void WriteFileAtomically(const std::string& target, const std::string& content) {
+  const std::string tmp = StagingPath(target);
+  WriteNewFile(tmp, content);  // names tmp and the reason on failure, and removes it
+  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw RunError("cannot move " + tmp + " to " + target + ": " + FileErrorText(err));
   }
 }
 
