@@ -136,9 +136,12 @@ RunResult RunInFolder(const std::string& config, const RunOptions& ro, const std
   if (!out) tmp.emplace();
   const std::string dir = out ? *out : tmp->Child(e.plan.name.empty() ? "run" : e.plan.name);
   RunResult r;
-  r.metrics = RunExperiment(e, dir, ro);
-  r.timeseries = ReadIfPresent(dir, "timeseries.csv");
-  r.history = ReadIfPresent(dir, "history.csv");
+  // Read back while the run still owns the folder: another thread's run into the same out=
+  // cannot replace it in between.
+  r.metrics = RunExperiment(e, dir, ro, [&r](const std::string& folder) {
+    r.timeseries = ReadIfPresent(folder, "timeseries.csv");
+    r.history = ReadIfPresent(folder, "history.csv");
+  });
   return r;
 }
 

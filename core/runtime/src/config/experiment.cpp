@@ -20,6 +20,7 @@
 #include "cicada/runtime/optimizer_driver.hpp"
 #include "cicada/runtime/plots.hpp"
 #include "cicada/runtime/run_folder.hpp"
+#include "cicada/runtime/run_inputs.hpp"
 #include "cicada/runtime/time_series.hpp"
 
 namespace cicada::runtime {
@@ -761,10 +762,16 @@ Experiment LoadExperiment(const std::string& path, const RunOptions& ro, PluginR
 }
 
 Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& ro) {
+  return RunExperiment(e, out_dir, ro, nullptr);
+}
+
+Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& ro,
+                   const std::function<void(const std::string& folder)>& read_back) {
   auto start = std::chrono::steady_clock::now();
-  // Before the folder, so that a refused checkpoint leaves nothing behind.
-  const std::unique_ptr<Checkpoint> checkpoint = OpenCheckpoint(e, out_dir, ro);
-  RunFolder folder(out_dir, {e.doc.file(), e.fit.data});  // never inside the folder it would replace
+  // The folder first: it locks the target, so that no other run's checkpoint is opened or
+  // discarded meanwhile; never inside a folder holding something the run reads.
+  RunFolder folder(out_dir, InputsOf(e));
+  const std::unique_ptr<Checkpoint> checkpoint = OpenCheckpoint(e, folder.target(), ro);
   Json m;
   if (e.task.kind == "fit") {
     m = RunFit(e, folder, ro);
@@ -785,6 +792,7 @@ Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOpt
   folder.Write("metrics.json", m.dump(2) + "\n");
   folder.Commit();
   if (checkpoint) checkpoint->Remove();
+  if (read_back) read_back(folder.target());
   return m;
 }
 

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -133,6 +134,10 @@ Experiment LoadExperiment(const std::string& config_path, const RunOptions& opti
 // metrics.json's content. A tune or compare task checkpoints its progress beside out_dir and
 // removes the checkpoint once the results are in place.
 Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& options);
+// The same; read_back(folder) is called once the results are in place, while this run still
+// owns out_dir (no other run can replace the folder before it has been read).
+Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& options,
+                   const std::function<void(const std::string& folder)>& read_back);
 
 // Fitness of one finished run. Diverged runs get penalty * (2 - fraction of the horizon reached),
 // so a run that survives longer ranks better, and every diverged run ranks below every complete
