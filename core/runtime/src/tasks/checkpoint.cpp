@@ -14,7 +14,9 @@
 
 #include <boost/filesystem.hpp>
 
+#include "cicada/numerics/seed.hpp"
 #include "cicada/runtime/diagnostics.hpp"
+#include "cicada/runtime/file_writing.hpp"
 
 namespace cicada::runtime {
 
@@ -22,7 +24,7 @@ namespace fs = boost::filesystem;
 
 namespace {
 
-constexpr const char* kFormat = "cicada-checkpoint 1";
+constexpr const char* kFormat = "cicada-checkpoint 2";  // 2: entries say what they stand for
 constexpr const char* kManifest = "manifest.json";
 constexpr const char* kEntrySuffix = ".entry";
 
@@ -53,7 +55,7 @@ void WriteAtomically(const fs::path& path, const std::string& content) {
   if (fd >= 0) ok = ::close(fd) == 0 && ok;
   ok = ok && std::rename(tmp.c_str(), path.c_str()) == 0;
   if (!ok) {
-    const std::string why = std::strerror(errno);
+    const std::string why = FileErrorText(errno);
     ::unlink(tmp.c_str());
     throw RunError("cannot write checkpoint " + path.string() + ": " + why);
   }
@@ -81,6 +83,22 @@ std::string FirstDifference(const Json& was, const Json& now) {
 
 // "kind name" -> version for every component whose descriptor `d` is.
 void AddComponent(Json& out, const Descriptor& d) { out[d.kind + " " + d.name] = d.version; }
+
+// FNV-1a, 64 bits, as hex: names a config's candidate stream in every entry.
+std::string StreamOf(const Json& identity) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : identity.dump()) h = (h ^ c) * 1099511628211ull;
+  char b[20];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
+// "method 'pso', run 3, seed 17" for messages.
+std::string Said(const Json& s) {
+  if (!s.is_object()) return "nothing it says";
+  return "method '" + s.value("method", std::string("?")) + "', run " + (s.contains("run") ? s["run"].dump() : "?") +
+         ", seed " + (s.contains("seed") ? s["seed"].dump() : "?");
+}
 
 void AddPlan(Json& out, const Plan& p) {
   for (const auto& b : p.blocks)
@@ -179,7 +197,7 @@ std::string CheckpointFolder(const std::string& out_dir) {
 }
 
 Checkpoint::Checkpoint(std::string folder, Json identity, bool resume, bool quiet)
-    : folder_(std::move(folder)), identity_(std::move(identity)), quiet_(quiet) {
+    : folder_(std::move(folder)), identity_(std::move(identity)), stream_(StreamOf(identity_)), quiet_(quiet) {
   boost::system::error_code ec;
   const bool exists = fs::exists(folder_, ec);
   const bool has_manifest = exists && fs::exists(fs::path(folder_) / kManifest, ec);
@@ -245,21 +263,42 @@ void Checkpoint::LoadEntries() {
       throw ConfigError({Diagnostic{p.string(), 0, 0, "cannot resume: a checkpoint entry is unreadable; run without "
                                                       "--resume to start again"}});
     }
+    const Json said = e.meta.is_object() ? e.meta.value("stands_for", Json()) : Json();
+    if (!said.is_object() || said.value("stream", std::string()) != stream_)
+      throw ConfigError({Diagnostic{p.string(), 0, 0, "cannot resume: this entry (" + Said(said) +
+                                                      ") was written by another run into the same folder, from another "
+                                                      "config or seed (its stream " + (said.is_object() ? said.value("stream", std::string("?")) : std::string("?")) +
+                                                      ", this run's " + stream_ + "); run without --resume to start again"}});
     loaded_[p.stem().string()] = std::move(e);
   }
 }
 
-void Checkpoint::Save(const std::string& name, const Json& meta, const std::string& bytes) {
+const Checkpoint::Entry* Checkpoint::Find(const std::string& name, const Json& stands_for) const {
+  auto it = loaded_.find(name);
+  if (it == loaded_.end()) return nullptr;
+  Json said = it->second.meta.value("stands_for", Json::object());
+  said.erase("stream");  // checked when loaded
+  if (said != stands_for)
+    throw ConfigError({Diagnostic{(fs::path(folder_) / (name + kEntrySuffix)).string(), 0, 0,
+                                  "cannot resume: this entry stands for " + Said(said) + ", but this run's " + name +
+                                      " is " + Said(stands_for) + "; run without --resume to start again"}});
+  return &it->second;
+}
+
+void Checkpoint::Save(const std::string& name, const Json& stands_for, const Json& meta, const std::string& bytes) {
+  Json stamped = meta;
+  stamped["stands_for"] = stands_for;
+  stamped["stands_for"]["stream"] = stream_;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!created_) {
       boost::system::error_code ec;
       fs::create_directories(folder_, ec);
-      if (ec) throw RunError("cannot create checkpoint folder " + folder_ + ": " + ec.message());
+      if (ec) throw RunError("cannot create checkpoint folder " + folder_ + ": " + FileErrorText(ec.value()));
       WriteAtomically(fs::path(folder_) / kManifest, Json{{"format", kFormat}, {"identity", identity_}}.dump(1) + "\n");
       created_ = true;
     }
-    WriteAtomically(fs::path(folder_) / (name + kEntrySuffix), meta.dump() + "\n" + bytes);
+    WriteAtomically(fs::path(folder_) / (name + kEntrySuffix), stamped.dump() + "\n" + bytes);
   }
   if (KillAfter() > 0 && ++g_saved == KillAfter()) std::raise(SIGKILL);
 }
@@ -281,17 +320,28 @@ std::unique_ptr<Checkpoint> OpenCheckpoint(const Experiment& e, const std::strin
   return std::make_unique<Checkpoint>(CheckpointFolder(out_dir), CheckpointIdentity(e), ro.resume, ro.quiet);
 }
 
-std::optional<TuneState> LoadTuneState(const Checkpoint& c) {
-  auto it = c.loaded().find("tune");
-  if (it == c.loaded().end()) return std::nullopt;
+Json TuneStandsFor(const TaskSpec& t) {
+  return {{"method", t.optimizer ? t.optimizer->descriptor.name : std::string()}, {"run", 0}, {"seed", t.seed}};
+}
+
+Json CompareRunStandsFor(const TaskSpec& t, int k, int r) {
+  return {{"method", t.methods[static_cast<size_t>(k)].name}, {"run", r},
+          {"seed", numerics::DeriveSeed(t.seed, static_cast<uint64_t>(r))}};
+}
+
+std::optional<TuneState> LoadTuneState(const Checkpoint& c, const TaskSpec& t) {
+  const Checkpoint::Entry* e = c.Find("tune", TuneStandsFor(t));
+  if (!e) return std::nullopt;
   try {
-    return TuneState{DriverResultFromJson(it->second.meta), it->second.bytes};
+    return TuneState{DriverResultFromJson(e->meta), e->bytes};
   } catch (const std::exception&) {
     throw ConfigError({Diagnostic{c.folder(), 0, 0, "cannot resume: the tune checkpoint is damaged; run without "
                                                     "--resume to start again"}});
   }
 }
 
-void SaveTuneState(Checkpoint& c, const TuneState& s) { c.Save("tune", DriverResultJson(s.progress), s.optimizer_state); }
+void SaveTuneState(Checkpoint& c, const TaskSpec& t, const TuneState& s) {
+  c.Save("tune", TuneStandsFor(t), DriverResultJson(s.progress), s.optimizer_state);
+}
 
 }  // namespace cicada::runtime

@@ -6,6 +6,11 @@
 // temporary file, flushed to disk and renamed, so an entry is whole or absent whatever kills the
 // process. A compare task writes one entry per finished (method, run); a tune task one entry,
 // replaced between batches, with the optimizer's state. A successful run removes the folder.
+//
+// Every entry records what it stands for ("stands_for": method, run, seed, and the stream: a
+// hash of the checkpoint's identity, which fixes the candidates the run asks for), so that a
+// resume never mixes entries of two runs that shared the folder: one that does not match is
+// refused, exit 2.
 #pragma once
 
 #include <map>
@@ -53,11 +58,16 @@ class Checkpoint {
     Json meta;
     std::string bytes;  // opaque (an optimizer's state), may be empty
   };
-  // The entries of the accepted checkpoint, by name (empty when not resumed).
+  // The entries of the accepted checkpoint, by name (empty when not resumed); each one's
+  // stream is this run's (else the constructor refused the checkpoint).
   const std::map<std::string, Entry>& loaded() const { return loaded_; }
-  // Writes (or replaces) an entry atomically; creates the folder and manifest on first use.
-  // Thread-safe. Throws RunError when the disk refuses.
-  void Save(const std::string& name, const Json& meta, const std::string& bytes = "");
+  // The loaded entry `name` (null if absent); ConfigError when it stands for something else than
+  // `stands_for` ({"method", "run", "seed"}): another method, run or seed.
+  const Entry* Find(const std::string& name, const Json& stands_for) const;
+  // Writes (or replaces) an entry atomically, recording what it stands for (the stream added);
+  // creates the folder and manifest on first use. Thread-safe. Throws RunError when the disk refuses.
+  void Save(const std::string& name, const Json& stands_for, const Json& meta, const std::string& bytes = "");
+  const std::string& stream() const { return stream_; }
   // After a successful run: the checkpoint is no longer needed.
   void Remove();
 
@@ -71,6 +81,7 @@ class Checkpoint {
 
   std::string folder_;
   Json identity_;
+  std::string stream_;  // hash of identity_: the same config and components ask for the same candidates
   bool resumed_ = false, quiet_ = false, created_ = false;
   std::map<std::string, Entry> loaded_;
   std::mutex mutex_;
@@ -80,8 +91,13 @@ class Checkpoint {
 // happens to an existing one); null for the other tasks, which are not checkpointed.
 std::unique_ptr<Checkpoint> OpenCheckpoint(const Experiment& e, const std::string& out_dir, const RunOptions& ro);
 
+// What an entry stands for: a tune task's (its optimizer, run 0, the task seed), and run r of
+// method k of a compare task (seed DeriveSeed(task seed, r)).
+Json TuneStandsFor(const TaskSpec& t);
+Json CompareRunStandsFor(const TaskSpec& t, int k, int r);
+
 // The tune task's checkpoint entry: the driver's bookkeeping and the optimizer's state.
-std::optional<TuneState> LoadTuneState(const Checkpoint& c);
-void SaveTuneState(Checkpoint& c, const TuneState& s);
+std::optional<TuneState> LoadTuneState(const Checkpoint& c, const TaskSpec& t);
+void SaveTuneState(Checkpoint& c, const TaskSpec& t, const TuneState& s);
 
 }  // namespace cicada::runtime

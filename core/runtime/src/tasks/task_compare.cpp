@@ -323,13 +323,14 @@ RunRecord RecordFromJson(const Json& j) {
 std::string EntryName(int k, int r) { return "run-" + std::to_string(k) + "-" + std::to_string(r); }
 
 // The runs a resumed compare finds in its checkpoint; true where runs[j] is one of them.
-std::vector<bool> LoadRecordedRuns(const Checkpoint& checkpoint, int K, int R, std::vector<RunRecord>& runs) {
+std::vector<bool> LoadRecordedRuns(const Checkpoint& checkpoint, const TaskSpec& t, std::vector<RunRecord>& runs) {
+  const int K = static_cast<int>(t.methods.size()), R = t.runs;
   std::vector<bool> done(static_cast<size_t>(K) * R, false);
   for (int j = 0; j < K * R; ++j) {
-    auto it = checkpoint.loaded().find(EntryName(j / R, j % R));
-    if (it == checkpoint.loaded().end()) continue;
+    const Checkpoint::Entry* e = checkpoint.Find(EntryName(j / R, j % R), CompareRunStandsFor(t, j / R, j % R));
+    if (!e) continue;
     try {
-      runs[j] = RecordFromJson(it->second.meta);
+      runs[j] = RecordFromJson(e->meta);
     } catch (const std::exception&) {
       throw ConfigError({Diagnostic{checkpoint.folder(), 0, 0, "cannot resume: the entry of run " + std::to_string(j % R + 1) +
                                                                    " of method " + std::to_string(j / R + 1) +
@@ -456,7 +457,7 @@ std::vector<RunRecord> RunAll(const TaskSpec& t, const std::string& name, Worker
   const int K = static_cast<int>(t.methods.size()), R = t.runs;
   const std::vector<SearchSpace> spaces = MethodSpaces(t);
   std::vector<RunRecord> runs(static_cast<size_t>(K) * R);
-  const std::vector<bool> recorded = LoadRecordedRuns(checkpoint, K, R, runs);
+  const std::vector<bool> recorded = LoadRecordedRuns(checkpoint, t, runs);
   const int n_recorded = static_cast<int>(std::count(recorded.begin(), recorded.end(), true));
   if (checkpoint.resumed() && !quiet)
     std::fprintf(stderr, "note: resuming: %d of %d runs from %s\n", n_recorded, K * R, checkpoint.folder().c_str());
@@ -466,7 +467,7 @@ std::vector<RunRecord> RunAll(const TaskSpec& t, const std::string& name, Worker
     if (!recorded[j]) todo.push_back(j);
   auto run_one = [&](int worker, int j) {
     runs[j] = RunOne(t, spaces[j / R], j / R, j % R, graphs, worker);
-    checkpoint.Save(EntryName(j / R, j % R), RecordJson(runs[j]));
+    checkpoint.Save(EntryName(j / R, j % R), CompareRunStandsFor(t, j / R, j % R), RecordJson(runs[j]));
     progress.Tick();
   };
   if (!dist) {
@@ -475,7 +476,7 @@ std::vector<RunRecord> RunAll(const TaskSpec& t, const std::string& name, Worker
     dist->RunJobs(todo, pool.size(), [&](const std::vector<int>& mine) { RunOnPool(pool, mine, run_one); },
                   [&](int j, const Json& record) {
                     runs[j] = RecordFromJson(record);
-                    checkpoint.Save(EntryName(j / R, j % R), record);
+                    checkpoint.Save(EntryName(j / R, j % R), CompareRunStandsFor(t, j / R, j % R), record);
                     progress.Tick();
                   });
   }

@@ -21,9 +21,9 @@ std::optional<TuneState> SetUpCheckpoint(const TaskSpec& t, Checkpoint& checkpoi
                    api->name);
     return std::nullopt;
   }
-  dopt.save = [&checkpoint](const TuneState& s) { SaveTuneState(checkpoint, s); };
+  dopt.save = [&checkpoint, &t](const TuneState& s) { SaveTuneState(checkpoint, t, s); };
   dopt.save_every_batch = Checkpoint::TestHookActive();
-  std::optional<TuneState> saved = LoadTuneState(checkpoint);
+  std::optional<TuneState> saved = LoadTuneState(checkpoint, t);
   if (saved && !ro.quiet)
     std::fprintf(stderr, "note: resuming the tune after %ld evaluations (%ld batches) from %s\n",
                  saved->progress.evaluations, saved->progress.batches, checkpoint.folder().c_str());
