@@ -176,6 +176,69 @@ class Errors(unittest.TestCase):
             cicada.run(QUICKSTART, resume=True)
 
 
+class SharedOut(unittest.TestCase):
+    """Runs into one out= (docs/experiments.md, "Results"): a run owns its target through a lock."""
+
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.out = os.path.join(self.tmp.name, "out")
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_a_target_locked_by_another_process_is_refused_naming_its_pid(self):
+        import fcntl
+        holder = subprocess.Popen([sys.executable, "-c", (
+            "import fcntl, os, sys\n"
+            f"f = open({os.path.join(self.tmp.name, '.out.lock')!r}, 'w')\n"
+            "fcntl.flock(f, fcntl.LOCK_EX)\n"
+            "f.write(str(os.getpid()) + '\\n'); f.flush()\n"
+            "print('held', flush=True)\n"
+            "sys.stdin.read()\n")], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+        try:
+            self.assertEqual(holder.stdout.readline().strip(), "held")
+            with self.assertRaises(cicada.ConfigError) as caught:
+                cicada.run(QUICKSTART, set=BUDGET, out=self.out)
+            self.assertIn(f"another run (pid {holder.pid}) is writing there now", str(caught.exception))
+            self.assertFalse(os.path.exists(self.out))
+        finally:
+            holder.stdin.close()
+            holder.wait()
+            holder.stdout.close()
+
+    def test_threads_with_one_out_never_mix_their_results(self):
+        import threading
+        results, errors = {}, {}
+
+        def run(seed):
+            try:
+                results[seed] = cicada.run(QUICKSTART, set=BUDGET, seed=seed, out=self.out, threads=1)
+            except cicada.ConfigError as e:
+                errors[seed] = str(e)
+
+        threads = [threading.Thread(target=run, args=(seed,)) for seed in (1, 2, 3, 4)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        self.assertEqual(len(results) + len(errors), 4)
+        self.assertTrue(results)
+        if not errors:  # they may have run one after another: then nothing overlapped, and nothing to refuse
+            print(f"note: the 4 runs did not overlap", file=sys.stderr)
+        for message in errors.values():
+            self.assertIn(f"another run in this process (pid {os.getpid()}) is writing there now", message)
+        # The folder is one run's whole: its metrics, config and history agree with that run's.
+        with open(os.path.join(self.out, "metrics.json")) as f:
+            metrics = json.load(f)
+        with open(os.path.join(self.out, "config.resolved.json")) as f:
+            seed = json.load(f)["task"]["seed"]
+        self.assertIn(seed, results)
+        self.assertEqual(metrics["best_fitness"], results[seed]["best_fitness"])
+        history = read_csv(os.path.join(self.out, "history.csv"))
+        np.testing.assert_array_equal(history["best_fitness"], results[seed]["history"]["best_fitness"])
+        self.assertEqual([n for n in os.listdir(self.tmp.name) if n != "out"], [])  # no staging, no lock left
+
+
 class Plugins(unittest.TestCase):
     def test_plugins_are_the_clis_list(self):
         listed = cicada.plugins()

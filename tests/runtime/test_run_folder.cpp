@@ -25,7 +25,7 @@ std::string WriteConfig(const std::string& dir) {
 }
 
 // The message of the ConfigError that making a run folder at target throws ("" if none).
-std::string Refusal(const std::string& target, const std::vector<std::string>& inputs = {}) {
+std::string Refusal(const std::string& target, const std::vector<RunInput>& inputs = {}) {
   try {
     RunFolder f(target, inputs);
   } catch (const ConfigError& e) {

@@ -83,7 +83,7 @@ TEST_CASE("signals: SIGTERM, SIGINT and SIGHUP stop a tune with 143, 130 and 129
     Child c = StartCli(LongTune(dir + "/out"), dir, dir + "/log");
     REQUIRE(c.pid > 0);
     ChildGuard guard{c};
-    const std::string staging = dir + "/.out.partial-" + std::to_string(c.pid);
+    const std::string staging = dir + "/.out.partial-" + std::to_string(c.pid) + "-1";  // the process's first run
     REQUIRE(WaitFor([&] { return Exists(staging); }));  // the run has started
     ::kill(c.pid, sig);
     WaitChild(c, 30);
@@ -133,7 +133,7 @@ TEST_CASE("signals: a second SIGINT ends at once, and the next run removes the s
   CHECK(c.exited);
   CHECK(c.exit_code() == 130);
   CHECK(ReadText(dir + "/out/metrics.json") == "earlier");
-  const std::string left = dir + "/.out.partial-" + std::to_string(c.pid);
+  const std::string left = dir + "/.out.partial-" + std::to_string(c.pid) + "-1";
   CHECK(Exists(left));  // no time to clean up: the process is gone
   // The next run (without gnuplot this time) removes it, its pid being dead.
   Finished r = RunCli(ShortSimulate(dir, dir + "/out"), dir, {"PATH=/nonexistent"});
