@@ -66,7 +66,7 @@ endif()
 if(TARGET cicada_python)
   add_test(NAME python/module COMMAND ${CICADA_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
   set_tests_properties(python/module PROPERTIES ENVIRONMENT
-    "PYTHONPATH=$<TARGET_FILE_DIR:cicada_python>;CICADA_CLI=$<TARGET_FILE:cicada>;CICADA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    "PYTHONPATH=$<TARGET_FILE_DIR:cicada_python>;CICADA_CLI=$<TARGET_FILE:cicada>;CICADA_SOURCE_DIR=${PROJECT_SOURCE_DIR};CICADA_TEST_PLUGIN_DIR=${CMAKE_CURRENT_BINARY_DIR}/plugins")
   # The documented example runs as written (a plot file when matplotlib is there, text otherwise).
   add_test(NAME python/example_tune_quickstart
            COMMAND ${CICADA_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/docs/examples/tune_quickstart.py

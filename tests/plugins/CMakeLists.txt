@@ -15,4 +15,19 @@ cicada_add_plugin(test_bad_abi SOURCES bad_abi/bad_abi.c OUTPUT_DIRECTORY ${test
 # A shared library without the entry symbol.
 add_library(cicada_test_no_entry MODULE no_entry/no_entry.c)
 set_target_properties(cicada_test_no_entry PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${test_plugin_dir}/refused)
-add_custom_target(cicada_test_plugins DEPENDS cicada_plugin_test_probe cicada_plugin_test_predictor cicada_plugin_test_lag cicada_plugin_test_chain cicada_plugin_test_bad_abi cicada_test_no_entry)
+# A block that segfaults, aborts or hangs inside an evaluation, or aborts in its destructor or at
+# unload (the isolation mode and the commit order, docs/experiments.md).
+cicada_add_plugin(test_crash SOURCES crash/crash.cpp OUTPUT_DIRECTORY ${test_plugin_dir} NO_INSTALL)
+# Libraries the loader must skip, naming the fault: one per fault of bad_descriptor.c (chosen by
+# BAD_DESCRIPTOR), and a C++ one whose Declare() throws. In broken/, away from the folders the
+# tests load whole.
+set(broken_plugins cicada_plugin_test_throwing_declare)
+cicada_add_plugin(test_throwing_declare SOURCES throwing_declare/throwing_declare.cpp
+  OUTPUT_DIRECTORY ${test_plugin_dir}/broken NO_INSTALL)
+foreach(fault RANGE 1 13)
+  cicada_add_plugin(test_bad_descriptor_${fault} SOURCES bad_descriptor/bad_descriptor.c
+    OUTPUT_DIRECTORY ${test_plugin_dir}/broken NO_INSTALL)
+  target_compile_definitions(cicada_plugin_test_bad_descriptor_${fault} PRIVATE BAD_DESCRIPTOR=${fault})
+  list(APPEND broken_plugins cicada_plugin_test_bad_descriptor_${fault})
+endforeach()
+add_custom_target(cicada_test_plugins DEPENDS cicada_plugin_test_crash ${broken_plugins} cicada_plugin_test_probe cicada_plugin_test_predictor cicada_plugin_test_lag cicada_plugin_test_chain cicada_plugin_test_bad_abi cicada_test_no_entry)

@@ -186,6 +186,17 @@ class Plugins(unittest.TestCase):
         self.assertEqual(names.get("pso"), "optimizer")
         self.assertEqual(names.get("narx"), "plant")
 
+    def test_a_broken_library_is_skipped_naming_it(self):
+        # A table that announces a block but gives no list (it crashed plugins() before).
+        broken = os.path.join(os.environ["CICADA_TEST_PLUGIN_DIR"], "broken", "cicada_test_bad_descriptor_1.so")
+        env = dict(os.environ, CICADA_PLUGIN_PATH=broken)
+        code = "import cicada; names = [c['name'] for c in cicada.plugins()]; print('pso' in names)"
+        p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(p.stdout.strip(), "True")
+        self.assertIn("warning: skipping " + broken, p.stderr)
+        self.assertIn("the block list is NULL", p.stderr)
+
     def test_describe(self):
         d = cicada.describe("pid")
         p = cli("describe", "pid")

@@ -131,13 +131,19 @@ struct BlockTable {
     }();
     return s;
   }
+  // NULL when the descriptor cannot be made (Declare() or the JSON dump threw): the host then
+  // skips the library naming the component, instead of an exception crossing the C boundary.
   static const char* Describe() {
-    static const std::string d = [] {
-      nlohmann::json j = spec().ToJson(KindName(T::kKind), T::kName);
-      if constexpr (kService) j["model_service"] = {{"jacobian", kOwnJacobian}, {"learn", kOwnLearn}};
-      return j.dump();
-    }();
-    return d.c_str();
+    try {
+      static const std::string d = [] {
+        nlohmann::json j = spec().ToJson(KindName(T::kKind), T::kName);
+        if constexpr (kService) j["model_service"] = {{"jacobian", kOwnJacobian}, {"learn", kOwnLearn}};
+        return j.dump();
+      }();
+      return d.c_str();
+    } catch (...) {
+      return nullptr;
+    }
   }
   static Inst* Get(cicada_block b) { return reinterpret_cast<Inst*>(b); }
   // Does the class define its own DoStep? (If not, the name finds Block's.)

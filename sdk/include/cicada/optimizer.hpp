@@ -72,9 +72,13 @@ struct OptimizerTable {
     }();
     return s;
   }
-  static const char* Describe() {
-    static const std::string d = spec().ToJson("optimizer", T::kName).dump();
-    return d.c_str();
+  static const char* Describe() {  // NULL when it cannot be made, as a block's
+    try {
+      static const std::string d = spec().ToJson("optimizer", T::kName).dump();
+      return d.c_str();
+    } catch (...) {
+      return nullptr;
+    }
   }
   static Inst* Get(cicada_optimizer o) { return reinterpret_cast<Inst*>(o); }
 

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdio>
+#include <exception>
 #include <type_traits>
 
 #include "cicada/block.hpp"
@@ -54,7 +55,17 @@ cicada_status PluginEntry(const char* plugin_name, const cicada_host_info* host,
     if constexpr (std::is_base_of_v<Optimizer, T>) optimizers[no++] = OptimizerTable<T>::Api();
     else blocks[nb++] = BlockTable<T>::Api();
   };
-  (add(TypeTag<Ts>{}), ...);
+  // A Declare() that throws (a parameter declared twice, a bad bound) refuses the library with
+  // its message, instead of throwing across the C boundary into the host.
+  try {
+    (add(TypeTag<Ts>{}), ...);
+  } catch (const std::exception& e) {
+    std::snprintf(refusal, sizeof refusal, "plugin '%s': a component's Declare() failed: %s", plugin_name, e.what());
+    return refuse();
+  } catch (...) {
+    std::snprintf(refusal, sizeof refusal, "plugin '%s': a component's Declare() failed", plugin_name);
+    return refuse();
+  }
   info->abi_version = chosen;  // the tables stay this SDK's: an older host reads its fields only
   info->plugin_name = plugin_name;
   info->n_blocks = nb;

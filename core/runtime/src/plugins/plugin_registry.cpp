@@ -5,12 +5,14 @@
 #include <cstring>
 #include <iostream>
 #include <mutex>
+#include <set>
 
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
 #include <boost/filesystem.hpp>
 
 #include "cicada/runtime/diagnostics.hpp"
+#include "plugins/descriptor_check.hpp"
 
 namespace cicada::runtime {
 
@@ -48,32 +50,62 @@ std::string VersionString(uint32_t v) {
   return std::to_string(CICADA_ABI_MAJOR_OF(v)) + "." + std::to_string(CICADA_ABI_MINOR_OF(v));
 }
 
-// The component tables of a plugin that answered its entry call; throws ConfigError.
+// A component's descriptor, parsed and checked (descriptor_check.hpp); throws std::runtime_error.
+Descriptor CheckedDescriptor(const char* json, const char* name) {
+  Descriptor d;
+  try {
+    d = Descriptor::FromJson(json);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("component '") + name + "': its descriptor is not valid: " + e.what());
+  }
+  CheckDescriptor(d, name);
+  return d;
+}
+
+// The component tables of a plugin that answered its entry call, every one checked before any is
+// kept (a table that would crash or mislead a later command skips the whole library); throws
+// ConfigError naming the file and the first fault.
 void ReadTables(const cicada_plugin_info& info, const std::string& path, const std::string& canonical,
                 std::vector<BlockFactory>& blocks, std::vector<OptimizerFactory>& optimizers) {
   try {
+    if (info.n_blocks < 0 || info.n_optimizers < 0)
+      throw std::runtime_error("negative component count (" + std::to_string(info.n_blocks) + " blocks, " +
+                               std::to_string(info.n_optimizers) + " optimizers)");
+    if (info.n_blocks > 0 && !info.blocks)
+      throw std::runtime_error(std::to_string(info.n_blocks) + " block(s) announced, but the block list is NULL");
+    if (info.n_optimizers > 0 && !info.optimizers)
+      throw std::runtime_error(std::to_string(info.n_optimizers) +
+                               " optimizer(s) announced, but the optimizer list is NULL");
     for (int i = 0; i < info.n_blocks; ++i) {
       const cicada_block_api* api = info.blocks[i];
-      if (!api || !CICADA_HAS_FIELD(api, cicada_block_api, reset))
-        throw std::runtime_error("block table " + std::to_string(i) + " is truncated");
+      CheckBlockTable(api, i);
       if (CICADA_ABI_MAJOR_OF(api->abi_version) != CICADA_ABI_MAJOR)
         throw std::runtime_error(std::string("component '") + api->name + "' speaks ABI " +
                                  VersionString(api->abi_version) + ", the host " +
                                  VersionString(CICADA_ABI_VERSION));
-      blocks.push_back(BlockFactory{api, Descriptor::FromJson(api->describe()), canonical});
+      blocks.push_back(BlockFactory{api, CheckedDescriptor(api->describe(), api->name), canonical});
     }
     for (int i = 0; i < info.n_optimizers; ++i) {
       const cicada_optimizer_api* api = info.optimizers[i];
-      if (!api || !CICADA_HAS_FIELD(api, cicada_optimizer_api, reset))
-        throw std::runtime_error("optimizer table " + std::to_string(i) + " is truncated");
+      CheckOptimizerTable(api, i);
       if (CICADA_ABI_MAJOR_OF(api->abi_version) != CICADA_ABI_MAJOR)
         throw std::runtime_error(std::string("component '") + api->name + "' speaks ABI " +
                                  VersionString(api->abi_version) + ", the host " +
                                  VersionString(CICADA_ABI_VERSION));
-      optimizers.push_back(OptimizerFactory{api, Descriptor::FromJson(api->describe()), canonical});
+      optimizers.push_back(OptimizerFactory{api, CheckedDescriptor(api->describe(), api->name), canonical});
     }
+    std::set<std::string> names;  // within one library (across libraries: Register's clash)
+    for (auto& b : blocks)
+      if (!names.insert(b.descriptor.name).second)
+        throw std::runtime_error("component '" + b.descriptor.name + "' is exported twice");
+    names.clear();
+    for (auto& o : optimizers)
+      if (!names.insert(o.descriptor.name).second)
+        throw std::runtime_error("optimizer '" + o.descriptor.name + "' is exported twice");
   } catch (const std::exception& e) {
     throw ConfigError({Diagnostic{path, 0, 0, std::string("invalid plugin: ") + e.what()}});
+  } catch (...) {  // a describe() that throws something else across the C boundary
+    throw ConfigError({Diagnostic{path, 0, 0, "invalid plugin: describe() threw"}});
   }
 }
 
@@ -125,7 +157,14 @@ std::optional<PluginRegistry::Opened> PluginRegistry::Open(const std::string& pa
   std::memset(&info, 0, sizeof info);
   info.struct_size = sizeof info;
   info.abi_version = CICADA_ABI_VERSION;
-  cicada_status s = entry(HostInfo(), &info);
+  cicada_status s = CICADA_FATAL;
+  try {  // an entry that throws (a C++ plugin without the SDK's guard) is a refusal, not our crash
+    s = entry(HostInfo(), &info);
+  } catch (const std::exception& e) {
+    throw ConfigError({Diagnostic{path, 0, 0, std::string("plugin refused: its entry threw: ") + e.what()}});
+  } catch (...) {
+    throw ConfigError({Diagnostic{path, 0, 0, "plugin refused: its entry threw"}});
+  }
   if (s < 0) {
     std::string why = info.message ? info.message : "the plugin refused to load";
     throw ConfigError({Diagnostic{path, 0, 0, "plugin refused: " + why + " (host ABI " +
@@ -134,6 +173,11 @@ std::optional<PluginRegistry::Opened> PluginRegistry::Open(const std::string& pa
   if (CICADA_ABI_MAJOR_OF(info.abi_version) != CICADA_ABI_MAJOR)
     throw ConfigError({Diagnostic{path, 0, 0, "ABI version mismatch: the plugin speaks " +
                                                    VersionString(info.abi_version) + ", the host " +
+                                                   VersionString(CICADA_ABI_VERSION)}});
+  // A minor newer than ours: the plugin would rely on fields and rules this host does not have.
+  if (CICADA_ABI_MINOR_OF(info.abi_version) > CICADA_ABI_MINOR)
+    throw ConfigError({Diagnostic{path, 0, 0, "ABI version mismatch: the plugin chose " +
+                                                   VersionString(info.abi_version) + ", newer than the host's " +
                                                    VersionString(CICADA_ABI_VERSION)}});
   ReadTables(info, path, canonical, o.blocks, o.optimizers);
   return o;
@@ -210,6 +254,13 @@ void PluginRegistry::LoadDefault(const std::vector<std::string>& extra_paths) {
     }
   }
   LoadFolder(builtin_folder_.empty() ? BuiltinPluginFolder() : builtin_folder_);
+}
+
+void PluginRegistry::Unload() {
+  blocks_.clear();
+  optimizers_.clear();
+  loaded_paths_.clear();
+  while (!libraries_.empty()) libraries_.pop_back();  // the last loaded first
 }
 
 void PluginRegistry::AddNativeBlock(const cicada_block_api* api) {
