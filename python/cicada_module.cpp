@@ -136,7 +136,10 @@ RunResult RunInFolder(const std::string& config, const RunOptions& ro, const std
   if (!out) tmp.emplace();
   const std::string dir = out ? *out : tmp->Child(e.plan.name.empty() ? "run" : e.plan.name);
   RunResult r;
-  r.metrics = RunExperiment(e, dir, ro);
+  StagedRun staged = StageExperiment(e, dir, ro);
+  registry.Unload();  // as the CLI: every plugin's code ends before the results are put in place
+  staged.Commit();
+  r.metrics = staged.metrics();
   r.timeseries = ReadIfPresent(dir, "timeseries.csv");
   r.history = ReadIfPresent(dir, "history.csv");
   return r;

@@ -148,8 +148,12 @@ int main(int argc, char** argv) {
       cicada::host::ApplyRunCommand(rc);
       Experiment e = LoadExperiment(config, ro, registry);
       if (rc.out_dir.empty()) rc.out_dir = "runs/" + e.plan.name;
-      const Json m = RunExperiment(e, rc.out_dir, ro);
-      cicada::host::SayDone(e, m, rc);
+      StagedRun staged = StageExperiment(e, rc.out_dir, ro);
+      // Every plugin's code ends before the results are put in place: a library that crashes when
+      // it is unloaded leaves no folder that says "completed" (e keeps only names and numbers).
+      registry.Unload();
+      staged.Commit();
+      cicada::host::SayDone(e, staged.metrics(), rc);
       return 0;
     }
     if (*validate) {

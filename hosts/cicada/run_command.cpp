@@ -42,6 +42,9 @@ CLI::App* AddRunCommand(CLI::App& app, RunCommand& rc) {
   rc.seed_opt = run->add_option("--seed", rc.seed, "master seed (overrides task.seed)")->check(non_negative);
   run->add_flag("--quiet", rc.ro.quiet, "no progress on stderr");
   run->add_flag("--resume", rc.ro.resume, "continue a killed tune or compare run from its checkpoint");
+  run->add_flag("--isolate", rc.ro.isolate,
+                "tune and compare: evaluate candidates in child processes, so that a plugin that crashes or hangs "
+                "costs a candidate, not the run (as task.isolate: true)");
   return run;
 }
 

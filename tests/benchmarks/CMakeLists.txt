@@ -11,6 +11,11 @@ target_link_libraries(bench_tune_threads PRIVATE cicada::runtime)
 target_compile_definitions(bench_tune_threads PRIVATE CICADA_PLUGIN_DIR="${CICADA_PLUGIN_OUTPUT_DIR}"
   CICADA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The isolation mode's overhead per evaluation against in-process workers (docs/performance.md).
+add_executable(bench_isolation bench_isolation.cpp)
+target_link_libraries(bench_isolation PRIVATE cicada::runtime)
+target_compile_definitions(bench_isolation PRIVATE CICADA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # The MPC-PID quadrotor flight and a full Table 12 CPSO tuning (docs/performance.md).
 add_executable(bench_mpc_pid_flight bench_mpc_pid_flight.cpp)
 target_link_libraries(bench_mpc_pid_flight PRIVATE cicada::runtime)

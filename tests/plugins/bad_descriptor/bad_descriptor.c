@@ -7,23 +7,26 @@
 #error "build with -DBAD_DESCRIPTOR=<fault number>"
 #endif
 
-enum {
-  NULL_BLOCK_LIST = 1,   /* n_blocks = 1, blocks = NULL */
-  NULL_TABLE,            /* blocks[0] = NULL */
-  EMPTY_TYPE_NAME,       /* the table's name is "" */
-  EMPTY_PARAMETER_NAME,  /* a parameter named "" */
-  DUPLICATE_PARAMETER,   /* two parameters named "k" */
-  DUPLICATE_PORT,        /* two outputs named "y" */
-  DEFAULT_OUT_OF_BOUNDS, /* default 5 in [0, 1] */
-  MIN_ABOVE_MAX,         /* min 2, max 1 */
-  NEWER_ABI_MINOR,       /* chooses a minor the host does not speak */
-  NULL_DESCRIPTOR,       /* describe() returns NULL */
-  MALFORMED_DESCRIPTOR,  /* describe() returns text that is not JSON */
-  NULL_ENTRY_POINT,      /* create = NULL */
-  NEGATIVE_COUNT         /* n_blocks = -1 */
-};
+/* Macros, not an enum: the preprocessor compares them. */
+#define NULL_BLOCK_LIST 1       /* n_blocks = 1, blocks = NULL */
+#define NULL_TABLE 2            /* blocks[0] = NULL */
+#define EMPTY_TYPE_NAME 3       /* the table's name is "" */
+#define EMPTY_PARAMETER_NAME 4  /* a parameter named "" */
+#define DUPLICATE_PARAMETER 5   /* two parameters named "k" */
+#define DUPLICATE_PORT 6        /* two outputs named "y" */
+#define DEFAULT_OUT_OF_BOUNDS 7 /* default 5 in [0, 1] */
+#define MIN_ABOVE_MAX 8         /* min 2, max 1 */
+#define NEWER_ABI_MINOR 9       /* chooses a minor the host does not speak */
+#define NULL_DESCRIPTOR 10      /* describe() returns NULL */
+#define MALFORMED_DESCRIPTOR 11 /* describe() returns text that is not JSON */
+#define NULL_ENTRY_POINT 12     /* create = NULL */
+#define NEGATIVE_COUNT 13       /* n_blocks = -1 */
 
 #define FAULT BAD_DESCRIPTOR
+
+/* Each fault leaves some of the pieces below unused. */
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wunused-const-variable"
 
 static const char* Describe(void) {
 #if FAULT == EMPTY_PARAMETER_NAME

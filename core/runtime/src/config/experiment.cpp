@@ -602,6 +602,21 @@ void ParseResultKeys(const JsonDocument& doc, const Json& task, TaskSpec& t, std
   t.best_signals = ConfigAccess(doc, errs).Boolean("/task", task, "best_signals", false);
 }
 
+// task.isolate (or --isolate) and task.evaluation_timeout_s, which only an isolated evaluation
+// can honour: a thread stuck in plugin code cannot be stopped safely, a child process can.
+void ParseIsolationKeys(const JsonDocument& doc, const Json& task, const RunOptions& ro, TaskSpec& t,
+                        std::vector<Diagnostic>& errs) {
+  ConfigAccess ca(doc, errs);
+  t.isolate = ca.Boolean("/task", task, "isolate", false) || ro.isolate;
+  if (!task.contains("evaluation_timeout_s")) return;
+  t.evaluation_timeout_s = ca.Number("/task", task, "evaluation_timeout_s", 0.0);
+  if (!(t.evaluation_timeout_s > 0) || !std::isfinite(t.evaluation_timeout_s))
+    errs.push_back(doc.At("/task/evaluation_timeout_s", "task.evaluation_timeout_s must be a positive number of seconds"));
+  else if (!t.isolate)
+    errs.push_back(doc.At("/task/evaluation_timeout_s", "task.evaluation_timeout_s limits isolated evaluations only: "
+                                                        "set task.isolate to true (or run with --isolate)"));
+}
+
 }  // namespace
 
 const std::vector<std::string>& TaskKinds() {
@@ -625,6 +640,7 @@ TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, PluginRegistry& re
   if (t.kind == "tune" || t.kind == "compare") {
     ParseObjective(doc, plan, task, t, errs);
     ParseResultKeys(doc, task, t, errs);
+    ParseIsolationKeys(doc, task, ro, t, errs);
     // The graphs of a compare task re-resolve the objective and tracking: only once those are valid.
     const bool signals_ok = errs.size() == errors_before_signals;
     if (t.kind == "tune") {
@@ -653,7 +669,7 @@ TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, PluginRegistry& re
                    t.optimizer->descriptor.name.c_str());
   }
   if (t.kind != "compare" && t.kind != "tune")
-    for (const char* k : {"converged_decimals", "best_signals"})
+    for (const char* k : {"converged_decimals", "best_signals", "isolate", "evaluation_timeout_s"})
       if (task.contains(k))
         errs.push_back(doc.At(PointerJoin("/task", k), "task." + std::string(k) + " belongs to a tune or compare task"));
   if (t.kind != "compare")
@@ -760,11 +776,12 @@ Experiment LoadExperiment(const std::string& path, const RunOptions& ro, PluginR
   return e;
 }
 
-Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& ro) {
+StagedRun StageExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& ro) {
   auto start = std::chrono::steady_clock::now();
   // Before the folder, so that a refused checkpoint leaves nothing behind.
-  const std::unique_ptr<Checkpoint> checkpoint = OpenCheckpoint(e, out_dir, ro);
-  RunFolder folder(out_dir, {e.doc.file(), e.fit.data});  // never inside the folder it would replace
+  std::unique_ptr<Checkpoint> checkpoint = OpenCheckpoint(e, out_dir, ro);
+  auto staged = std::make_unique<RunFolder>(out_dir, std::vector<std::string>{e.doc.file(), e.fit.data});  // never inside the folder it would replace
+  RunFolder& folder = *staged;
   Json m;
   if (e.task.kind == "fit") {
     m = RunFit(e, folder, ro);
@@ -783,9 +800,23 @@ Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOpt
   Json resolved = e.plan.resolved;
   folder.Write("config.resolved.json", resolved.dump(2) + "\n");
   folder.Write("metrics.json", m.dump(2) + "\n");
-  folder.Commit();
-  if (checkpoint) checkpoint->Remove();
-  return m;
+  return StagedRun(std::move(checkpoint), std::move(staged), std::move(m));
+}
+
+StagedRun::StagedRun(std::unique_ptr<Checkpoint> checkpoint, std::unique_ptr<RunFolder> folder, Json metrics)
+    : checkpoint_(std::move(checkpoint)), folder_(std::move(folder)), metrics_(std::move(metrics)) {}
+StagedRun::StagedRun(StagedRun&&) noexcept = default;
+StagedRun::~StagedRun() = default;
+
+void StagedRun::Commit() {
+  folder_->Commit();
+  if (checkpoint_) checkpoint_->Remove();
+}
+
+Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& ro) {
+  StagedRun staged = StageExperiment(e, out_dir, ro);
+  staged.Commit();
+  return staged.metrics();
 }
 
 }  // namespace cicada::runtime

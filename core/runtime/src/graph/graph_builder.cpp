@@ -26,7 +26,8 @@ const std::vector<std::string> kSimulationKeys = {"t0", "t_end", "dt", "integrat
 const std::vector<std::string> kTaskKeys = {"kind", "objective", "optimizer", "tunables", "seed",
                                             "threads", "max_evaluations", "divergence_penalty",
                                             "tracking", "methods", "runs", "reference", "threshold",
-                                            "converged_decimals", "best_signals"};
+                                            "converged_decimals", "best_signals", "isolate",
+                                            "evaluation_timeout_s"};
 const std::vector<std::string> kTunableKeys = {"only", "exclude", "groups", "bounds"};
 
 std::string Trim(const std::string& s) {

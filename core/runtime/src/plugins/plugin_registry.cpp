@@ -56,7 +56,9 @@ Descriptor CheckedDescriptor(const char* json, const char* name) {
   try {
     d = Descriptor::FromJson(json);
   } catch (const std::exception& e) {
-    throw std::runtime_error(std::string("component '") + name + "': its descriptor is not valid: " + e.what());
+    std::string why = e.what();  // without nlohmann's "[json.exception.parse_error.101] "
+    if (!why.empty() && why[0] == '[' && why.find("] ") != std::string::npos) why = why.substr(why.find("] ") + 2);
+    throw std::runtime_error(std::string("component '") + name + "': its descriptor is not valid: " + why);
   }
   CheckDescriptor(d, name);
   return d;

@@ -21,6 +21,7 @@
 #include "cicada/runtime/distribution.hpp"
 #include "tasks/best_signals.hpp"
 #include "tasks/checkpoint.hpp"
+#include "tasks/isolated_workers.hpp"
 #include "cicada/runtime/plots.hpp"
 #include "tasks/task_support.hpp"
 
@@ -64,6 +65,7 @@ struct RunRecord {
   long evals_to_converge = -1;   // with converged_decimals (from the history, so not checkpointed)
   Flight best;                   // the run's best, re-flown on the method's graph
   std::vector<Flight> also;      // the run's best on each also_evaluate graph
+  std::vector<CandidateFailure> failures;  // task.isolate: candidates whose worker crashed or hung
 };
 
 // Best-so-far at an evaluation count, from a run's (evaluations, best) history.
@@ -378,9 +380,38 @@ class CompareGraphs {
   std::vector<std::shared_ptr<const LoopKernel>> kernels_;
 };
 
+// task.isolate: one child process per worker, scoring the tuning flights of any method k (the
+// child's own copy of the worker's graphs); the bests are flown again in the parent.
+struct Isolation {
+  std::vector<std::unique_ptr<IsolatedWorker>> workers;
+  std::string name;
+  bool quiet = false;
+};
+
+std::unique_ptr<Isolation> Isolate(const TaskSpec& t, CompareGraphs& graphs, int workers, const std::string& name,
+                                   bool quiet) {
+  if (!t.isolate) return nullptr;
+  auto iso = std::make_unique<Isolation>();
+  iso->name = name;
+  iso->quiet = quiet;
+  iso->workers = StartIsolatedWorkers(
+      workers,
+      [&t, &graphs](int w, int k, const double* x, bool capture, double best_before, std::vector<double>& out) {
+        const MethodSpec& m = t.methods[k];
+        GraphInstance& g = graphs.Method(w, k, *m.graph.plan);
+        const CandidateResult c = EvaluateOn(m.graph.objective, t.divergence_penalty, g, x).candidate;
+        if (capture && t.best_signals && c.status != CICADA_EVAL_FAILED && c.fitness < best_before)
+          BestSignals(*m.graph.plan).Take(g, out);
+        return c;
+      },
+      t.evaluation_timeout_s);
+  return iso;
+}
+
 // Run r of method k, sequential on its worker: the tune, then its best flown once more for its
 // tracking metrics and on every also_evaluate graph.
-RunRecord RunOne(const TaskSpec& t, const SearchSpace& space, int k, int r, CompareGraphs& graphs, int worker) {
+RunRecord RunOne(const TaskSpec& t, const SearchSpace& space, int k, int r, CompareGraphs& graphs, int worker,
+                 Isolation* iso) {
   const MethodSpec& m = t.methods[k];
   RunRecord rec;
   rec.seed = numerics::DeriveSeed(t.seed, static_cast<uint64_t>(r));
@@ -395,7 +426,14 @@ RunRecord RunOne(const TaskSpec& t, const SearchSpace& space, int k, int r, Comp
   d.progress = false;
   const BestSignals signals(*m.graph.plan);
   if (t.best_signals) d.capture = [&](int, std::vector<double>& out) { signals.Take(g, out); };
-  rec.result = RunOptimizer(*m.optimizer, m.params, space, sequential, evaluate, d);
+  if (iso) {
+    IsolatedScorer scorer(sequential, {iso->workers[static_cast<size_t>(worker)].get()}, k,
+                          iso->name + ": " + m.name + " run " + std::to_string(r + 1), iso->quiet);
+    rec.result = RunOptimizer(*m.optimizer, m.params, space, scorer, d);
+    rec.failures = scorer.Failures();
+  } else {
+    rec.result = RunOptimizer(*m.optimizer, m.params, space, sequential, evaluate, d);
+  }
   if (t.threshold)
     for (auto& h : rec.result.history)
       if (h.second <= *t.threshold) {
@@ -452,7 +490,7 @@ void RunOnPool(WorkerPool& pool, const std::vector<int>& jobs, const std::functi
 // Every (method, run), spread over the pool (and the ranks of a distributed run); each finished
 // one is checkpointed, and a resumed compare runs only those its checkpoint lacks.
 std::vector<RunRecord> RunAll(const TaskSpec& t, const std::string& name, WorkerPool& pool, CompareGraphs& graphs,
-                              Checkpoint& checkpoint, bool quiet, Distribution* dist) {
+                              Checkpoint& checkpoint, bool quiet, Distribution* dist, Isolation* iso) {
   const int K = static_cast<int>(t.methods.size()), R = t.runs;
   const std::vector<SearchSpace> spaces = MethodSpaces(t);
   std::vector<RunRecord> runs(static_cast<size_t>(K) * R);
@@ -465,7 +503,7 @@ std::vector<RunRecord> RunAll(const TaskSpec& t, const std::string& name, Worker
   for (int j = 0; j < K * R; ++j)
     if (!recorded[j]) todo.push_back(j);
   auto run_one = [&](int worker, int j) {
-    runs[j] = RunOne(t, spaces[j / R], j / R, j % R, graphs, worker);
+    runs[j] = RunOne(t, spaces[j / R], j / R, j % R, graphs, worker, iso);
     checkpoint.Save(EntryName(j / R, j % R), RecordJson(runs[j]));
     progress.Tick();
   };
@@ -525,6 +563,10 @@ Json RunJson(const TaskSpec& t, const MethodSpec& m, const RunRecord& rec) {
              {"evaluations", rec.result.evaluations}, {"diverged", rec.result.diverged},
              {"wall_time_s", rec.result.wall_seconds}};
   pr["all_diverged"] = rec.result.diverged > 0 && rec.result.diverged + rec.result.failed == rec.result.evaluations;
+  if (!rec.failures.empty()) {  // only then: a run where nothing crashed has the in-process record
+    pr["failed"] = rec.result.failed;
+    pr["failed_candidates"] = FailuresJson(rec.failures, *m.graph.plan);
+  }
   if (t.threshold) pr["evaluations_to_threshold"] = rec.evals_to_threshold >= 0 ? Json(rec.evals_to_threshold) : Json();
   if (t.converged_decimals) pr["evaluations_to_converge"] = rec.evals_to_converge;
   pr["best_parameters"] = TunableValues(*m.graph.plan, rec.result.best_x);
@@ -795,12 +837,13 @@ void ServeCompare(const Experiment& e, Distribution& d) {
   const TaskSpec& t = e.task;
   WorkerPool pool(t.threads);
   CompareGraphs graphs(t, pool.size(), true);
+  const std::unique_ptr<Isolation> iso = Isolate(t, graphs, pool.size(), e.plan.name, true);
   const std::vector<SearchSpace> spaces = MethodSpaces(t);
   d.Serve(nullptr, [&](const std::vector<int>& jobs) {
     std::vector<RunRecord> records(jobs.size());
     pool.Run(static_cast<int>(jobs.size()), [&](int worker, int i) {
       const int k = jobs[i] / t.runs, r = jobs[i] % t.runs;
-      records[i] = RunOne(t, spaces[k], k, r, graphs, worker);
+      records[i] = RunOne(t, spaces[k], k, r, graphs, worker, iso.get());
     });
     Json out = Json::array();
     for (const RunRecord& rec : records) out.push_back(RecordJson(rec));
@@ -818,7 +861,8 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro, Ch
 
   WorkerPool pool(t.threads);
   CompareGraphs graphs(t, pool.size(), ro.quiet);
-  const std::vector<RunRecord> runs = RunAll(t, name, pool, graphs, checkpoint, ro.quiet, ro.distribution);
+  const std::unique_ptr<Isolation> iso = Isolate(t, graphs, pool.size(), name, ro.quiet);
+  const std::vector<RunRecord> runs = RunAll(t, name, pool, graphs, checkpoint, ro.quiet, ro.distribution, iso.get());
   const int ranks = ro.distribution ? ro.distribution->size() : 1;
   const std::vector<Flight> baseline_flights = FlyBaselines(t.baselines, t.divergence_penalty);
 

@@ -3,6 +3,7 @@
 #include "cicada/runtime/distribution.hpp"
 #include "tasks/best_signals.hpp"
 #include "tasks/checkpoint.hpp"
+#include "tasks/isolated_workers.hpp"
 #include "cicada/runtime/plots.hpp"
 #include "tasks/task_support.hpp"
 
@@ -90,24 +91,46 @@ struct TuneWorkers {
   BestSignals signals;
   LocalScorer scorer;
 
+  // task.isolate: each worker's evaluations in a child process of its own (isolated_workers.hpp),
+  // forked once the graphs exist, so a child starts with its worker's instances.
+  std::vector<std::unique_ptr<IsolatedWorker>> isolated;
+  std::unique_ptr<IsolatedScorer> isolated_scorer;
+
   TuneWorkers(const Experiment& e, bool quiet)
       : pool(e.task.optimizer->descriptor.sequential_only ? 1 : e.task.threads), signals(e.plan),
         scorer(pool, [this, &e](int worker, const double* x) { return EvaluateCandidate(e, *graphs[worker], x); },
                Capture(e)) {
     for (int w = 0; w < pool.size(); ++w) graphs.push_back(std::make_unique<GraphInstance>(e.plan));
     kernel = AttachLoopKernel(e.plan, e.task.objective, graphs, quiet);
+    if (e.task.isolate) Isolate(e, quiet);
   }
   std::function<void(int, std::vector<double>&)> Capture(const Experiment& e) {
     if (!e.task.best_signals) return {};
     return [this](int worker, std::vector<double>& out) { signals.Take(*graphs[worker], out); };
   }
+  // The in-process scorer's evaluation and capture, run in the children.
+  void Isolate(const Experiment& e, bool quiet) {
+    isolated = StartIsolatedWorkers(
+        pool.size(),
+        [this, &e](int w, int, const double* x, bool capture, double best_before, std::vector<double>& out) {
+          const CandidateResult c = EvaluateCandidate(e, *graphs[w], x);
+          if (capture && e.task.best_signals && c.status != CICADA_EVAL_FAILED && c.fitness < best_before)
+            signals.Take(*graphs[w], out);
+          return c;
+        },
+        e.task.evaluation_timeout_s);
+    std::vector<IsolatedWorker*> lanes;
+    for (auto& w : isolated) lanes.push_back(w.get());
+    isolated_scorer = std::make_unique<IsolatedScorer>(pool, lanes, 0, e.plan.name, quiet);
+  }
+  BatchScorer& Scorer() { return isolated_scorer ? static_cast<BatchScorer&>(*isolated_scorer) : scorer; }
 };
 
 }  // namespace
 
 void ServeTune(const Experiment& e, Distribution& d) {
   TuneWorkers workers(e, true);
-  d.Serve(&workers.scorer, {});
+  d.Serve(&workers.Scorer(), {});
 }
 
 Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro, Checkpoint& checkpoint) {
@@ -126,13 +149,17 @@ Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro, Check
   dopt.resume_from = saved ? &*saved : nullptr;
   dopt.capture = workers.Capture(e);  // the scorer's (on every rank); the driver keeps what it took
   std::optional<DistributedScorer> spread;
-  if (ro.distribution) spread.emplace(*ro.distribution, workers.scorer);
-  BatchScorer& scorer = spread ? static_cast<BatchScorer&>(*spread) : workers.scorer;
+  if (ro.distribution) spread.emplace(*ro.distribution, workers.Scorer());
+  BatchScorer& scorer = spread ? static_cast<BatchScorer&>(*spread) : workers.Scorer();
   DriverResult r = RunOptimizer(*t.optimizer, t.optimizer_params, space, scorer, dopt);
   const BestSignals& signals = workers.signals;
   const int threads = workers.pool.size();
 
   Json m = TuneMetrics(e, r, ro.distribution ? ro.distribution->size() : 1, threads, kernel != nullptr);
+  if (workers.isolated_scorer) {  // only when one failed: a run where none did has in-process metrics
+    const std::vector<CandidateFailure> failures = workers.isolated_scorer->Failures();
+    if (!failures.empty()) m["failed_candidates"] = FailuresJson(failures, plan);
+  }
   if (kernel) {  // what ran, in the open: the generated loop's source
     folder.Write("loop_kernel.cpp", kernel->source());
     m["loop_kernel"] = "loop_kernel.cpp";

@@ -82,6 +82,10 @@ struct TaskSpec {
   // best_signals.csv (the logged signals of the best at each batch that improved it)
   std::optional<int> converged_decimals;
   bool best_signals = false;
+  // tune and compare: evaluations in child processes (task.isolate or --isolate), each limited
+  // to evaluation_timeout_s there (0: no limit); docs/experiments.md
+  bool isolate = false;
+  double evaluation_timeout_s = 0;
   // compare
   std::vector<MethodSpec> methods;
   int runs = 20;
@@ -117,6 +121,8 @@ struct RunOptions {
   // --resume: a tune or compare task continues from the checkpoint a killed run left beside its
   // results folder (docs/experiments.md, "Checkpoint and resume"); without one it starts afresh.
   bool resume = false;
+  // --isolate: as task.isolate = true (evaluations in child processes).
+  bool isolate = false;
   // A distributed run (cicada-mpi): the ranks to spread tune batches and compare runs over;
   // null = this process alone (distribution.hpp).
   Distribution* distribution = nullptr;
@@ -133,6 +139,26 @@ Experiment LoadExperiment(const std::string& config_path, const RunOptions& opti
 // metrics.json's content. A tune or compare task checkpoints its progress beside out_dir and
 // removes the checkpoint once the results are in place.
 Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& options);
+
+// RunExperiment in two steps, for a host that ends every plugin's code before the results are put
+// in place (the cicada CLI unloads the plugin libraries in between, so that a library that
+// crashes at unload, or a heap a plugin corrupted, never leaves a folder that says "completed").
+class Checkpoint;
+class RunFolder;
+class StagedRun {
+ public:
+  StagedRun(std::unique_ptr<Checkpoint> checkpoint, std::unique_ptr<RunFolder> folder, Json metrics);
+  StagedRun(StagedRun&&) noexcept;
+  ~StagedRun();  // not committed: the staged files are removed (a checkpoint stays, for --resume)
+  const Json& metrics() const { return metrics_; }
+  void Commit();  // the results into out_dir, then the checkpoint removed; throws RunError, Interrupted
+
+ private:
+  std::unique_ptr<Checkpoint> checkpoint_;
+  std::unique_ptr<RunFolder> folder_;
+  Json metrics_;
+};
+StagedRun StageExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& options);
 
 // Fitness of one finished run. Diverged runs get penalty * (2 - fraction of the horizon reached),
 // so a run that survives longer ranks better, and every diverged run ranks below every complete

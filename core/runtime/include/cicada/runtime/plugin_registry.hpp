@@ -67,6 +67,11 @@ class PluginRegistry {
   void SetBuiltinFolder(std::string folder) { builtin_folder_ = std::move(folder); }
   static const cicada_host_info* HostInfo();
 
+  // Forgets every component and unloads every library (their static destructors run now): for a
+  // host that ends all plugin code before it commits a run's results. Factories found before
+  // are dangling afterwards.
+  void Unload();
+
   // Registers a host-native block (not from a library), e.g. the table input of simulate-plant.
   void AddNativeBlock(const cicada_block_api* api);
 
