@@ -140,11 +140,37 @@ TEST_CASE("isolation: a segfault or an abort in an evaluation is a failed candid
   }
 }
 
+TEST_CASE("isolation: in a compare, a crashing candidate is recorded in its run, and the runs go on") {
+  const std::string dir = TempDir("iso-cmp-crash");
+  const std::string cfg =
+      "{\"components\": {\"f\": {\"type\": \"test_crash\", \"params\": {\"mode\": \"segfault\", \"above\": 0.3}}},"
+      " \"simulation\": {\"t_end\": 1, \"dt\": 0.5},"
+      " \"task\": {\"kind\": \"compare\", \"objective\": {\"signal\": \"f.y\"}, \"seed\": 3, \"runs\": 2,"
+      "  \"max_evaluations\": 24, \"isolate\": true,"
+      "  \"methods\": [{\"name\": \"A\", \"optimizer\": {\"type\": \"pso\", \"params\": {\"swarm_size\": 8, \"generations\": 3}}},"
+      "              {\"name\": \"B\", \"optimizer\": {\"type\": \"pso\", \"params\": {\"swarm_size\": 6, \"generations\": 4}}}],"
+      "  \"tunables\": {\"bounds\": {\"f.level\": [-1, 1]}}}}";
+  const Json m = RunConfig(dir, cfg, false);
+  long failed = 0;
+  for (const Json& method : m["methods"])
+    for (const Json& run : method["runs"]) {
+      CHECK(run["evaluations"].get<long>() == 24);
+      if (!run.contains("failed_candidates")) continue;
+      CHECK(run["failed"].get<long>() == static_cast<long>(run["failed_candidates"].size()));
+      for (const Json& c : run["failed_candidates"]) {
+        CHECK(c["reason"].get<std::string>() == "the worker was killed by signal 11 (SIGSEGV)");
+        CHECK(c["parameters"]["f.level"].get<double>() > 0.3);
+      }
+      failed += run["failed"].get<long>();
+    }
+  CHECK(failed > 0);
+}
+
 TEST_CASE("isolation: a hung evaluation is killed at task.evaluation_timeout_s and counted as failed") {
   const std::string dir = TempDir("iso-hang");
   // The hang is infinite: the outcome does not depend on the machine's speed, only the run's length.
-  const Json m = RunConfig(dir, CrashTune("hang", 0.6, ", \"evaluation_timeout_s\": 0.5"), true);
-  CheckFailures(m, "timeout after 0.5 s", 0.6);
+  const Json m = RunConfig(dir, CrashTune("hang", 0.3, ", \"evaluation_timeout_s\": 0.5"), true);
+  CheckFailures(m, "timeout after 0.5 s", 0.3);
 }
 
 TEST_CASE("isolation: task.evaluation_timeout_s without isolation is refused, and must be positive") {

@@ -120,6 +120,9 @@ void IsolatedWorker::Start() {
 // handlers and destructors, which belong to the parent.
 void IsolatedWorker::Serve(int fd) {
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, SIG_IGN);
+  // A crash kills the child with its signal, whatever handler the host installed (a test
+  // framework's, Python's faulthandler): the parent names the signal.
+  for (int sig : {SIGSEGV, SIGABRT, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
   for (int other : parent_ends) ::close(other);  // as it was at the fork (see Start)
   Request q{};
   std::vector<double> x, captured;
