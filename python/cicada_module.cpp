@@ -136,12 +136,14 @@ RunResult RunInFolder(const std::string& config, const RunOptions& ro, const std
   if (!out) tmp.emplace();
   const std::string dir = out ? *out : tmp->Child(e.plan.name.empty() ? "run" : e.plan.name);
   RunResult r;
-  // Read back while the run still owns the folder: another thread's run into the same out=
-  // cannot replace it in between.
-  r.metrics = RunExperiment(e, dir, ro, [&r](const std::string& folder) {
-    r.timeseries = ReadIfPresent(folder, "timeseries.csv");
-    r.history = ReadIfPresent(folder, "history.csv");
-  });
+  StagedRun staged = StageExperiment(e, dir, ro);
+  registry.Unload();  // as the CLI: every plugin's code ends before the results are put in place
+  staged.Commit();
+  // Read back while the run still owns the folder (staged holds its lock): another thread's run
+  // into the same out= cannot replace it in between.
+  r.metrics = staged.metrics();
+  r.timeseries = ReadIfPresent(staged.target(), "timeseries.csv");
+  r.history = ReadIfPresent(staged.target(), "history.csv");
   return r;
 }
 

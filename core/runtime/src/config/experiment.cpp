@@ -603,6 +603,21 @@ void ParseResultKeys(const JsonDocument& doc, const Json& task, TaskSpec& t, std
   t.best_signals = ConfigAccess(doc, errs).Boolean("/task", task, "best_signals", false);
 }
 
+// task.isolate (or --isolate) and task.evaluation_timeout_s, which only an isolated evaluation
+// can honour: a thread stuck in plugin code cannot be stopped safely, a child process can.
+void ParseIsolationKeys(const JsonDocument& doc, const Json& task, const RunOptions& ro, TaskSpec& t,
+                        std::vector<Diagnostic>& errs) {
+  ConfigAccess ca(doc, errs);
+  t.isolate = ca.Boolean("/task", task, "isolate", false) || ro.isolate;
+  if (!task.contains("evaluation_timeout_s")) return;
+  t.evaluation_timeout_s = ca.Number("/task", task, "evaluation_timeout_s", 0.0);
+  if (!(t.evaluation_timeout_s > 0) || !std::isfinite(t.evaluation_timeout_s))
+    errs.push_back(doc.At("/task/evaluation_timeout_s", "task.evaluation_timeout_s must be a positive number of seconds"));
+  else if (!t.isolate)
+    errs.push_back(doc.At("/task/evaluation_timeout_s", "task.evaluation_timeout_s limits isolated evaluations only: "
+                                                        "set task.isolate to true (or run with --isolate)"));
+}
+
 }  // namespace
 
 const std::vector<std::string>& TaskKinds() {
@@ -626,6 +641,7 @@ TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, PluginRegistry& re
   if (t.kind == "tune" || t.kind == "compare") {
     ParseObjective(doc, plan, task, t, errs);
     ParseResultKeys(doc, task, t, errs);
+    ParseIsolationKeys(doc, task, ro, t, errs);
     // The graphs of a compare task re-resolve the objective and tracking: only once those are valid.
     const bool signals_ok = errs.size() == errors_before_signals;
     if (t.kind == "tune") {
@@ -654,7 +670,7 @@ TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, PluginRegistry& re
                    t.optimizer->descriptor.name.c_str());
   }
   if (t.kind != "compare" && t.kind != "tune")
-    for (const char* k : {"converged_decimals", "best_signals"})
+    for (const char* k : {"converged_decimals", "best_signals", "isolate", "evaluation_timeout_s"})
       if (task.contains(k))
         errs.push_back(doc.At(PointerJoin("/task", k), "task." + std::string(k) + " belongs to a tune or compare task"));
   if (t.kind != "compare")
@@ -761,17 +777,13 @@ Experiment LoadExperiment(const std::string& path, const RunOptions& ro, PluginR
   return e;
 }
 
-Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& ro) {
-  return RunExperiment(e, out_dir, ro, nullptr);
-}
-
-Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& ro,
-                   const std::function<void(const std::string& folder)>& read_back) {
+StagedRun StageExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& ro) {
   auto start = std::chrono::steady_clock::now();
   // The folder first: it locks the target, so that no other run's checkpoint is opened or
   // discarded meanwhile; never inside a folder holding something the run reads.
-  RunFolder folder(out_dir, InputsOf(e));
-  const std::unique_ptr<Checkpoint> checkpoint = OpenCheckpoint(e, folder.target(), ro);
+  auto staged = std::make_unique<RunFolder>(out_dir, InputsOf(e));
+  RunFolder& folder = *staged;
+  std::unique_ptr<Checkpoint> checkpoint = OpenCheckpoint(e, folder.target(), ro);
   Json m;
   if (e.task.kind == "fit") {
     m = RunFit(e, folder, ro);
@@ -790,10 +802,25 @@ Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOpt
   Json resolved = e.plan.resolved;
   folder.Write("config.resolved.json", resolved.dump(2) + "\n");
   folder.Write("metrics.json", m.dump(2) + "\n");
-  folder.Commit();
-  if (checkpoint) checkpoint->Remove();
-  if (read_back) read_back(folder.target());
-  return m;
+  return StagedRun(std::move(checkpoint), std::move(staged), std::move(m));
+}
+
+StagedRun::StagedRun(std::unique_ptr<Checkpoint> checkpoint, std::unique_ptr<RunFolder> folder, Json metrics)
+    : folder_(std::move(folder)), checkpoint_(std::move(checkpoint)), metrics_(std::move(metrics)) {}
+StagedRun::StagedRun(StagedRun&&) noexcept = default;
+StagedRun::~StagedRun() = default;
+
+const std::string& StagedRun::target() const { return folder_->target(); }
+
+void StagedRun::Commit() {
+  folder_->Commit();
+  if (checkpoint_) checkpoint_->Remove();
+}
+
+Json RunExperiment(const Experiment& e, const std::string& out_dir, const RunOptions& ro) {
+  StagedRun staged = StageExperiment(e, out_dir, ro);
+  staged.Commit();
+  return staged.metrics();
 }
 
 }  // namespace cicada::runtime
