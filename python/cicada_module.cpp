@@ -2,6 +2,7 @@
 // It calls the runtime functions the CLI calls (hosts/cicada/main.cpp), so results, messages
 // and positions are the CLI's; errors become Python exceptions instead of exit codes.
 #include <cstdint>
+#include <new>
 #include <optional>
 #include <string>
 #include <utility>
@@ -17,6 +18,7 @@
 #include "cicada/runtime/csv.hpp"
 #include "cicada/runtime/experiment.hpp"
 #include "cicada/runtime/interrupt.hpp"
+#include "cicada/runtime/whole_number.hpp"
 
 namespace py = pybind11;
 namespace fs = boost::filesystem;
@@ -142,14 +144,33 @@ RunResult RunInFolder(const std::string& config, const RunOptions& ro, const std
   return r;
 }
 
-py::dict Run(const py::object& config, const py::object& set, std::optional<int> threads, std::optional<int64_t> seed,
+// seed= and threads= as the CLI reads --seed and --threads (whole_number.hpp): any Python int,
+// however big, reaches the same check and the same message; 2.0 is 2; True is not a number.
+std::string NumberText(const py::object& v, const char* name) {
+  if (py::isinstance<py::bool_>(v) || !(py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v) || py::hasattr(v, "tolist")))
+    throw py::type_error(std::string(name) + ": a whole number, got " +
+                         py::str(py::type::of(v).attr("__name__")).cast<std::string>());
+  py::object plain = py::hasattr(v, "tolist") ? v.attr("tolist")() : v;
+  return py::str(py::isinstance<py::float_>(plain) ? py::repr(plain) : py::str(plain)).cast<std::string>();
+}
+
+py::dict Run(const py::object& config, const py::object& set, const py::object& threads, const py::object& seed,
              const py::object& out, bool quiet, bool resume) {
   RunOptions ro;
   ro.overrides = Overrides(set);
-  ro.threads = threads;
-  if (seed) {
-    if (*seed < 0) throw py::value_error("seed: must be a non-negative whole number, got " + std::to_string(*seed));
-    ro.seed = static_cast<uint64_t>(*seed);
+  if (!threads.is_none()) {
+    const std::string text = NumberText(threads, "threads");
+    const WholeNumber w = ReadWholeText(text, 0, 1 << 20);
+    if (w.verdict != WholeNumber::Verdict::kWhole)
+      throw py::value_error(WholeNumberMessage(w, "threads", "0", std::to_string(1 << 20), " (0 = every core)", text));
+    ro.threads = static_cast<int>(w.value);
+  }
+  if (!seed.is_none()) {
+    const std::string text = NumberText(seed, "seed");
+    const WholeNumber w = ReadUnsignedWholeText(text);
+    if (w.verdict != WholeNumber::Verdict::kWhole)
+      throw py::value_error(WholeNumberMessage(w, "seed", "0", std::to_string(UINT64_MAX), "", text));
+    ro.seed = w.unsigned_value;
   }
   ro.quiet = quiet;
   ro.resume = resume;
@@ -208,6 +229,11 @@ void TranslateErrors(std::exception_ptr p) {
   } catch (const nlohmann::json::exception&) {
     // As the CLI: the library's own text never reaches the user.
     Raise(g_config_error, "a value has the wrong type (no check names it yet: please report the command)");
+  } catch (const std::bad_alloc&) {
+    // As the CLI: what ran out, not "std::bad_alloc".
+    PyErr_SetString(PyExc_MemoryError, "out of memory: the run needed more memory than this machine could give; the "
+                                       "time-series log holds every step of every logged signal "
+                                       "(simulation.max_log_mb, docs/experiments.md)");
   }
 }
 

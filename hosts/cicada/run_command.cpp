@@ -1,15 +1,20 @@
 #include "run_command.hpp"
 
 #include <cstdio>
+#include <new>
 
 #include "cicada/runtime/diagnostics.hpp"
 #include "cicada/runtime/interrupt.hpp"
+#include "cicada/runtime/message_text.hpp"
+#include "cicada/runtime/whole_number.hpp"
 
 namespace cicada::host {
 
 using namespace cicada::runtime;
 
 namespace {
+
+constexpr int64_t kMaxThreadsOption = 1 << 20;  // as task.threads
 
 // A tune whose optimizer stopped by its own rule (generations, stall) before task.max_evaluations
 // says so, even with --quiet: the budget the config states was not what ran.
@@ -34,12 +39,28 @@ CLI::App* AddRunCommand(CLI::App& app, RunCommand& rc) {
   run->add_option("config", rc.config, "experiment JSON")->required()->check(CLI::ExistingFile);
   run->add_option("--out", rc.out_dir, "results folder (default runs/<name>)");
   run->add_option("--set", rc.ro.overrides, "override a config value: path.to.key=value (JSON or bare string)");
-  rc.threads_opt = run->add_option("--threads", rc.threads, "worker threads for tuning (0 = all cores)");
-  // As task.seed: a whole number >= 0 (unchecked, "-1" would wrap to 2^64 - 1).
-  const CLI::Validator non_negative(
-      [](std::string& v) { return v.find('-') == std::string::npos ? std::string() : "must be a non-negative whole number, got " + v; },
-      "NON-NEGATIVE");
-  rc.seed_opt = run->add_option("--seed", rc.seed, "master seed (overrides task.seed)")->check(non_negative);
+  // Read as task.threads and task.seed are (whole_number.hpp): 2.0 is 2, out of range is said so,
+  // and a seed past 2^64 - 1 is refused rather than saturated.
+  const CLI::Validator threads_range(
+      [](std::string& v) {
+        const WholeNumber w = ReadWholeText(v, 0, kMaxThreadsOption);
+        if (w.verdict != WholeNumber::Verdict::kWhole)
+          return WholeNumberMessage(w, "--threads", "0", std::to_string(kMaxThreadsOption), " (0 = every core)", v);
+        v = std::to_string(w.value);
+        return std::string();
+      },
+      "0.." + std::to_string(kMaxThreadsOption));
+  rc.threads_opt = run->add_option("--threads", rc.threads, "worker threads for tuning (0 = all cores)")->transform(threads_range);
+  const CLI::Validator seed_range(
+      [](std::string& v) {
+        const WholeNumber w = ReadUnsignedWholeText(v);
+        if (w.verdict != WholeNumber::Verdict::kWhole)
+          return WholeNumberMessage(w, "--seed", "0", std::to_string(UINT64_MAX), "", v);
+        v = std::to_string(w.unsigned_value);
+        return std::string();
+      },
+      "0..2^64-1");
+  rc.seed_opt = run->add_option("--seed", rc.seed, "master seed (overrides task.seed)")->transform(seed_range);
   run->add_flag("--quiet", rc.ro.quiet, "no progress on stderr");
   run->add_flag("--resume", rc.ro.resume, "continue a killed tune or compare run from its checkpoint");
   return run;
@@ -75,18 +96,24 @@ int ReportErrors(const std::function<int()>& body, std::ostream& err) {
     err << e.what() << ": stopped, nothing written (earlier results are untouched)\n";
     return e.exit_code();
   } catch (const ConfigError& e) {
-    for (auto& d : e.diagnostics()) err << d.ToString() << "\n";
+    for (auto& d : e.diagnostics()) err << TerminalText(d.ToString()) << "\n";
     return kBadInput;
   } catch (const RunError& e) {
-    err << "error: " << e.what() << "\n";
+    err << "error: " << TerminalText(e.what()) << "\n";
     return kRunFailed;
   } catch (const nlohmann::json::exception&) {
     // Values are type-checked where they are read; this is the net under a check still missing,
     // so that the library's own text never reaches the user.
     err << "error: a value has the wrong type (no check names it yet: please report the command)\n";
     return kBadInput;
+  } catch (const std::bad_alloc&) {
+    // Thrown wherever an allocation failed, so the words say what ran out, not where.
+    err << "error: out of memory: the run needed more memory than this machine could give; nothing was written. "
+           "The time-series log holds every step of every logged signal (simulation.max_log_mb, "
+           "docs/experiments.md): log fewer signals, or use a larger simulation.dt or fewer threads\n";
+    return kRunFailed;
   } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
+    err << "error: " << TerminalText(e.what()) << "\n";
     return kRunFailed;
   }
 }

@@ -162,6 +162,28 @@ class Errors(unittest.TestCase):
         with self.assertRaises(ValueError):
             cicada.run(QUICKSTART, seed=-1)
 
+    def test_integers_read_as_the_cli_reads_them(self):
+        # Issue 22, class 7: any Python int reaches the same check as --seed / --threads, with the
+        # CLI's words after the option's name (pybind11 refused 2**64 with a TypeError of its own).
+        cases = [
+            ("seed", 2**64, "seed = 18446744073709551616 is out of range: it must be from 0 to 18446744073709551615"),
+            ("seed", 10**30, "seed = 1000000000000000000000000000000 is out of range"),
+            ("seed", -1, "seed = -1 is out of range"),
+            ("seed", 1.5, "seed must be a whole number from 0 to 18446744073709551615, got 1.5"),
+            ("threads", 2.5, "threads must be a whole number from 0 to 1048576 (0 = every core), got 2.5"),
+            ("threads", 2**40, "threads = 1099511627776 is out of range"),
+        ]
+        for key, value, says in cases:
+            with self.subTest(key=key, value=value):
+                with self.assertRaises(ValueError) as caught:
+                    cicada.run(QUICKSTART, **{key: value})
+                self.assertIn(says, str(caught.exception))
+                option = cli("run", QUICKSTART, "--" + key, str(value), "--quiet", "--out", os.path.join(self.tmp.name, "o"))
+                self.assertEqual(option.returncode, 2)
+                self.assertIn("--" + says, option.stderr)
+        with self.assertRaises(TypeError):
+            cicada.run(QUICKSTART, seed=True)
+
     def test_unusable_tmpdir_is_a_run_error(self):
         not_a_folder = self.write("file", "")
         os.environ["TMPDIR"] = not_a_folder

@@ -345,10 +345,10 @@ TEST_CASE("validate: --seed -1 is refused as task.seed -1 is, instead of wrappin
   INFO(r.output);
   CHECK(r.status == 2);
   CHECK(r.output.find("--seed") != std::string::npos);
-  CHECK(r.output.find("non-negative") != std::string::npos);
+  CHECK(r.output.find("--seed = -1 is out of range: it must be from 0 to 18446744073709551615") != std::string::npos);
   CHECK_FALSE(Exists(dir + "/out"));
   WriteFile(dir + "/s.json", std::string(kTune).replace(std::string(kTune).find("\"seed\": 1"), 9, "\"seed\": -1"));
-  BothRefuse(dir, dir + "/s.json", {"task.seed must be a non-negative whole number"});
+  BothRefuse(dir, dir + "/s.json", {"task.seed = -1 is out of range: it must be from 0 to 18446744073709551615"});
   // The largest seed still runs.
   r = Cli("run '" + dir + "/t.json' --seed 18446744073709551615 --quiet --out '" + dir + "/big'");
   CHECK_MESSAGE(r.status == 0, r.output);
@@ -358,7 +358,7 @@ TEST_CASE("validate: --seed -1 is refused as task.seed -1 is, instead of wrappin
 TEST_CASE("validate: a negative budget, penalty or max_step is refused by validate and run") {
   const std::string dir = TempDir("negative");
   const Json base = Json::parse(kTune);
-  BothRefuse(dir, Mutated(base, "/task/max_evaluations", "-5", dir + "/m.json"), {"m.json:", "task.max_evaluations must not be negative"});
+  BothRefuse(dir, Mutated(base, "/task/max_evaluations", "-5", dir + "/m.json"), {"m.json:", "task.max_evaluations = -5 is out of range: it must be from 0"});
   BothRefuse(dir, Mutated(base, "/task/divergence_penalty", "-1", dir + "/p.json"), {"p.json:", "task.divergence_penalty must not be negative"});
   BothRefuse(dir, Mutated(base, "/simulation/max_step", "-0.1", dir + "/s.json"), {"s.json:", "simulation.max_step must not be negative"});
 }

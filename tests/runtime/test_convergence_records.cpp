@@ -201,10 +201,15 @@ TEST_CASE("converged_decimals and best_signals: a bad value is an error naming t
     }
     return std::string();
   };
-  for (const std::string v : {"-1", "2.5", "16", "\"1\""}) {
+  for (const std::string v : {"2.5", "\"1\""}) {
     INFO(v);
     const std::string m = error({"task.converged_decimals=" + v});
     CHECK(m.find("task.converged_decimals must be a whole number from 0 to 15") != std::string::npos);
+  }
+  for (const std::string v : {"-1", "16"}) {  // whole, but outside the range: said so (issue 22)
+    INFO(v);
+    const std::string m = error({"task.converged_decimals=" + v});
+    CHECK(m.find("task.converged_decimals = " + v + " is out of range: it must be from 0 to 15") != std::string::npos);
   }
   CHECK(error({"task.converged_decimals=15"}).empty());
   CHECK(error({"task.converged_decimals=3"}, "ieee123_rplm_compare_reduced.json").empty());

@@ -1,6 +1,6 @@
 #include "config/config_access.hpp"
 
-#include <cmath>
+#include "cicada/runtime/whole_number.hpp"
 
 namespace cicada::runtime {
 
@@ -51,18 +51,25 @@ double ConfigAccess::Number(const std::string& ptr, const Json& obj, const std::
   return v->get<double>();
 }
 
-int64_t ConfigAccess::Integer(const std::string& ptr, const Json& obj, const std::string& key, int64_t def) {
+int64_t ConfigAccess::Whole(const std::string& ptr, const Json& obj, const std::string& key, int64_t lo, int64_t hi,
+                           int64_t def, const std::string& meaning) {
   const Json* v = Find(obj, key);
   if (!v) return def;
-  // 3.0 is a whole number too; beyond int64 is not a count anyone means.
-  const bool whole = v->is_number_integer() ||
-                     (v->is_number_float() && std::floor(v->get<double>()) == v->get<double>() &&
-                      std::fabs(v->get<double>()) < 9.2e18);
-  if (!whole || (v->is_number_unsigned() && v->get<uint64_t>() > static_cast<uint64_t>(INT64_MAX))) {
-    Wrong(PointerJoin(ptr, key), "a whole number", *v);
-    return def;
-  }
-  return v->is_number_float() ? static_cast<int64_t>(v->get<double>()) : v->get<int64_t>();
+  const WholeNumber w = ReadWhole(*v, lo, hi);
+  if (w.verdict == WholeNumber::Verdict::kWhole) return w.value;
+  const std::string at = PointerJoin(ptr, key);
+  Error(at, WholeNumberMessage(w, KeyName(at), std::to_string(lo), std::to_string(hi), meaning, Quoted(*v)));
+  return def;
+}
+
+uint64_t ConfigAccess::UnsignedWhole(const std::string& ptr, const Json& obj, const std::string& key, uint64_t def) {
+  const Json* v = Find(obj, key);
+  if (!v) return def;
+  const WholeNumber w = ReadUnsignedWhole(*v);
+  if (w.verdict == WholeNumber::Verdict::kWhole) return w.unsigned_value;
+  const std::string at = PointerJoin(ptr, key);
+  Error(at, WholeNumberMessage(w, KeyName(at), "0", std::to_string(UINT64_MAX), "", Quoted(*v)));
+  return def;
 }
 
 bool ConfigAccess::Boolean(const std::string& ptr, const Json& obj, const std::string& key, bool def) {

@@ -26,7 +26,12 @@ class ConfigAccess {
   // obj[key] at ptr/key, checked; absent: def. Wrong type: an error, and def.
   std::string String(const std::string& ptr, const Json& obj, const std::string& key, const std::string& def);
   double Number(const std::string& ptr, const Json& obj, const std::string& key, double def);
-  int64_t Integer(const std::string& ptr, const Json& obj, const std::string& key, int64_t def);
+  // A whole number in [lo, hi] (2, 2.0 and 2e0 alike; whole_number.hpp). A fraction or another type
+  // is "must be a whole number from lo to hi<meaning>", a whole number outside is "out of range".
+  int64_t Whole(const std::string& ptr, const Json& obj, const std::string& key, int64_t lo, int64_t hi, int64_t def,
+                const std::string& meaning = "");
+  // A whole number in [0, 2^64 - 1] (seeds), read as Whole.
+  uint64_t UnsignedWhole(const std::string& ptr, const Json& obj, const std::string& key, uint64_t def);
   bool Boolean(const std::string& ptr, const Json& obj, const std::string& key, bool def);
   // The object or array obj[key]; absent or of the wrong type (an error): an empty one.
   const Json& Object(const std::string& ptr, const Json& obj, const std::string& key);

@@ -14,6 +14,7 @@
 
 #include "tasks/checkpoint.hpp"
 #include "config/config_access.hpp"
+#include "cicada/runtime/log_memory.hpp"
 #include "plugins/configure_check.hpp"
 #include "tasks/task_support.hpp"
 #include "cicada/runtime/graph_instance.hpp"
@@ -21,6 +22,7 @@
 #include "cicada/runtime/plots.hpp"
 #include "cicada/runtime/run_folder.hpp"
 #include "cicada/runtime/time_series.hpp"
+#include "cicada/runtime/whole_number.hpp"
 
 namespace cicada::runtime {
 
@@ -28,6 +30,9 @@ namespace {
 
 // Task keys the compare task reads itself; the graph builder sees the config without them.
 const std::vector<std::string> kCompareOnlyKeys = {"baselines", "also_evaluate"};
+// The largest task.threads and task.max_evaluations taken (docs/experiments.md, "Numbers").
+constexpr int64_t kMaxThreads = 1 << 20;
+constexpr int64_t kMaxEvaluations = 1000000000000;
 const std::vector<std::string> kMethodKeys = {"name", "optimizer", "components", "tunables"};
 const std::vector<std::string> kOverrideKeys = {"type", "params"};
 const std::vector<std::string> kBaselineKeys = {"name", "config"};
@@ -302,7 +307,9 @@ void ParseCompareGraphs(const JsonDocument& doc, const Plan& plan, PluginRegistr
                                  mp + "/tunables", who, errs);
       if (!m.graph.plan) continue;
     }
-    const bool own = !m.components.empty() || m.own_tunables;
+    // A method with only component overrides, whose top-level tunables spec leaves the base graph
+    // nothing either, has the base's cause: said once, not once more per method.
+    const bool own = m.own_tunables || (!m.components.empty() && !plan.tunables.empty());
     if (m.graph.plan->tunables.empty() && (own || !base_reported)) {
       errs.push_back(doc.At(m.own_tunables ? mp + "/tunables" : "/task",
                             (own ? who + ": " : std::string()) +
@@ -398,24 +405,10 @@ void ParseCompareGraphs(const JsonDocument& doc, const Plan& plan, PluginRegistr
 void ParseRunKeys(const JsonDocument& doc, const Json& task, const RunOptions& ro, TaskSpec& t,
                   std::vector<Diagnostic>& errs) {
   ConfigAccess ca(doc, errs);
-  if (const Json* s = ConfigAccess::Find(task, "seed")) {
-    if (s->is_number_unsigned() || (s->is_number_integer() && s->get<int64_t>() >= 0))
-      t.seed = s->get<uint64_t>();
-    else
-      errs.push_back(doc.At("/task/seed", "task.seed must be a non-negative whole number, got " + Quoted(*s)));
-  }
-  if (const Json* n = ConfigAccess::Find(task, "threads")) {
-    if (!n->is_number_integer())
-      errs.push_back(doc.At("/task/threads", "task.threads must be a whole number (0 = every core), got " + Quoted(*n)));
-    else
-      t.threads = static_cast<int>(std::clamp<int64_t>(n->get<int64_t>(), -1, 1 << 20));
-  }
-  const int64_t budget = ca.Integer("/task", task, "max_evaluations", 0);
-  if (budget < 0)
-    errs.push_back(doc.At("/task/max_evaluations", "task.max_evaluations must not be negative (0 = the optimizer's own "
-                                                   "stopping rules)"));
-  else
-    t.max_evaluations = budget;
+  t.seed = ca.UnsignedWhole("/task", task, "seed", t.seed);
+  t.threads = static_cast<int>(ca.Whole("/task", task, "threads", 0, kMaxThreads, t.threads, " (0 = every core)"));
+  t.max_evaluations = ca.Whole("/task", task, "max_evaluations", 0, kMaxEvaluations, 0,
+                               " (0 = the optimizer's own stopping rules)");
   t.divergence_penalty = ca.Number("/task", task, "divergence_penalty", 1e6);
   if (t.divergence_penalty < 0)
     errs.push_back(doc.At("/task/divergence_penalty", "task.divergence_penalty must not be negative: a diverged "
@@ -518,12 +511,14 @@ void ParseOptimizer(const JsonDocument& doc, const PluginRegistry& registry, con
 void CheckOwnBudget(const JsonDocument& doc, const std::string& params_ptr, const std::string& who, const Json& params,
                     int64_t budget, std::vector<Diagnostic>& errs) {
   const Json* own = params.is_object() ? ConfigAccess::Find(params, "max_evaluations") : nullptr;
-  if (budget <= 0 || !own || !own->is_number_integer() || own->get<int64_t>() >= budget) return;
+  if (budget <= 0 || !own) return;
+  const WholeNumber w = ReadWhole(*own, 0, INT64_MAX);  // the descriptor's bounds checked it already
+  if (w.verdict != WholeNumber::Verdict::kWhole || w.value >= budget) return;
   std::string key = params_ptr.substr(1);
   std::replace(key.begin(), key.end(), '/', '.');
   errs.push_back(doc.At("/task/max_evaluations",
                         "task.max_evaluations is " + std::to_string(budget) + ", but " + who + " stops after its own " +
-                            "max_evaluations " + own->dump() + ": set " + key + ".max_evaluations to " +
+                            "max_evaluations " + std::to_string(w.value) + ": set " + key + ".max_evaluations to " +
                             std::to_string(budget) + " (or lower the task's budget)"));
 }
 
@@ -572,12 +567,7 @@ void ParseCompareKeys(const JsonDocument& doc, const PluginRegistry& registry, c
                       std::vector<Diagnostic>& errs) {
   ParseMethods(doc, registry, task, t, errs);
   ConfigAccess ca(doc, errs);
-  if (const Json* r = ConfigAccess::Find(task, "runs")) {
-    if (!r->is_number_integer() || r->get<int64_t>() < 2 || r->get<int64_t>() > 1000000)
-      errs.push_back(doc.At("/task/runs", "task.runs must be a whole number >= 2, got " + Quoted(*r)));
-    else
-      t.runs = r->get<int>();
-  }
+  t.runs = static_cast<int>(ca.Whole("/task", task, "runs", 2, 1000000, t.runs));
   if (t.max_evaluations <= 0)
     errs.push_back(doc.At("/task", "a compare task needs task.max_evaluations > 0: every method gets that same budget"));
   const size_t before = errs.size();
@@ -592,12 +582,10 @@ void ParseCompareKeys(const JsonDocument& doc, const PluginRegistry& registry, c
 
 // What tune and compare share about their results: converged_decimals and best_signals.
 void ParseResultKeys(const JsonDocument& doc, const Json& task, TaskSpec& t, std::vector<Diagnostic>& errs) {
-  if (const Json* d = ConfigAccess::Find(task, "converged_decimals")) {
-    if (!d->is_number_integer() || d->get<int64_t>() < 0 || d->get<int64_t>() > 15)
-      errs.push_back(doc.At("/task/converged_decimals", "task.converged_decimals must be a whole number from 0 to 15 "
-                                                        "(the decimal the best must settle to), got " + Quoted(*d)));
-    else
-      t.converged_decimals = d->get<int>();
+  if (ConfigAccess::Find(task, "converged_decimals")) {
+    const int64_t d = ConfigAccess(doc, errs).Whole("/task", task, "converged_decimals", 0, 15, -1,
+                                                    " (the decimal the best must settle to)");
+    if (d >= 0) t.converged_decimals = static_cast<int>(d);
   }
   t.best_signals = ConfigAccess(doc, errs).Boolean("/task", task, "best_signals", false);
 }
@@ -704,6 +692,7 @@ void LoadInto(Experiment& e, const std::string& path, const RunOptions& ro, Plug
   e.plan = GraphBuilder(graph_doc, registry).Build();
   for (auto it = compare_only.begin(); it != compare_only.end(); ++it) e.plan.resolved["task"][it.key()] = it.value();
   e.task = ParseTask(e.doc, e.plan, registry, ro);
+  CheckLogMemory(e.doc, e.plan, errs);
   CheckConfigures(e, errs);
   if (!errs.empty()) throw ConfigError(errs);
 }

@@ -1,4 +1,5 @@
 #include "cicada/runtime/graph_builder.hpp"
+#include "cicada/runtime/message_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <boost/graph/strong_components.hpp>
 #include <boost/graph/topological_sort.hpp>
 
+#include "cicada/runtime/whole_number.hpp"
 #include "config/config_access.hpp"
 #include "graph/model_service.hpp"
 
@@ -22,7 +24,8 @@ const std::vector<std::string> kTopKeys = {"name", "description", "plugin_paths"
 const std::vector<std::string> kComponentKeys = {"type", "params", "models", "doc"};
 const std::vector<std::string> kModelKeys = {"type", "params", "doc"};
 const std::vector<std::string> kSimulationKeys = {"t0", "t_end", "dt", "integrator", "loop", "rtol",
-                                                  "atol", "max_step", "max_order", "log", "linear_solver"};
+                                                  "atol", "max_step", "max_order", "log", "linear_solver",
+                                                  "max_log_mb"};
 const std::vector<std::string> kTaskKeys = {"kind", "objective", "optimizer", "tunables", "seed",
                                             "threads", "max_evaluations", "divergence_penalty",
                                             "tracking", "methods", "runs", "reference", "threshold",
@@ -99,16 +102,24 @@ bool NumberValid(ParamErrors& Error, const std::string& pp, const ParamInfo& p, 
     return false;
   }
   double x = v.get<double>();
-  if (p.type == "integer" && x != std::floor(x)) {
+  if (p.type == "integer" && ReadWhole(v, INT64_MIN, INT64_MAX).verdict == WholeNumber::Verdict::kNotWhole) {
     Error(pp, "parameter '" + p.name + "' must be a whole number, got " + v.dump());
     return false;
   }
-  if (!(x >= p.lo && x <= p.hi)) {
+  if (!(x >= p.lo && x <= p.hi) ||
+      (p.type == "integer" && ReadWhole(v, INT64_MIN, INT64_MAX).verdict != WholeNumber::Verdict::kWhole)) {
     Error(pp, "parameter '" + p.name + "' = " + v.dump() + " is outside its bounds [" +
                   Json(p.lo).dump() + ", " + Json(p.hi).dump() + "]");
     return false;
   }
   return true;
+}
+
+// An integer parameter's value as an integer: 2.0 and 2e0 are 2 to every reader after this one
+// (size parameters, plugins, config.resolved.json).
+Json Normalised(const ParamInfo& p, const Json& v) {
+  if (p.type != "integer" || !v.is_number_float()) return v;
+  return Json(ReadWhole(v, INT64_MIN, INT64_MAX).value);
 }
 
 // A scalar parameter of any type; ptr is the "params" object's pointer, pp the parameter's.
@@ -162,7 +173,7 @@ Json ResolveParameters(const JsonDocument& doc, const std::string& ptr, const De
       if (p.is_vector)
         ResolveVector(Error, pp, p, v, out);
       else if (ScalarValid(Error, ptr, pp, p, v))
-        out[p.name] = v;
+        out[p.name] = Normalised(p, v);
     }
   return out;
 }
@@ -184,6 +195,22 @@ static void AddPlaceholder(Plan& plan, const std::string& name) {
 static bool Failed(const Plan& plan, const std::string& block) {
   for (const PlannedBlock& b : plan.blocks)
     if (b.name == block) return b.factory == nullptr;
+  return false;
+}
+
+// "ctrl.m0.rmse" when ctrl declares slot m0 but holds no model for it: the model was refused (every
+// declared slot is filled otherwise), and its signals are not reported again as unknown.
+static bool FailedSlot(const Plan& plan, const std::string& signal) {
+  const size_t dot = signal.find('.'), second = signal.find('.', dot + 1);
+  if (dot == std::string::npos || second == std::string::npos) return false;
+  const std::string block = signal.substr(0, dot), slot = signal.substr(dot + 1, second - dot - 1);
+  for (const PlannedBlock& b : plan.blocks) {
+    if (b.name != block || !b.factory) continue;
+    const auto& slots = b.factory->descriptor.model_slots;
+    const bool declared = std::any_of(slots.begin(), slots.end(), [&](const ModelSlotInfo& s) { return s.name == slot; });
+    const bool held = std::any_of(b.models.begin(), b.models.end(), [&](const PlannedModel& m) { return m.slot == slot; });
+    return declared && !held;
+  }
   return false;
 }
 
@@ -491,10 +518,16 @@ void GraphBuilder::Connect(Plan& plan, const std::string& ptr, const std::string
   PlannedBlock& to = plan.blocks[ti];
   const int op = PortIndex(ptr, from, fb, fp, true);
   const int ip = PortIndex(ptr, to, tb, tp, false);
-  if (op < 0 || ip < 0) return;
+  // A connection refused for its source or its size was meant for this input: reported once, so the
+  // input does not get "is not connected" as well.
+  if (op < 0 || ip < 0) {
+    if (ip >= 0) connected.emplace(std::make_pair(ti, ip), from_s);
+    return;
+  }
   if (from.output_sizes[op] != to.input_sizes[ip]) {
     Error(ptr, "size mismatch: " + from_s + " has " + std::to_string(from.output_sizes[op]) +
                    " element(s), " + to_s + " takes " + std::to_string(to.input_sizes[ip]));
+    connected.emplace(std::make_pair(ti, ip), from_s);
     return;
   }
   auto key = std::make_pair(ti, ip);
@@ -702,7 +735,8 @@ void GraphBuilder::LoggedSignals(Plan& plan, const Json& sim) {
           continue;
         }
         std::string s = sim["log"][i].get<std::string>();
-        if (!plan.signals.count(s) && Failed(plan, BlockOf(s))) continue;  // reported with the component
+        if (!plan.signals.count(s) && (Failed(plan, BlockOf(s)) || FailedSlot(plan, s)))
+          continue;  // reported with the component or its model
         if (!plan.signals.count(s))
           Error("/simulation/log/" + std::to_string(i), "unknown signal '" + s + "'" + NearestHint(s, plan.signal_names));
         else plan.logged.push_back(s);
@@ -722,7 +756,7 @@ Json GraphBuilder::ElementGroups(const PlannedBlock& b) {
   if (api->create(PluginRegistry::HostInfo(), log_ctx, &h) < 0 || !h) return groups;
   std::string params = b.params.dump();
   if (api->configure(h, params.c_str()) < 0) {
-    Error(PointerJoin("/components", b.name), "component '" + b.name + "' refused its parameters: " + api->last_error(h));
+    Error(PointerJoin("/components", b.name), "component '" + b.name + "' refused its parameters: " + PluginMessage(api->last_error(h)));
   } else if (const char* g = api->tunable_groups(h)) {
     try {
       groups = Json::parse(g);

@@ -15,6 +15,7 @@
 #include "cicada/numerics/fuzzy_means.hpp"
 #include "cicada/runtime/csv.hpp"
 #include "cicada/runtime/plots.hpp"
+#include "cicada/runtime/whole_number.hpp"
 #include "config/config_access.hpp"
 #include "tasks/task_support.hpp"
 
@@ -45,6 +46,20 @@ std::vector<int> Columns(const JsonDocument& doc, const std::string& ptr, const 
       cols.push_back(static_cast<int>(it - t.header.begin()));
   }
   return cols;
+}
+
+// An input column that holds one value gives the network an empty input box, which no model file
+// may hold (rbf_network.cpp): it carries nothing to fit, so it is refused by name.
+void RefuseConstantInputs(const JsonDocument& doc, const CsvTable& t, const std::vector<int>& cols,
+                          std::vector<Diagnostic>& errs) {
+  for (size_t i = 0; i < cols.size() && !t.rows.empty(); ++i) {
+    bool constant = true;
+    for (const auto& row : t.rows) constant = constant && row[cols[i]] == t.rows.front()[cols[i]];
+    if (constant)
+      errs.push_back(doc.At("/task/inputs/" + std::to_string(i), "input column '" + t.header[cols[i]] +
+                                                                    "' holds one value in every row: it carries nothing "
+                                                                    "for the network to fit; drop it from task.inputs"));
+  }
 }
 
 Eigen::MatrixXd Take(const CsvTable& t, const std::vector<int>& cols) {
@@ -93,14 +108,18 @@ FitSpec ParseFit(const JsonDocument& doc, const RunOptions& ro) {
   f.input_columns = Columns(doc, "/task/inputs", task.value("inputs", Json()), table, f.data, errs);
   f.output_columns = Columns(doc, "/task/outputs", task.value("outputs", Json()), table, f.data, errs);
   for (int c : f.input_columns) f.input_names.push_back(table.header[c]);
+  RefuseConstantInputs(doc, table, f.input_columns, errs);
   for (int c : f.output_columns) f.output_names.push_back(table.header[c]);
   const Json* given_range = ConfigAccess::Find(task, "s_range");
   const Json range = given_range ? *given_range : Json::array({4, 50});
-  if (!range.is_array() || range.size() != 2 || !range[0].is_number_integer() || !range[1].is_number_integer() ||
-      range[0].get<int>() < 2 || range[1].get<int>() < range[0].get<int>())
-    errs.push_back(doc.At("/task/s_range", "s_range is [s_min, s_max] with 2 <= s_min <= s_max"));
+  const WholeNumber s_min = range.is_array() && range.size() == 2 ? ReadWhole(range[0], 2, 1000000) : WholeNumber();
+  const WholeNumber s_max = range.is_array() && range.size() == 2 ? ReadWhole(range[1], 2, 1000000) : WholeNumber();
+  if (s_min.verdict != WholeNumber::Verdict::kWhole || s_max.verdict != WholeNumber::Verdict::kWhole ||
+      s_max.value < s_min.value)
+    errs.push_back(doc.At("/task/s_range", "s_range is [s_min, s_max], whole numbers with 2 <= s_min <= s_max <= 1000000, got " +
+                                               (range.is_array() && range.size() <= 4 ? range.dump() : Quoted(range))));
   else
-    f.options.s_min = range[0].get<int>(), f.options.s_max = range[1].get<int>();
+    f.options.s_min = static_cast<int>(s_min.value), f.options.s_max = static_cast<int>(s_max.value);
   const Json& split = ca.Object("/task", task, "split");
   for (auto k = split.begin(); k != split.end(); ++k)
     if (std::find(kSplitKeys.begin(), kSplitKeys.end(), k.key()) == kSplitKeys.end())
@@ -116,14 +135,12 @@ FitSpec ParseFit(const JsonDocument& doc, const RunOptions& ro) {
   if (errs.size() == before_mode && mode != "shuffled" && mode != "contiguous")
     errs.push_back(doc.At("/task/split/mode", "split mode is \"shuffled\" or \"contiguous\""));
   f.options.split = mode == "contiguous" ? numerics::SplitMode::Contiguous : numerics::SplitMode::Shuffled;
-  const int64_t seed = ca.Integer("/task/split", split, "seed", 1);
-  if (seed < 0) errs.push_back(doc.At("/task/split/seed", "task.split.seed must be a non-negative whole number"));
-  f.options.seed = static_cast<uint64_t>(std::max<int64_t>(seed, 0));
+  f.options.seed = ca.UnsignedWhole("/task/split", split, "seed", 1);
   const size_t before_metric = errs.size();
   std::string metric = ca.String("/task", task, "metric", "rmse");
   if (errs.size() == before_metric && metric != "rmse" && metric != "mae") errs.push_back(doc.At("/task/metric", "metric is \"rmse\" or \"mae\""));
   f.options.metric = metric == "mae" ? numerics::SelectionMetric::Mae : numerics::SelectionMetric::Rmse;
-  const int64_t threads = ca.Integer("/task", task, "threads", 1);
+  const int64_t threads = ca.Whole("/task", task, "threads", 0, 1 << 20, 1, " (0 = every core)");
   f.options.threads = WorkerThreads(ro.threads ? *ro.threads : threads, ro.threads ? "--threads" : "task.threads");
   if (!errs.empty()) throw ConfigError(errs);
   f.x = Take(table, f.input_columns);
