@@ -94,7 +94,7 @@ TEST_CASE("table: bad files are refused naming file, row and column") {
   CHECK(ReadError("t,a\n0,1,2\n") == "FILE:2: expected 2 columns (as the header), found 3");
   CHECK(ReadError("") == "FILE: empty file, expected a header row");
   CHECK(ReadError("t,a\n0,nan\n").find("column 2 ('a'): not a finite number") != std::string::npos);
-  CHECK_THROWS_WITH_AS(ReadNumericTable("/nonexistent/x.csv"), "/nonexistent/x.csv: cannot read the file",
+  CHECK_THROWS_WITH_AS(ReadNumericTable("/nonexistent/x.csv"), "/nonexistent/x.csv: no such file",
                        std::invalid_argument);
   CHECK(PlayerError("t,a\n0,1\n1,2\n1,3\n", {"a"}) ==
         "FILE:4: column 1 ('t'): time 1.000000 does not increase (previous row has 1.000000)");

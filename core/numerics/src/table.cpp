@@ -1,4 +1,5 @@
 #include "cicada/numerics/table.hpp"
+#include "cicada/numerics/input_path.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -76,6 +77,8 @@ int NumericTable::Find(const std::string& name) const {
 }
 
 NumericTable ReadNumericTable(const std::string& path) {
+  const std::string why = UnreadableReason(path);
+  if (!why.empty()) throw std::invalid_argument(path + ": " + why);
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot read the file");
   NumericTable t;

@@ -20,6 +20,8 @@ inline cicada::numerics::RbfNetwork LoadModelFile(const std::string& param, cons
   std::string where = "parameter '" + param + "' = '" + path + "'";
   if (std::filesystem::path(path).is_relative())
     where += " (" + std::filesystem::absolute(path, ec).lexically_normal().string() + ")";
+  if (std::filesystem::is_directory(path, ec))
+    throw std::invalid_argument(where + ": is a folder, not a model file");
   if (!std::filesystem::is_regular_file(path, ec))
     throw std::invalid_argument(where + ": no such model file (relative paths are taken from the working directory)");
   cicada::numerics::RbfNetwork net;

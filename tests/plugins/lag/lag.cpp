@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>
+#include <string>
 
 #include <cicada/plugin.hpp>
 
@@ -22,9 +23,13 @@ class Lag : public cicada::Plant {
     s.Real("fail_at", &Lag::fail_at_, -1.0).Doc("update throws at the first t >= fail_at (when >= 0)");
     s.Real("nan_at", &Lag::nan_at_, -1.0).Doc("the output is NaN from t >= nan_at on (when >= 0)");
     s.Real("dt", &Lag::dt_, 1.0).Bounds(1e-6, 1e6);
+    s.String("refuse_with", &Lag::refuse_with_, "").Doc("configure fails with this message (when not empty)");
     s.SampleTime("dt");
     s.Input("u");
     s.Output("y").DependsOn({}).SafeRange(-1e3, 1e3);
+  }
+  void DoConfigure() override {
+    if (!refuse_with_.empty()) throw std::runtime_error(refuse_with_);
   }
   void DoInit(double, double*) override { y_ = y0_; }
   void DoOutput(double t, const double*, const double*, double* y) override {
@@ -38,6 +43,7 @@ class Lag : public cicada::Plant {
  private:
   double a_ = 0.5, b_ = 1, y0_ = 0, fail_at_ = -1, nan_at_ = -1, dt_ = 1;
   double y_ = 0;
+  std::string refuse_with_;
 };
 
 extern "C" CICADA_EXPORT cicada_status cicada_plugin_entry(const cicada_host_info* host, cicada_plugin_info* info) {

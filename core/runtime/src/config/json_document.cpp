@@ -1,4 +1,5 @@
 #include "cicada/runtime/json_document.hpp"
+#include "cicada/numerics/input_path.hpp"
 
 #include <deque>
 #include <fstream>
@@ -217,6 +218,8 @@ JsonDocument JsonDocument::Parse(const std::string& text, const std::string& nam
 }
 
 JsonDocument JsonDocument::Load(const std::string& path) {
+  const std::string why = numerics::UnreadableReason(path);
+  if (!why.empty()) throw ConfigError({Diagnostic{path, 0, 0, why}});
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError({Diagnostic{path, 0, 0, "cannot read the file"}});
   std::ostringstream ss;

@@ -1,5 +1,7 @@
 #include "graph/model_service.hpp"
 
+#include "cicada/runtime/message_text.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -26,12 +28,12 @@ ModelService::ModelService(const PlannedModel& m) : plan_(m), api_(m.factory->ap
   const std::string params = m.params.dump();
   int32_t ni = 0, no = 0;
   if (api_->configure(handle_, params.c_str()) < 0) {
-    const std::string why = api_->last_error(handle_);
+    const std::string why = PluginMessage(api_->last_error(handle_));
     api_->destroy(handle_);
     throw std::runtime_error(who + " refuses its parameters: " + why);
   }
   if (api_->model_sizes(handle_, &ni, &no) < 0) {
-    const std::string why = api_->last_error(handle_);
+    const std::string why = PluginMessage(api_->last_error(handle_));
     api_->destroy(handle_);
     throw std::runtime_error(who + ": model_sizes failed: " + why);
   }
@@ -79,7 +81,7 @@ cicada_status ModelService::Init(double t0) {
   return s;
 }
 
-std::string ModelService::message() const { return error_.empty() ? api_->last_error(handle_) : error_; }
+std::string ModelService::message() const { return error_.empty() ? PluginMessage(api_->last_error(handle_)) : error_; }
 
 cicada_status ModelService::Fail(std::string message) {
   error_ = std::move(message);

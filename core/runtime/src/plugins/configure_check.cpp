@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "cicada/runtime/message_text.hpp"
 #include "graph/model_service.hpp"
 
 namespace cicada::runtime {
@@ -24,7 +25,7 @@ void CheckBlocksConfigure(const JsonDocument& doc, const Plan& plan, const std::
       errors.push_back(doc.At(at, prefix + ": create failed"));
       continue;
     }
-    if (api->configure(h, params.c_str()) < 0) errors.push_back(doc.At(at, prefix + " refuses its parameters: " + api->last_error(h)));
+    if (api->configure(h, params.c_str()) < 0) errors.push_back(doc.At(at, prefix + " refuses its parameters: " + PluginMessage(api->last_error(h))));
     else if (!b.models.empty()) CheckModels(doc, b, api, h, at, prefix, errors);
     api->destroy(h);
   }
@@ -60,7 +61,7 @@ void CheckModels(const JsonDocument& doc, const PlannedBlock& b, const cicada_bl
     return;
   }
   if (api->bind_models(h, static_cast<int32_t>(refs.size()), refs.data()) < 0)
-    errors.push_back(doc.At(PointerJoin(at, "models"), prefix + " refuses its models: " + api->last_error(h)));
+    errors.push_back(doc.At(PointerJoin(at, "models"), prefix + " refuses its models: " + PluginMessage(api->last_error(h))));
 }
 
 void CheckOptimizerConfigure(const JsonDocument& doc, const std::string& pointer, const OptimizerFactory& factory,
@@ -74,7 +75,7 @@ void CheckOptimizerConfigure(const JsonDocument& doc, const std::string& pointer
     return;
   }
   const std::string p = params.dump();
-  if (api->configure(h, p.c_str()) < 0) errors.push_back(doc.At(pointer, prefix + " refuses its parameters: " + api->last_error(h)));
+  if (api->configure(h, p.c_str()) < 0) errors.push_back(doc.At(pointer, prefix + " refuses its parameters: " + PluginMessage(api->last_error(h))));
   api->destroy(h);
 }
 

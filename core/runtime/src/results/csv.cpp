@@ -1,4 +1,5 @@
 #include "cicada/runtime/csv.hpp"
+#include "cicada/numerics/input_path.hpp"
 
 #include <cstdlib>
 #include <fstream>
@@ -15,6 +16,8 @@ std::vector<double> CsvTable::Column(size_t c) const {
 }
 
 CsvTable ReadCsv(const std::string& path) {
+  const std::string why = numerics::UnreadableReason(path);
+  if (!why.empty()) throw ConfigError({Diagnostic{path, 0, 0, why}});
   std::ifstream in(path);
   if (!in) throw ConfigError({Diagnostic{path, 0, 0, "cannot read the file"}});
   CsvTable t;

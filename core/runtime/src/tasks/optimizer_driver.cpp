@@ -1,4 +1,5 @@
 #include "cicada/runtime/optimizer_driver.hpp"
+#include "cicada/runtime/message_text.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -25,7 +26,7 @@ struct OptimizerHandle {
     if (h) api->destroy(h);
   }
   std::string Error(const char* what) const {
-    return std::string("optimizer '") + api->name + "': " + what + ": " + api->last_error(h);
+    return std::string("optimizer '") + api->name + "': " + what + ": " + PluginMessage(api->last_error(h));
   }
 };
 
