@@ -1,8 +1,10 @@
 #include "cicada/numerics/feeder_data.hpp"
+#include "cicada/numerics/input_path.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -21,16 +23,19 @@ std::string Trim(const std::string& s) {
 class Table {
  public:
   Table(const std::string& path, bool optional) : path_(path) {
+    const std::string why = UnreadableReason(path);
+    if (why == "no such file" && optional) return;
+    if (!why.empty()) throw FeederDataError(path + ": " + why);
     std::ifstream in(path);
-    if (!in) {
-      if (optional) return;
-      throw FeederDataError(path + ": cannot open the file");
-    }
+    if (!in) throw FeederDataError(path + ": cannot open the file");
     present_ = true;
     std::string line;
     int n = 0;
     while (std::getline(in, line)) {
       ++n;
+      // A UTF-8 byte-order mark (spreadsheets write one) is not part of the first column's name,
+      // as ReadCsv takes it too.
+      if (n == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
       if (Trim(line).empty()) continue;
       if (line.find('"') != std::string::npos) Fail({path, n}, "quoted fields are not supported");
       std::vector<std::string> f;
@@ -83,6 +88,22 @@ class Table {
   std::vector<std::string> header_;
   std::vector<std::vector<std::string>> rows_;
   std::vector<int> lines_;
+};
+
+// Rows keyed by a name or number (regulators, capacitors, PVs, scenarios): a second row with the
+// same key is refused as a second bus row is, naming both lines; the later row would otherwise win
+// or count twice without a word.
+class Unique {
+ public:
+  explicit Unique(std::string what) : what_(std::move(what)) {}
+  void Add(const Where& w, const std::string& key) {
+    auto [it, fresh] = first_.emplace(key, w.line);
+    if (!fresh) Fail(w, what_ + " '" + key + "' listed twice (first at line " + std::to_string(it->second) + ")");
+  }
+
+ private:
+  std::string what_;
+  std::map<std::string, int> first_;
 };
 
 int NeedBus(const FeederData& d, const Table& t, size_t r, const std::string& col, const std::string& what) {
@@ -140,10 +161,12 @@ void ReadBranches(FeederData& d, const Table& t) {
 }
 
 void ReadRegulators(FeederData& d, const Table& t) {
+  Unique seen("regulator");
   for (size_t r = 0; r < t.size(); ++r) {
     Regulator g;
     g.name = t.Text(r, "name");
     g.where = t.At(r);
+    seen.Add(g.where, g.name);
     auto it = std::find_if(d.branches.begin(), d.branches.end(), [&](const Branch& b) {
       return b.name == g.name && b.element == Element::Regulator;
     });
@@ -159,10 +182,12 @@ void ReadRegulators(FeederData& d, const Table& t) {
 }
 
 void ReadCapacitors(FeederData& d, const Table& t) {
+  Unique seen("capacitor");
   for (size_t r = 0; r < t.size(); ++r) {
     Capacitor c;
     c.name = t.Text(r, "name");
     c.where = t.At(r);
+    seen.Add(c.where, c.name);
     c.bus = NeedBus(d, t, r, "bus", "capacitor " + c.name);
     c.q_rated = t.Number(r, "q_pu_rated");
     d.capacitors.push_back(c);
@@ -170,10 +195,12 @@ void ReadCapacitors(FeederData& d, const Table& t) {
 }
 
 void ReadPvs(FeederData& d, const Table& t) {
+  Unique seen("PV");
   for (size_t r = 0; r < t.size(); ++r) {
     Pv p;
     p.where = t.At(r);
     p.number = t.Integer(r, "pv");
+    seen.Add(p.where, std::to_string(p.number));
     p.bus = NeedBus(d, t, r, "bus", "PV " + std::to_string(p.number));
     p.table1_bus = t.Text(r, "table1_bus");
     p.capacity = t.Number(r, "capacity_kw") / (1000.0 * d.s_base_mva);
@@ -193,10 +220,12 @@ double Fraction(const Table& t, size_t r, const std::string& col, double hi) {
 }
 
 void ReadScenarios(FeederData& d, const Table& t) {
+  Unique seen("scenario");
   for (size_t r = 0; r < t.size(); ++r) {
     Scenario s;
     s.where = t.At(r);
     s.number = t.Integer(r, "scenario");
+    seen.Add(s.where, std::to_string(s.number));
     s.slack_v = t.Number(r, "slack_v_pu");
     if (s.slack_v < 0.5 || s.slack_v > 1.5) Fail(s.where, "slack_v_pu outside [0.5, 1.5]");
     for (const std::string& z : d.ZoneNames()) {

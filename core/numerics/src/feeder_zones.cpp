@@ -2,12 +2,42 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <stdexcept>
 
 namespace cicada::numerics {
 
 using feeder::FeederData;
+
+namespace {
+
+std::string Pu(Complex z) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.6g%+.6gj pu", z.real(), z.imag());
+  return text;
+}
+
+// What makes a radial flow diverge is nearly always one row: a load too heavy or a branch too
+// long for the feeder to carry. Name the largest of each, with their lines, so the user can look.
+std::string LargestRows(const FeederData& d) {
+  std::string text;
+  const auto load = std::max_element(d.buses.begin(), d.buses.end(), [](const feeder::Bus& a, const feeder::Bus& b) {
+    return std::abs(a.load) < std::abs(b.load);
+  });
+  if (load != d.buses.end())
+    text += "the largest load is bus '" + load->name + "' (" + load->where.Str() + ", " + Pu(load->load) + ")";
+  const auto z = std::max_element(d.branches.begin(), d.branches.end(), [](const feeder::Branch& a,
+                                                                            const feeder::Branch& b) {
+    return std::abs(a.z) < std::abs(b.z);
+  });
+  if (z != d.branches.end())
+    text += std::string(text.empty() ? "" : "; ") + "the largest impedance is branch '" + z->name + "' (" +
+            z->where.Str() + ", " + Pu(z->z) + ")";
+  return text;
+}
+
+}  // namespace
 
 std::vector<double> VoltageSensitivity(const FeederData& d, const RadialNetwork& net, double dq) {
   const int n = net.bus_count;
@@ -16,7 +46,9 @@ std::vector<double> VoltageSensitivity(const FeederData& d, const RadialNetwork&
   for (int i = 0; i < n; ++i) s[i] = d.buses[i].load;
   for (const auto& c : d.capacitors) y[c.bus] += Complex(0, c.q_rated);
   const auto& base = pf.Solve(1.0, s, y);
-  if (base.status != FlowStatus::Converged) throw std::runtime_error("zones: the base power flow did not converge");
+  if (base.status != FlowStatus::Converged)
+    throw std::runtime_error(std::string("zones: the base power flow (every load, capacitors on) ") + ToString(base.status) +
+                             " after " + std::to_string(base.iterations) + " sweeps: " + LargestRows(d));
   std::vector<double> v0(n);
   for (int i = 0; i < n; ++i) v0[i] = std::abs(base.v[i]);
   std::vector<double> sens(static_cast<size_t>(n) * n, 0.0);

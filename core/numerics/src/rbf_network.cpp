@@ -1,6 +1,7 @@
 #include "cicada/numerics/rbf_network.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -205,6 +206,24 @@ int IntegerMember(const json& j, const char* key, int lo, int hi) {
   return static_cast<int>(v.get<uint64_t>());
 }
 
+std::string Shown(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.10g", v);
+  return text;
+}
+
+// The input box the network normalises by: finite, and min < max in every input (an empty or
+// inverted box divides by nothing or mirrors the inputs; asfm_model refuses the same).
+void CheckInputBox(const InputScaling& s) {
+  for (Eigen::Index i = 0; i < s.min.size(); ++i) {
+    const std::string at = "[" + std::to_string(i) + "]";
+    if (!std::isfinite(s.min[i]) || !std::isfinite(s.max[i]))
+      Refuse("input_min" + at + " and input_max" + at + " must be finite (a number past 1.8e308 reads as infinity)");
+    if (!(s.min[i] < s.max[i]))
+      Refuse("input_min" + at + " = " + Shown(s.min[i]) + " must be below input_max" + at + " = " + Shown(s.max[i]));
+  }
+}
+
 }  // namespace
 
 RbfNetwork RbfNetwork::FromJson(const std::string& text) {
@@ -225,6 +244,7 @@ RbfNetwork RbfNetwork::FromJson(const std::string& text) {
   InputScaling s;
   s.min = VectorFromJson(j["input_min"], "input_min");
   s.max = VectorFromJson(j["input_max"], "input_max");
+  CheckInputBox(s);
   const int m = IntegerMember(j, "outputs", 1, std::numeric_limits<int>::max());
   Matrix centres = MatrixFromJson<Matrix>(j["centres"], s.min.size(), "centres");
   // Without a centre nothing in the file bounds the sizes (and no fit writes such a network).

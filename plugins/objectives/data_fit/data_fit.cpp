@@ -5,6 +5,7 @@
 // it with objective {"signal": "<block>.J"}. docs/data-fit.md.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -55,10 +56,16 @@ class DataFit : public cicada::Objective {
       time_.push_back(row[tc]);
       for (int c : ci) data_.push_back(row[c]);
     }
+    lines_ = t.table.lines;
     w_ = Weights(t.columns);
+    grid_checked_ = false;
   }
 
-  void DoInit(double, double*) override { DoReset(); }
+  void DoInit(double t0, double*) override {
+    if (!grid_checked_) WarnOffGrid(t0);
+    grid_checked_ = true;
+    DoReset();
+  }
   void DoReset() override {
     next_ = 0;
     sum_ = 0;
@@ -86,6 +93,51 @@ class DataFit : public cicada::Objective {
     ++*next;
   }
 
+  // Rows no sample hit t0 + k * sample_time reaches are never compared: when that is most of them,
+  // the data's time unit is likely not the simulation's (minutes against days, say). Said once per
+  // instance, at its first init, when t0 is known.
+  void WarnOffGrid(double t0) const {
+    size_t on_grid = 0;
+    for (double tk : time_) {
+      const double k = std::round((tk - t0) / sample_time_);
+      on_grid += k >= 0 && std::fabs(t0 + k * sample_time_ - tk) <= tolerance_;
+    }
+    if (time_.empty() || 2 * on_grid >= time_.size()) return;
+    Log(CICADA_LOG_WARNING,
+        "only " + std::to_string(on_grid) + " of " + std::to_string(time_.size()) + " rows of " + file_ +
+            " have a time on this block's sample grid (t0 + k * sample_time, t0 = " + Number(t0) +
+            ", sample_time = " + Number(sample_time_) + ", both in the simulation's time unit; data times " +
+            Number(time_.front()) + " to " + Number(time_.back()) + " in the file's): the others are never compared. "
+            "Are the data's times in another unit than the simulation's?");
+  }
+
+  static std::string Number(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.10g", v);
+    return text;
+  }
+
+  // A column that (nearly) holds one value, or whose spread does not fit a double, cannot be
+  // normalised: its weight would be ~1e27 or exactly 0, silently. Refused by name.
+  void CheckScalable(const std::string& col, size_t i, double lo, double hi) const {
+    const size_t n = time_.size();
+    size_t biggest = 0;
+    for (size_t k = 0; k < n; ++k)
+      if (std::fabs(data_[k * n_signals_ + i]) > std::fabs(data_[biggest * n_signals_ + i])) biggest = k;
+    const double big = std::fabs(data_[biggest * n_signals_ + i]);
+    const std::string what = "normalisation = " + normalisation_ + ": column '" + col + "' of " + file_;
+    if (big > kLargestScalable)
+      throw std::invalid_argument(what + " holds " + Number(data_[biggest * n_signals_ + i]) + " (line " +
+                                  std::to_string(lines_[biggest]) + "): beyond 1e150 its square leaves the double "
+                                  "range and the column's weight becomes 0; rescale the column (a physical "
+                                  "quantity in sensible units never reaches that), or use weights");
+    if (!(hi - lo > kRelativeSpread * big))
+      throw std::invalid_argument(what + (hi == lo ? " is constant (" + Number(lo) + ")"
+                                                   : " varies by " + Number(hi - lo) + ", less than 1e-9 of its "
+                                                     "magnitude " + Number(big)) +
+                                  ", so it cannot be normalised (use weights)");
+  }
+
   std::vector<double> Weights(const std::vector<std::string>& cols) const {
     std::vector<double> w(n_signals_, 1.0);
     if (normalisation_ == "weights") return weights_;
@@ -98,15 +150,18 @@ class DataFit : public cicada::Objective {
         lo = std::min(lo, v), hi = std::max(hi, v), mean += v / n;
       }
       for (size_t k = 0; k < n; ++k) var += (data_[k * n_signals_ + i] - mean) * (data_[k * n_signals_ + i] - mean) / n;
+      CheckScalable(cols[i], static_cast<size_t>(i), lo, hi);
       const double scale = normalisation_ == "range" ? (hi - lo) * (hi - lo) : var;
-      if (!(scale > 0))
-        throw std::invalid_argument("normalisation = " + normalisation_ + ": column '" + cols[i] + "' of " + file_ +
-                                    " is constant, so it cannot be normalised (use weights)");
       w[i] = 1.0 / scale;
     }
     return w;
   }
 
+  static constexpr double kLargestScalable = 1e150;  // its square, 1e300, still a double
+  static constexpr double kRelativeSpread = 1e-9;    // the digits a data file holds, about
+
+  std::vector<int> lines_;  // file line of each row
+  bool grid_checked_ = false;
   std::string file_, time_column_, columns_text_, normalisation_;
   int n_signals_ = 1;
   std::vector<double> weights_, w_;
