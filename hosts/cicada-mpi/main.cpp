@@ -10,6 +10,7 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <string>
 
 #include "cicada/runtime/distribution.hpp"
 #include "cicada/runtime/experiment.hpp"
@@ -91,10 +92,27 @@ int RunRoot(const Experiment& e, RunCommand& rc, Distribution& d) {
   return status;
 }
 
+// `cicada-mpi validate` (or new, plugins, describe, simulate-plant): cicada's commands, which
+// need no MPI job. Said by name, with the command that does it, instead of CLI11's "The following
+// argument was not expected". Every rank decides alike from its own argv; only rank 0 prints.
+int OtherHostsCommand(int argc, char** argv, bool root) {
+  static const char* const kCicadaOnly[] = {"validate", "new", "plugins", "describe", "simulate-plant"};
+  if (argc < 2) return 0;
+  for (const char* command : kCicadaOnly)
+    if (std::string(argv[1]) == command) {
+      if (root)
+        std::cerr << "error: '" << command << "' is a command of cicada, not of cicada-mpi (which only runs: "
+                  << "cicada-mpi run CONFIG ...); use: cicada " << command << " ...\n";
+      return kBadInput;
+    }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   MpiSession mpi(argc, argv);
+  if (const int status = OtherHostsCommand(argc, argv, MpiTransport().rank() == 0)) return status;
   InstallStopHandlers();  // mpirun passes SIGINT / SIGTERM on; rank 0 stops between batches
   MpiTransport transport;
   Distribution d(transport);

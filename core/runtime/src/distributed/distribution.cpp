@@ -20,6 +20,11 @@ namespace cicada::runtime {
 
 namespace {
 
+// After a stop while a rank's answer is due: a stop from outside (Ctrl-C, scancel) and mpirun's
+// SIGTERM after a rank died look alike here; mpirun names a dead rank itself.
+constexpr const char* kStopNote =
+    "stopped, nothing written (if a rank died, mpirun names it; otherwise the job was stopped from outside)";
+
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -121,8 +126,8 @@ std::string Distribution::Await(int r) {
   try {
     return t_.Receive(r);
   } catch (const Interrupted& e) {  // mpirun's SIGTERM after a rank died, or the user's signal
-    std::fprintf(stderr, "error: stopped while waiting for %s (%s); a rank that died is named by mpirun\n",
-                 Name(r).c_str(), e.what());
+    // Rank 0 cannot tell a signal from the user from mpirun's after a death, so it claims neither.
+    std::fprintf(stderr, "error: %s while waiting for %s; %s\n", e.what(), Name(r).c_str(), kStopNote);
     throw;
   }
 }
@@ -326,7 +331,8 @@ void Distribution::StopSpreading(HandOut& h, const std::vector<std::pair<int, in
   }
   for (int r = 1; r < size(); ++r)
     if (due[r].second > due[r].first) {
-      std::fprintf(stderr, "error: stopped while waiting for %s; a rank that died is named by mpirun\n", Name(r).c_str());
+      std::fprintf(stderr, "error: %s while waiting for %s; %s\n", Interrupted(StopSignal()).what(), Name(r).c_str(),
+                   kStopNote);
       break;
     }
   throw Interrupted(StopSignal());
