@@ -12,6 +12,7 @@ import socket
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 CLI = os.environ.get("CICADA_CLI", "")
@@ -172,6 +173,46 @@ class TestFaults(MpiCase):
                 # mpirun's own report: "process rank 1 with PID ... on node HOST exited on signal 9 (Killed)"
                 self.assertRegex(r.stderr, r"rank 1 .*on node \S+ exited on signal 9")
                 self.assert_no_results(out)
+
+
+class TestStopsAndCommands(MpiCase):
+    """Issue 22, class 10: a stop from outside exits 128 + signal without blaming a rank, and
+    cicada's other commands are named as cicada's."""
+
+    def test_other_commands_are_cicadas(self):
+        config = self.write_config(SPHERE)
+        for args in (["validate", config], ["new", "plant", "x"], ["plugins"]):
+            with self.subTest(command=args[0]):
+                r = mpirun(2, args)
+                self.assertEqual(r.returncode, 2, r.stderr)
+                says = f"error: '{args[0]}' is a command of cicada, not of cicada-mpi"
+                self.assertEqual(r.stderr.count(says), 1, r.stderr)  # rank 0 alone says it
+                self.assertIn(f"use: cicada {args[0]}", r.stderr)
+
+    def test_signal_exits_128_plus_signal_without_blaming_a_rank(self):
+        long_tune = json.loads(json.dumps(SPHERE))
+        long_tune["task"]["optimizer"]["params"]["generations"] = 10**7
+        long_tune["task"]["max_evaluations"] = 10**9
+        long_tune["task"]["best_signals"] = False
+        config, out = self.write_config(long_tune), os.path.join(self.tmp, "out")
+        # mpirun (Open MPI 4.1) ends the job with SIGTERM to every rank on either signal and exits 1
+        # itself whatever rank 0 returned (143, as cicada): its status is only checked to be non-zero.
+        for signal in (15, 2):
+            with self.subTest(signal=signal):
+                p = subprocess.Popen([MPIEXEC] + MPI_FLAGS + ["-n", "2", MPI_HOST, "run", config, "--out", out, "--quiet"],
+                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                # Running once rank 0's staging folder is there: the stop then lands inside the task.
+                while p.poll() is None and not any(".partial-" in n for n in os.listdir(self.tmp)):
+                    time.sleep(0.01)
+                p.send_signal(signal)
+                _, err = p.communicate(timeout=TIMEOUT)
+                self.assertNotEqual(p.returncode, 0, err)
+                self.assertIn("interrupted by SIGTERM: stopped, nothing written", err)
+                for blame in ("died", "exited on signal", "killed"):
+                    self.assertNotIn(blame, err)
+                # The checkpoint stays for --resume; no results, no staging folder.
+                left = [n for n in os.listdir(self.tmp) if n != "mpi_sphere.json" and not n.endswith(".checkpoint")]
+                self.assertEqual(left, [], "a folder was left")
 
 
 class TestStartUpCheck(MpiCase):

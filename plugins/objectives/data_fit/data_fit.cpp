@@ -5,6 +5,7 @@
 // it with objective {"signal": "<block>.J"}. docs/data-fit.md.
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -13,6 +14,7 @@
 #include <cicada/plugin.hpp>
 
 #include "cicada/numerics/table.hpp"
+#include "shared_fit_data.hpp"
 
 namespace num = cicada::numerics;
 
@@ -44,20 +46,23 @@ class DataFit : public cicada::Objective {
   }
 
   void DoConfigure() override {
-    const num::TableColumns t = num::ReadTableColumns(file_, time_column_, columns_text_, n_signals_, "n_signals");
-    // The player checks what we need too: the columns exist, the time increases (file, row, column).
-    num::TablePlayer(t.table, t.time, t.columns, num::Interpolation::kZeroOrderHold, false);
-    time_.clear();
-    data_.clear();
-    const int tc = t.table.Find(t.time);
-    std::vector<int> ci;
-    for (auto& c : t.columns) ci.push_back(t.table.Find(c));
-    for (auto& row : t.table.rows) {
-      time_.push_back(row[tc]);
-      for (int c : ci) data_.push_back(row[c]);
-    }
-    lines_ = t.table.lines;
-    w_ = Weights(t.columns);
+    shared_ = SharedFitData(FitDataKey(file_, time_column_, columns_text_, n_signals_), [&] {
+      const num::TableColumns t = num::ReadTableColumns(file_, time_column_, columns_text_, n_signals_, "n_signals");
+      // The player checks what we need too: the columns exist, the time increases (file, row, column).
+      num::TablePlayer(t.table, t.time, t.columns, num::Interpolation::kZeroOrderHold, false);
+      FitData d;
+      const int tc = t.table.Find(t.time);
+      std::vector<int> ci;
+      for (auto& c : t.columns) ci.push_back(t.table.Find(c));
+      for (auto& row : t.table.rows) {
+        d.time.push_back(row[tc]);
+        for (int c : ci) d.data.push_back(row[c]);
+      }
+      d.lines = t.table.lines;
+      d.columns = t.columns;
+      return d;
+    });
+    w_ = Weights(shared_->columns);
     grid_checked_ = false;
   }
 
@@ -85,9 +90,9 @@ class DataFit : public cicada::Objective {
  private:
   // Skips rows before t, and adds row k's weighted squared error when t matches its time stamp.
   void Match(double t, const double* u, size_t* next, double* sum, long* rows) const {
-    while (*next < time_.size() && time_[*next] < t - tolerance_) ++*next;
-    if (*next >= time_.size() || std::fabs(time_[*next] - t) > tolerance_) return;
-    const double* d = data_.data() + *next * n_signals_;
+    while (*next < shared_->time.size() && shared_->time[*next] < t - tolerance_) ++*next;
+    if (*next >= shared_->time.size() || std::fabs(shared_->time[*next] - t) > tolerance_) return;
+    const double* d = shared_->data.data() + *next * n_signals_;
     for (int i = 0; i < n_signals_; ++i) *sum += w_[i] * (d[i] - u[i]) * (d[i] - u[i]);
     ++*rows;
     ++*next;
@@ -98,16 +103,17 @@ class DataFit : public cicada::Objective {
   // instance, at its first init, when t0 is known.
   void WarnOffGrid(double t0) const {
     size_t on_grid = 0;
-    for (double tk : time_) {
+    for (double tk : shared_->time) {
       const double k = std::round((tk - t0) / sample_time_);
       on_grid += k >= 0 && std::fabs(t0 + k * sample_time_ - tk) <= tolerance_;
     }
-    if (time_.empty() || 2 * on_grid >= time_.size()) return;
+    if (shared_->time.empty() || 2 * on_grid >= shared_->time.size()) return;
     Log(CICADA_LOG_WARNING,
-        "only " + std::to_string(on_grid) + " of " + std::to_string(time_.size()) + " rows of " + file_ +
+        "only " + std::to_string(on_grid) + " of " + std::to_string(shared_->time.size()) + " rows of " + file_ +
             " have a time on this block's sample grid (t0 + k * sample_time, t0 = " + Number(t0) +
             ", sample_time = " + Number(sample_time_) + ", both in the simulation's time unit; data times " +
-            Number(time_.front()) + " to " + Number(time_.back()) + " in the file's): the others are never compared. "
+            Number(shared_->time.front()) + " to " + Number(shared_->time.back()) +
+            " in the file's): the others are never compared. "
             "Are the data's times in another unit than the simulation's?");
   }
 
@@ -120,15 +126,15 @@ class DataFit : public cicada::Objective {
   // A column that (nearly) holds one value, or whose spread does not fit a double, cannot be
   // normalised: its weight would be ~1e27 or exactly 0, silently. Refused by name.
   void CheckScalable(const std::string& col, size_t i, double lo, double hi) const {
-    const size_t n = time_.size();
+    const size_t n = shared_->time.size();
     size_t biggest = 0;
     for (size_t k = 0; k < n; ++k)
-      if (std::fabs(data_[k * n_signals_ + i]) > std::fabs(data_[biggest * n_signals_ + i])) biggest = k;
-    const double big = std::fabs(data_[biggest * n_signals_ + i]);
+      if (std::fabs(shared_->data[k * n_signals_ + i]) > std::fabs(shared_->data[biggest * n_signals_ + i])) biggest = k;
+    const double big = std::fabs(shared_->data[biggest * n_signals_ + i]);
     const std::string what = "normalisation = " + normalisation_ + ": column '" + col + "' of " + file_;
     if (big > kLargestScalable)
-      throw std::invalid_argument(what + " holds " + Number(data_[biggest * n_signals_ + i]) + " (line " +
-                                  std::to_string(lines_[biggest]) + "): beyond 1e150 its square leaves the double "
+      throw std::invalid_argument(what + " holds " + Number(shared_->data[biggest * n_signals_ + i]) + " (line " +
+                                  std::to_string(shared_->lines[biggest]) + "): beyond 1e150 its square leaves the double "
                                   "range and the column's weight becomes 0; rescale the column (a physical "
                                   "quantity in sensible units never reaches that), or use weights");
     if (!(hi - lo > kRelativeSpread * big))
@@ -142,14 +148,17 @@ class DataFit : public cicada::Objective {
     std::vector<double> w(n_signals_, 1.0);
     if (normalisation_ == "weights") return weights_;
     if (normalisation_ == "none") return w;
-    const size_t n = time_.size();
+    const size_t n = shared_->time.size();
     for (int i = 0; i < n_signals_; ++i) {
-      double lo = data_[i], hi = data_[i], mean = 0, var = 0;
+      double lo = shared_->data[i], hi = shared_->data[i], mean = 0, var = 0;
       for (size_t k = 0; k < n; ++k) {
-        const double v = data_[k * n_signals_ + i];
+        const double v = shared_->data[k * n_signals_ + i];
         lo = std::min(lo, v), hi = std::max(hi, v), mean += v / n;
       }
-      for (size_t k = 0; k < n; ++k) var += (data_[k * n_signals_ + i] - mean) * (data_[k * n_signals_ + i] - mean) / n;
+      for (size_t k = 0; k < n; ++k) {
+        const double e = shared_->data[k * n_signals_ + i] - mean;
+        var += e * e / n;
+      }
       CheckScalable(cols[i], static_cast<size_t>(i), lo, hi);
       const double scale = normalisation_ == "range" ? (hi - lo) * (hi - lo) : var;
       w[i] = 1.0 / scale;
@@ -160,13 +169,12 @@ class DataFit : public cicada::Objective {
   static constexpr double kLargestScalable = 1e150;  // its square, 1e300, still a double
   static constexpr double kRelativeSpread = 1e-9;    // the digits a data file holds, about
 
-  std::vector<int> lines_;  // file line of each row
   bool grid_checked_ = false;
   std::string file_, time_column_, columns_text_, normalisation_;
   int n_signals_ = 1;
   std::vector<double> weights_, w_;
   double tolerance_ = 1e-9, sample_time_ = 1.0;
-  std::vector<double> time_, data_;  // data_ row-major, n_signals_ per row
+  std::shared_ptr<const FitData> shared_;  // the file's rows, shared with the other workers
   size_t next_ = 0;                  // first row not yet passed
   double sum_ = 0;
   long rows_ = 0;

@@ -23,7 +23,8 @@ namespace {
 // After a stop while a rank's answer is due: a stop from outside (Ctrl-C, scancel) and mpirun's
 // SIGTERM after a rank died look alike here; mpirun names a dead rank itself.
 constexpr const char* kStopNote =
-    "stopped, nothing written (if a rank died, mpirun names it; otherwise the job was stopped from outside)";
+    "stopped, nothing written (mpirun names any rank that ended early; without such a line the job was "
+    "stopped from outside)";
 
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
