@@ -1,5 +1,6 @@
 // The ASM1 rates, the Takacs settler and the BSM1 plant kernel on their own: conservation per
 // process, flux bookkeeping of the settler, the published steady state, and refused layouts.
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -93,6 +94,45 @@ TEST_CASE("settler: TSS and solubles are conserved for every feed layer") {
     SettlerSolubleDerivatives(st, c, 7.5, q, dc);
     for (double v : dc) CHECK(std::fabs(v) < 1e-9);
   }
+}
+
+TEST_CASE("settler: the clarification rule above the feed layer, with a sludge blanket there") {
+  // Feed layer 6 (index 5). No bulk flow, so dtss only holds the gravity fluxes: the flux from
+  // layer j to j + 1 is recovered from the running sum of -dtss * h / 10. Above the feed layer a
+  // layer passes on its own flux while the layer below is clear (<= X_t = 3000), the smaller of
+  // the two fluxes once the layer below is in the blanket (> X_t); from the feed layer down, always
+  // the smaller.
+  TakacsSettler st;
+  st.feed_layer = 6;
+  REQUIRE(st.X_t == 3000.0);
+  const double tss[kSettlerLayers] = {3500, 200, 2000, 3000, 6000, 1000, 200, 4000, 6000, 8000};
+  const double xf = 3300;
+  double d[kSettlerLayers], vsx[kSettlerLayers];
+  SettlerTssDerivatives(st, tss, xf, SettlerFlows{0, 0, 0}, d);
+  for (int j = 0; j < kSettlerLayers; ++j) vsx[j] = st.Velocity(tss[j], xf) * tss[j];
+  enum Flux { Upper, Smaller };
+  const Flux rule[kSettlerLayers - 1] = {
+      Upper,    // 3500 over 200: the lower layer is clear, though the upper is not
+      Upper,    // 200 over 2000
+      Upper,    // 2000 over 3000 = X_t: still clear
+      Smaller,  // 3000 over 6000: the blanket, above the feed layer
+      Upper,    // 6000 over the feed layer at 1000
+      Smaller,  // the feed layer over 200: below the feed, always the smaller
+      Smaller, Smaller, Smaller};
+  // Each choice matters: the two candidate fluxes differ where it is asserted.
+  CHECK(vsx[0] > 2 * vsx[1]);
+  CHECK(vsx[2] > vsx[3] * 1.1);
+  CHECK(vsx[3] > 2 * vsx[4]);
+  CHECK(vsx[5] > 2 * vsx[6]);
+  const double h = st.height / kSettlerLayers;
+  double down = 0;
+  for (int j = 0; j + 1 < kSettlerLayers; ++j) {
+    down -= d[j] * h;  // flux from layer j to j + 1
+    const double want = rule[j] == Upper ? vsx[j] : std::min(vsx[j], vsx[j + 1]);
+    INFO("interface " << j << " -> " << j + 1);
+    CHECK(down == doctest::Approx(want).epsilon(1e-12));
+  }
+  CHECK(d[kSettlerLayers - 1] * h == doctest::Approx(down).epsilon(1e-12));  // the bottom layer keeps what arrives
 }
 
 TEST_CASE("settler: the Takacs velocity is clipped to [0, v0_max]") {

@@ -155,3 +155,54 @@ TEST_CASE("ORPF: per-bus magnitudes and per-zone VDM and losses add up to the to
   problem.Evaluate(q.data(), apc.data());
   CHECK(std::fabs(problem.zone_vdm()[0] - c1) > std::fabs(problem.zone_vdm()[3] - c4));
 }
+
+TEST_CASE("coupling weights: exact values on a hand-made asymmetric sensitivity matrix") {
+  // A six-bus tree 0 (slack) - 1 - 2 - 3 - 5 and 1 - 4. IEEE 123's sensitivities are nearly
+  // symmetric, so only an asymmetric matrix tells S_pk S_kp from S_pk^2 or S_kp^2.
+  RadialNetwork net;
+  net.bus_count = 6;
+  net.parent = {-1, 0, 1, 2, 1, 3};
+  std::vector<double> s(36, 0.0);
+  auto at = [&](int i, int j) -> double& { return s[static_cast<size_t>(i) * 6 + j]; };  // d|V_i| / dQ_j
+  at(1, 1) = 0.4, at(2, 2) = 0.9, at(3, 3) = 0.5, at(4, 4) = 2e-10, at(5, 5) = 0.4;
+  at(1, 2) = 0.3, at(2, 1) = 0.36;   // w = sqrt((0.3 / 0.9) (0.36 / 0.4)) = sqrt(0.3)
+  at(2, 3) = 0.45, at(3, 2) = -0.1;  // a negative coupling counts as none: 0
+  at(1, 4) = 1e-10, at(4, 1) = 1e-10; // bus 4 barely responds (below the 1e-9 floor): 0
+  at(3, 5) = 0.6, at(5, 3) = 0.7;    // (0.6 / 0.4) (0.7 / 0.5) = 2.1 > 1: capped at 1
+  const std::vector<WeightedEdge> e = CouplingEdges(net, s);
+  REQUIRE(e.size() == 5);
+  const int ends[5][2] = {{0, 1}, {1, 2}, {2, 3}, {1, 4}, {3, 5}};
+  const double weight[5] = {0.0, std::sqrt(0.3), 0.0, 0.0, 1.0};
+  for (int i = 0; i < 5; ++i) {
+    INFO("edge " << e[i].a << " - " << e[i].b);
+    CHECK(e[i].a == ends[i][0]);
+    CHECK(e[i].b == ends[i][1]);
+    CHECK(e[i].weight == doctest::Approx(weight[i]).epsilon(1e-15));
+  }
+}
+
+TEST_CASE("ORPF: undervoltage is penalised as the distance below v_min, summed over buses (both objectives)") {
+  // With every PV off the feeder sags to 0.951 pu (case B); v_min = 0.99 puts many buses below it
+  // and none above v_max.
+  auto d = std::make_shared<feeder::FeederData>(feeder::LoadFeeder(kData));
+  for (OrpfObjective objective : {OrpfObjective::Vdm, OrpfObjective::Rplm}) {
+    OrpfSettings s = ScenarioSettings(*d, 1, objective);
+    for (auto& [z, m] : s.load_multiplier) m = 1.0;
+    s.v_min = 0.99;
+    OrpfProblem problem(d, s);
+    std::vector<double> q(20, 0.0), apc(20, 1.0);
+    const auto& e = problem.Evaluate(q.data(), apc.data());
+    REQUIRE(e.status == FlowStatus::Converged);
+    REQUIRE(e.v_hi <= s.v_max);
+    double below = 0;
+    int buses = 0;
+    for (double m : problem.voltage_magnitudes())
+      if (m < s.v_min) below += s.v_min - m, ++buses;
+    MESSAGE(buses << " buses below " << s.v_min << " pu, summed distance " << below);
+    CHECK(buses > 10);
+    CHECK(e.violation == doctest::Approx(below).epsilon(1e-12));
+    const double objective_value = objective == OrpfObjective::Vdm ? e.vdm : e.rplm;
+    CHECK(e.fitness == doctest::Approx(objective_value + 100 * below).epsilon(1e-12));
+    CHECK(e.fitness > objective_value + 1.0);
+  }
+}

@@ -424,3 +424,142 @@ TEST_CASE("nmpc: a wrong analytic Jacobian is caught by the check and replaced b
   CHECK(GradientError(u, ref, du) > 1e-3);
   CHECK(u.counters().jacobian_mismatches == 0);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Behaviours that a one-line fault could break without the tests above noticing (issue 22,
+// class 12): the warm start's shift, the du bounds under an input scale, the terminal
+// constraint's tolerance.
+
+namespace {
+
+// A solve that ends on a plan whose moves differ from one another (loose du bounds, so none is
+// at a bound), then a failed solve (a NaN model): the plan that failure applies is the warm start.
+struct FailedAfterVariedPlan {
+  NarxModel narx;
+  nmpc_test::NanModel nan{5, 1};
+  cn::Nmpc c;
+  std::vector<double> plan;  // the converged plan, raw du
+  double u_first = 0;        // u(k) of the converged solve
+  explicit FailedAfterVariedPlan(cn::NmpcSettings s) : c(nmpc_test::NarxLayout(), s) {
+    c.SetModels({&narx});
+    WarmNarx(c);
+    const std::vector<double> ref(10, 0.3);
+    REQUIRE(c.Solve(ref.data(), &u_first).status == cn::NmpcStatus::Converged);
+    plan = c.plan();
+  }
+  cn::NmpcResult FailNext(double* u) {
+    c.SetModels({&nan});
+    const double y = 0.1;
+    c.Observe(&y);
+    const std::vector<double> ref(10, 0.3);
+    return c.Solve(ref.data(), u);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("nmpc: the warm start is the last plan shifted by one move, a zero move appended") {
+  auto s = Table17();
+  s.du_min = {-1}, s.du_max = {1};
+  FailedAfterVariedPlan f(s);
+  // The moves must differ from their neighbours, or shifted and unshifted plans look alike.
+  double spread = HUGE_VAL;
+  for (int q = 0; q + 1 < 8; ++q) spread = std::min(spread, std::abs(f.plan[q + 1] - f.plan[q]));
+  MESSAGE("converged plan: " << f.plan[0] << ", " << f.plan[1] << ", " << f.plan[2] << ", ..., " << f.plan[7]
+                             << "; smallest step between moves " << spread);
+  REQUIRE(spread > 1e-6);
+  for (int q = 0; q < 8; ++q) REQUIRE(std::abs(f.plan[q]) < 1);  // no move at a du bound
+  double u = 0;
+  REQUIRE(f.FailNext(&u).status == cn::NmpcStatus::ModelFailed);
+  // To rounding (du goes through the scaled variable and back): moves differ by far more.
+  for (int q = 0; q + 1 < 8; ++q) CHECK(f.c.plan()[q] == doctest::Approx(f.plan[q + 1]).epsilon(1e-12));
+  CHECK(f.c.plan()[7] == 0.0);
+  CHECK(u == doctest::Approx(f.u_first + f.plan[1]).epsilon(1e-12));
+}
+
+TEST_CASE("nmpc: the shifted plan is projected onto the u bounds from the input actually applied") {
+  auto s = Table17();
+  s.du_min = {-1}, s.du_max = {1};
+  s.u_min = {-0.5}, s.u_max = {0.5};
+  FailedAfterVariedPlan f(s);
+  // The plant got u = 0.45 instead: the shifted moves now run into u_max = 0.5.
+  const double applied = 0.45;
+  f.c.ReplaceAppliedInput(&applied);
+  double u = 0;
+  REQUIRE(f.FailNext(&u).status == cn::NmpcStatus::ModelFailed);
+  double uq = applied, expected_u = applied;
+  bool clamped = false;
+  for (int q = 0; q < 8; ++q) {
+    const double want = q + 1 < 8 ? f.plan[q + 1] : 0.0;
+    const double next = std::clamp(expected_u + want, -0.5, 0.5);
+    clamped = clamped || next != expected_u + want;
+    CHECK(f.c.plan()[q] == doctest::Approx(next - expected_u).epsilon(1e-12).scale(1e-12));
+    expected_u = next;
+    uq += f.c.plan()[q];
+    CHECK(uq <= 0.5 + 1e-12);
+    CHECK(uq >= -0.5 - 1e-12);
+  }
+  CHECK(clamped);  // the bound was met along the way
+  CHECK(u == doctest::Approx(applied + f.c.plan()[0]));
+}
+
+TEST_CASE("nmpc: du bounds are in raw input units whatever the input scale (range 186, as the CSTR's Tj)") {
+  NarxModel narx;
+  auto s = Table17();  // du in [-0.1, 0.1] raw
+  s.input_scale = {{0.0, 186.0}};
+  cn::Nmpc c(nmpc_test::NarxLayout(), s);
+  c.SetModels({&narx});
+  const double zero = 0;
+  c.Reset(&zero, &zero);
+  c.Observe(&zero);
+  const std::vector<double> ref(10, 0.9);  // wants larger moves than the bound allows
+  double u = 0;
+  REQUIRE(c.Solve(ref.data(), &u).status == cn::NmpcStatus::Converged);
+  for (int q = 0; q < 8; ++q) {
+    CHECK(c.plan()[q] <= 0.1 + 1e-9);
+    CHECK(c.plan()[q] >= -0.1 - 1e-9);
+  }
+  CHECK(c.plan()[0] == doctest::Approx(0.1).epsilon(1e-9));  // pushed to the bound
+  CHECK(u == doctest::Approx(0.1).epsilon(1e-9));
+}
+
+TEST_CASE("nmpc: the terminal constraint's tolerance decides between met and relaxed") {
+  // A feasible terminal constraint (NARX to 0.3, |du| <= 1). With loose SLSQP stops (ftol/xtol),
+  // where SLSQP ends depends on its equality tolerance: it must be tighter than the acceptance
+  // check (residual <= terminal_tolerance), or a feasible constraint is relaxed for nothing; and a
+  // solution SLSQP calls converged whose residual exceeds terminal_tolerance is relaxed, visibly.
+  NarxModel narx;
+  const double zero = 0;
+  const std::vector<double> ref(10, 0.3);
+  struct Case {
+    double tolerance, stops;
+    cn::NmpcStatus status;
+  };
+  const Case cases[] = {
+      {1e-1, 0.5, cn::NmpcStatus::Converged},  {1e-2, 0.5, cn::NmpcStatus::Converged},
+      {1e-4, 0.1, cn::NmpcStatus::Converged},  {1e-6, 1e-10, cn::NmpcStatus::Converged},
+      {1e-13, 1e-10, cn::NmpcStatus::Converged},
+      {1e-4, 0.5, cn::NmpcStatus::TerminalRelaxed},   // SLSQP ends at a residual of ~3e-3
+      {1e-6, 0.1, cn::NmpcStatus::TerminalRelaxed},   // ... of ~8e-6
+      {1e-13, 1e-4, cn::NmpcStatus::TerminalRelaxed}, // ... of ~7e-10
+  };
+  for (const Case& k : cases) {
+    auto s = Table17();
+    s.terminal_constraint = true;
+    s.terminal_tolerance = k.tolerance;
+    s.ftol_rel = s.xtol_rel = k.stops;
+    s.du_min = {-1}, s.du_max = {1};
+    cn::Nmpc c(nmpc_test::NarxLayout(), s);
+    c.SetModels({&narx});
+    c.Reset(&zero, &zero);
+    c.Observe(&zero);
+    double u = 0;
+    const cn::NmpcResult r = c.Solve(ref.data(), &u);
+    INFO("terminal_tolerance " << k.tolerance << ", ftol/xtol " << k.stops << ": " << std::string(cn::ToString(r.status))
+                               << ", residual " << r.terminal_residual << ", " << r.evaluations << " evaluations");
+    CHECK(r.status == k.status);
+    CHECK(c.counters().terminal_relaxations == (k.status == cn::NmpcStatus::TerminalRelaxed ? 1 : 0));
+    CHECK(c.counters().failures == 0);
+    if (k.status == cn::NmpcStatus::Converged) CHECK(r.terminal_residual <= k.tolerance);
+  }
+}
