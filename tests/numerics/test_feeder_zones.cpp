@@ -206,3 +206,21 @@ TEST_CASE("ORPF: undervoltage is penalised as the distance below v_min, summed o
     CHECK(e.fitness > objective_value + 1.0);
   }
 }
+
+TEST_CASE("ORPF: VDM sums |V - V_nominal| over every bus but the slack") {
+  // The slack at 1.03 pu: counting it would add 0.03.
+  auto d = std::make_shared<feeder::FeederData>(feeder::LoadFeeder(kData));
+  OrpfSettings s = ScenarioSettings(*d, 1, OrpfObjective::Vdm);
+  s.slack_v = 1.03;
+  OrpfProblem problem(d, s);
+  std::vector<double> q(20, 0.0), apc(20, 0.0);
+  const auto& e = problem.Evaluate(q.data(), apc.data());
+  REQUIRE(e.status == FlowStatus::Converged);
+  const int slack = BuildRadialNetwork(*d).slack;
+  const auto& m = problem.voltage_magnitudes();
+  CHECK(m[slack] == doctest::Approx(1.03).epsilon(1e-12));
+  double vdm = 0;
+  for (int i = 0; i < static_cast<int>(m.size()); ++i)
+    if (i != slack) vdm += std::fabs(m[i] - s.v_nominal);
+  CHECK(e.vdm == doctest::Approx(vdm).epsilon(1e-12));
+}

@@ -524,27 +524,31 @@ TEST_CASE("nmpc: du bounds are in raw input units whatever the input scale (rang
 }
 
 TEST_CASE("nmpc: the terminal constraint's tolerance decides between met and relaxed") {
-  // A feasible terminal constraint (NARX to 0.3, |du| <= 1). With loose SLSQP stops (ftol/xtol),
-  // where SLSQP ends depends on its equality tolerance: it must be tighter than the acceptance
-  // check (residual <= terminal_tolerance), or a feasible constraint is relaxed for nothing; and a
-  // solution SLSQP calls converged whose residual exceeds terminal_tolerance is relaxed, visibly.
+  // A feasible terminal constraint (NARX to a constant reference, |du| <= 1). SLSQP returns the
+  // lowest-cost point it counts feasible, so its equality tolerance must sit well inside the
+  // acceptance check (residual <= terminal_tolerance): with a heavy move weight rho, points just
+  // outside the constraint cost less, and a tolerance as loose as the check returns them at its
+  // edge, a looser one relaxes a feasible constraint. With loose SLSQP stops (ftol/xtol) a solve
+  // SLSQP calls converged may still miss terminal_tolerance: relaxed, visibly.
   NarxModel narx;
   const double zero = 0;
-  const std::vector<double> ref(10, 0.3);
   struct Case {
-    double tolerance, stops;
+    double rho, reference, tolerance, stops;
     cn::NmpcStatus status;
   };
+  const auto met = cn::NmpcStatus::Converged, relaxed = cn::NmpcStatus::TerminalRelaxed;
   const Case cases[] = {
-      {1e-1, 0.5, cn::NmpcStatus::Converged},  {1e-2, 0.5, cn::NmpcStatus::Converged},
-      {1e-4, 0.1, cn::NmpcStatus::Converged},  {1e-6, 1e-10, cn::NmpcStatus::Converged},
-      {1e-13, 1e-10, cn::NmpcStatus::Converged},
-      {1e-4, 0.5, cn::NmpcStatus::TerminalRelaxed},   // SLSQP ends at a residual of ~3e-3
-      {1e-6, 0.1, cn::NmpcStatus::TerminalRelaxed},   // ... of ~8e-6
-      {1e-13, 1e-4, cn::NmpcStatus::TerminalRelaxed}, // ... of ~7e-10
+      {0.7, 0.3, 1e-1, 0.5, met},   {0.7, 0.3, 1e-2, 0.5, met},   {0.7, 0.3, 1e-4, 0.1, met},
+      {0.7, 0.3, 1e-6, 1e-10, met}, {0.7, 0.3, 1e-13, 1e-10, met},
+      {10, 1.0, 1e-2, 1e-10, met},  {10, 1.0, 1e-4, 1e-10, met},  {10, 1.0, 1e-6, 1e-10, met},
+      {100, 0.3, 1e-2, 1e-10, met}, {100, 0.3, 1e-6, 1e-10, met},
+      {0.7, 0.3, 1e-4, 0.5, relaxed},   // SLSQP ends at a residual of ~3e-3
+      {0.7, 0.3, 1e-6, 0.1, relaxed},   // ... of ~8e-6
+      {0.7, 0.3, 1e-13, 1e-4, relaxed}, // ... of ~7e-10
   };
   for (const Case& k : cases) {
     auto s = Table17();
+    s.rho = {k.rho};
     s.terminal_constraint = true;
     s.terminal_tolerance = k.tolerance;
     s.ftol_rel = s.xtol_rel = k.stops;
@@ -553,13 +557,40 @@ TEST_CASE("nmpc: the terminal constraint's tolerance decides between met and rel
     c.SetModels({&narx});
     c.Reset(&zero, &zero);
     c.Observe(&zero);
+    const std::vector<double> ref(10, k.reference);
     double u = 0;
     const cn::NmpcResult r = c.Solve(ref.data(), &u);
-    INFO("terminal_tolerance " << k.tolerance << ", ftol/xtol " << k.stops << ": " << std::string(cn::ToString(r.status))
-                               << ", residual " << r.terminal_residual << ", " << r.evaluations << " evaluations");
+    INFO("rho " << k.rho << ", r " << k.reference << ", terminal_tolerance " << k.tolerance << ", ftol/xtol " << k.stops
+                << ": " << std::string(cn::ToString(r.status)) << ", residual " << r.terminal_residual << ", "
+                << r.evaluations << " evaluations");
     CHECK(r.status == k.status);
-    CHECK(c.counters().terminal_relaxations == (k.status == cn::NmpcStatus::TerminalRelaxed ? 1 : 0));
+    CHECK(c.counters().terminal_relaxations == (k.status == relaxed ? 1 : 0));
     CHECK(c.counters().failures == 0);
-    if (k.status == cn::NmpcStatus::Converged) CHECK(r.terminal_residual <= k.tolerance);
+    if (k.status == met) CHECK(r.terminal_residual <= k.tolerance);
+    // Where SLSQP converges tightly, the solution is within its own tolerance, 1 % of the check's
+    // (or at rounding level).
+    if (k.status == met && k.stops == 1e-10) CHECK(r.terminal_residual <= std::max(0.01 * k.tolerance, 1e-13));
+  }
+}
+
+TEST_CASE("nmpc: asymmetric du bounds: each side holds its own limit") {
+  // du in [-0.02, 0.1]: a reference far above pushes the first move to +0.1, one far below to -0.02.
+  NarxModel narx;
+  auto s = Table17();
+  s.du_min = {-0.02}, s.du_max = {0.1};
+  for (const double target : {0.9, -0.9}) {
+    cn::Nmpc c(nmpc_test::NarxLayout(), s);
+    c.SetModels({&narx});
+    const double zero = 0;
+    c.Reset(&zero, &zero);
+    c.Observe(&zero);
+    const std::vector<double> ref(10, target);
+    double u = 0;
+    REQUIRE(c.Solve(ref.data(), &u).status == cn::NmpcStatus::Converged);
+    for (int q = 0; q < 8; ++q) {
+      CHECK(c.plan()[q] <= 0.1 + 1e-9);
+      CHECK(c.plan()[q] >= -0.02 - 1e-9);
+    }
+    CHECK(u == doctest::Approx(target > 0 ? 0.1 : -0.02).epsilon(1e-9));
   }
 }
