@@ -40,6 +40,8 @@ file(GLOB runtime_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/run
 if(runtime_test_sources)
   add_executable(runtime_tests doctest_main.cpp ${runtime_test_sources})
   cicada_runtime_test_target(runtime_tests)
+  # Private headers of the runtime, for the tests of rules kept private (test_hand_out.cpp).
+  target_include_directories(runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/runtime/src)
   doctest_discover_tests(runtime_tests TEST_PREFIX "runtime/")
 endif()
 

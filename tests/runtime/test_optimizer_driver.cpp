@@ -234,3 +234,32 @@ TEST_CASE("driver: equal fitnesses: the best is the first candidate asked, withi
     CHECK(r.history[1] == std::pair<long, double>{6, 5.0});
   }
 }
+
+TEST_CASE("driver: the budget caps an optimizer that would hand out more, mid-batch and at a batch's end") {
+  // The scripted optimizer knows nothing of max_evaluations: it hands out 3 batches of 4 whatever
+  // the host's budget, so only the driver's cap stops it.
+  WorkerPool pool(1);
+  for (const int budget : {6, 8, 1}) {
+    INFO("max_evaluations = " << budget);
+    Script s;
+    s.batches = {Rows(0, 4), Rows(4, 4), Rows(8, 4)};
+    g_script = &s;
+    std::vector<double> evaluated;
+    auto value = [&](int, const double* x) {
+      evaluated.push_back(x[0]);
+      return CandidateResult{10 - x[0], CICADA_EVAL_COMPLETE};
+    };
+    DriverOptions o = Quiet();
+    o.max_evaluations = budget;
+    const DriverResult r = RunOptimizer(Scripted(), Json::object(), Box(1, 0, 100), pool, value, o);
+    CHECK(r.evaluations == budget);
+    REQUIRE(evaluated.size() == static_cast<size_t>(budget));
+    for (int i = 0; i < budget; ++i) CHECK(evaluated[i] == i);  // the first `budget` asked, in order
+    CHECK(s.asked.size() == static_cast<size_t>(budget));      // nothing asked past the budget
+    CHECK(s.told_f.size() == static_cast<size_t>(budget));
+    CHECK(r.best_fitness == 10 - (budget - 1));
+    REQUIRE(!r.history.empty());
+    CHECK(r.history.back().first == budget);
+    CHECK(r.batches == (budget + 3) / 4);
+  }
+}

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "cicada/runtime/interrupt.hpp"
+#include "distributed/auto_hand_out.hpp"
 #include "distributed/hand_out.hpp"
 #include "distributed/local_lane.hpp"
 #include "distributed/message.hpp"
@@ -64,7 +65,7 @@ std::string CompareFingerprints(const Json& mine, const Json& theirs, const std:
 
 }  // namespace
 
-Distribution::Distribution(Transport& t) : t_(t) {}
+Distribution::Distribution(Transport& t) : t_(t), auto_(std::make_unique<AutoHandOut>()) {}
 Distribution::~Distribution() = default;
 
 std::string Distribution::Name(int r) const {
@@ -134,22 +135,11 @@ void Distribution::Stop() {
   for (int r = 1; r < size(); ++r) t_.Send(r, stop);
 }
 
-// Auto: each way is timed (seconds per row of its batches, an exponential average): two even
-// batches first, then two in chunks, then the way in use is kept unless the other is faster by
-// more than kMargin (so that the machine's drift does not flip it back and forth), trying the
-// other again every kRetry-th batch (so that a change, say flights that begin to diverge, is
-// seen). Batches whose even share takes under kDynamicShareSeconds always go out evenly.
+// Auto: the rule of auto_hand_out.hpp, on rank 0's estimate of one rank's even share.
 bool Distribution::ChunksNext(int n) {
-  constexpr int kTries = 2, kRetry = 16;
-  constexpr double kMargin = 0.03;
   if (mode_ != HandOutMode::Auto) return mode_ == HandOutMode::Dynamic;
-  if (seconds_per_row_ < 0 || seconds_per_row_ * n / size() < kDynamicShareSeconds) return false;
-  if (even_.batches < kTries) return false;
-  if (chunks_.batches < kTries) return true;
-  const double now = in_chunks_ ? chunks_.seconds_per_row : even_.seconds_per_row;
-  const double other = in_chunks_ ? even_.seconds_per_row : chunks_.seconds_per_row;
-  if (other < (1 - kMargin) * now) in_chunks_ = !in_chunks_;
-  return ++auto_batches_ % kRetry == 0 ? !in_chunks_ : in_chunks_;
+  if (seconds_per_row_ < 0) return false;
+  return auto_->ChunksNext(seconds_per_row_ * n / size(), kDynamicShareSeconds);
 }
 
 void Distribution::ScoreBatch(CandidateBatch& b, int begin, int end, BatchScorer& local) {
@@ -159,9 +149,7 @@ void Distribution::ScoreBatch(CandidateBatch& b, int begin, int end, BatchScorer
   const auto start = Clock::now();
   if (chunks) ScoreInChunks(b, begin, end, local);
   else ScoreEvenly(b, begin, end, local);
-  WayTime& way = chunks ? chunks_ : even_;
-  const double per_row = Since(start) / n;
-  way.seconds_per_row = way.batches++ == 0 ? per_row : way.seconds_per_row + 0.3 * (per_row - way.seconds_per_row);
+  auto_->Record(chunks, Since(start) / n);
 }
 
 namespace {

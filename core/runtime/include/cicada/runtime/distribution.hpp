@@ -30,6 +30,7 @@
 namespace cicada::runtime {
 
 struct Experiment;
+class AutoHandOut;
 class HandOut;
 class LocalLane;
 class MessageReader;
@@ -120,13 +121,7 @@ class Distribution {
   bool stopped_ = false;
   HandOutMode mode_ = HandOutMode::Auto;
   double seconds_per_row_ = -1;  // rank 0's scoring time per row of its last share; < 0 unknown
-  struct WayTime {  // Auto: one way's wall seconds per row, averaged over its batches
-    double seconds_per_row = 0;
-    long batches = 0;
-  };
-  WayTime even_, chunks_;
-  bool in_chunks_ = false;  // Auto's way in use
-  long auto_batches_ = 0;
+  std::unique_ptr<AutoHandOut> auto_;  // Auto's timings of both ways and its choice
   std::unique_ptr<LocalLane> lane_;  // rank 0's second thread, made on first need
 };
 
