@@ -263,3 +263,13 @@ TEST_CASE("driver: the budget caps an optimizer that would hand out more, mid-ba
     CHECK(r.batches == (budget + 3) / 4);
   }
 }
+
+TEST_CASE("driver: evaluations to converge: a best exactly half a unit of the decimal away counts as converged") {
+  // Binary-exact values, so that the edge is met exactly: within 0.5 * 10^-d of the final best.
+  const std::vector<std::pair<long, double>> h = {{10, 2.0}, {20, 1.5}, {30, 1.0625}, {40, 1.0}};
+  CHECK(EvaluationsToConverge(h, 0) == 20);  // 1.5 - 1.0 = 0.5: at the edge, converged
+  CHECK(EvaluationsToConverge(h, 1) == 40);  // 1.0625 - 1.0 = 0.0625 > 0.05: only the final batch
+  const std::vector<std::pair<long, double>> q = {{5, 1.25}, {10, 1.0}};
+  CHECK(EvaluationsToConverge(q, 0) == 5);   // 0.25 < 0.5
+  CHECK(EvaluationsToConverge({}, 2) == -1);
+}
