@@ -10,7 +10,19 @@ get_property(all_plugins GLOBAL PROPERTY CICADA_PLUGIN_TARGETS)
 add_subdirectory(sdk)      # the out-of-tree template, built against an installed SDK
 add_subdirectory(plugins)  # plugins that exist only to be refused or to fail on purpose
 
+# doctest_discover_tests cuts a test's name at each ';' into pieces that match no test, and a
+# ctest entry that runs no test passes: such a test never runs. Refuse the name at configure time.
+function(cicada_refuse_semicolon_names)
+  foreach(_src ${ARGN})
+    file(STRINGS ${_src} _named REGEX "TEST_CASE\\(\"[^\"]*[;]")
+    if(_named)
+      message(FATAL_ERROR "${_src}: a TEST_CASE name holds ';', which ctest would split (use ','): ${_named}")
+    endif()
+  endforeach()
+endfunction()
+
 file(GLOB numerics_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/numerics/*.cpp)
+cicada_refuse_semicolon_names(${numerics_test_sources})
 add_executable(numerics_tests doctest_main.cpp ${numerics_test_sources})
 target_link_libraries(numerics_tests PRIVATE cicada::numerics doctest::doctest)
 target_compile_definitions(numerics_tests PRIVATE CICADA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # fuzzing reproducers
@@ -18,6 +30,7 @@ doctest_discover_tests(numerics_tests TEST_PREFIX "numerics/")
 
 file(GLOB abi_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/abi/*.cpp)
 if(abi_test_sources)
+  cicada_refuse_semicolon_names(${abi_test_sources})
   add_executable(abi_tests doctest_main.cpp ${abi_test_sources})
   target_link_libraries(abi_tests PRIVATE cicada::sdk cicada::numerics doctest::doctest ${CMAKE_DL_LIBS})
   target_compile_definitions(abi_tests PRIVATE CICADA_PLUGIN_DIR="${CICADA_PLUGIN_OUTPUT_DIR}")
@@ -38,6 +51,7 @@ endfunction()
 
 file(GLOB runtime_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.cpp)
 if(runtime_test_sources)
+  cicada_refuse_semicolon_names(${runtime_test_sources})
   add_executable(runtime_tests doctest_main.cpp ${runtime_test_sources})
   cicada_runtime_test_target(runtime_tests)
   # Private headers of the runtime, for the tests of rules kept private (test_hand_out.cpp).

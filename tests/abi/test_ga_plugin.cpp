@@ -287,7 +287,7 @@ TEST_CASE("ga plugin: honours the task's evaluation budget exactly") {
   CHECK(r.report["history"].size() == 6);
 }
 
-TEST_CASE("ga plugin: same seed, same bits; another seed, another run") {
+TEST_CASE("ga plugin: same seed, same bits, another seed, another run") {
   Box box(4, -3, 3);
   const std::string params = R"({"generations": 20, "selection": "tournament"})";
   auto run = [&](uint64_t seed) {

@@ -297,7 +297,7 @@ TEST_CASE("pso plugin: honours the task's evaluation budget exactly") {
   CHECK(r.report["history"].back()["evaluations"] == 250);
 }
 
-TEST_CASE("pso plugin: same seed, same bits; another seed, another run") {
+TEST_CASE("pso plugin: same seed, same bits, another seed, another run") {
   Box box(4, -3, 3);
   const std::string params = R"({"generations": 20, "coefficients": "per_particle"})";
   auto run = [&](uint64_t seed) {
@@ -618,7 +618,7 @@ TEST_CASE("nlopt plugin: the task's budget is met exactly, even where NLopt over
   }
 }
 
-TEST_CASE("nlopt plugin: same seed, same bits; another seed, another run") {
+TEST_CASE("nlopt plugin: same seed, same bits, another seed, another run") {
   Box box(3, -5, 5);
   const std::string params = R"({"algorithm": "GN_CRS2_LM", "max_evaluations": 400})";
   auto run = [&](uint64_t seed) {

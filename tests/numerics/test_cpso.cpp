@@ -251,7 +251,7 @@ TEST_CASE("cpso: the budget is met exactly, cutting the last batch short") {
   CHECK(cpso.swarm(1).stop_reason() == StopReason::Budget);
 }
 
-TEST_CASE("cpso: same seed, same bits; another seed, another run") {
+TEST_CASE("cpso: same seed, same bits, another seed, another run") {
   const Grouped f;
   auto run = [&](uint64_t seed, CpsoMode mode) {
     CpsoOptions o = TestOptions();

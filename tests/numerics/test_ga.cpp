@@ -279,7 +279,7 @@ TEST_CASE("ga: integer variables are exact: every whole number, and nothing else
   CHECK(ga.Decode(2, 0) == 7);
 }
 
-TEST_CASE("ga: candidates stay inside the bounds; integers are whole numbers") {
+TEST_CASE("ga: candidates stay inside the bounds, integers are whole numbers") {
   // The optimum of this shifted sphere lies outside the box, so the search presses on the walls.
   SearchBox box{Eigen::Vector4d(-1, 2, -10, -3.5), Eigen::Vector4d(1, 3, -9, 3.5),
                 {false, false, true, true}};

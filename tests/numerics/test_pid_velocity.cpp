@@ -159,7 +159,7 @@ TEST_CASE("pure I: u(k) = u0 + ki dt * sum of e(0..k-1) (forward Euler delays on
   }
 }
 
-TEST_CASE("Evaluate leaves the state alone; Step commits what Evaluate showed") {
+TEST_CASE("Evaluate leaves the state alone, Step commits what Evaluate showed") {
   PidVelocity pid({1.0, 2.0, 0.1, 20.0, 0.01}, -0.5, 0.5);
   for (double e : RandomErrors(100, 9)) {
     const auto before = pid.state();

@@ -281,7 +281,7 @@ TEST_CASE("quadrotor: mixing round trip and clamping to the speed limits") {
   CHECK(c[0] == 100); CHECK(c[1] == 150); CHECK(c[2] == 300); CHECK(c[3] == 300);
 }
 
-TEST_CASE("quadrotor: energy balance; the gyroscopic and Euler terms do no work (Q5, Q6)") {
+TEST_CASE("quadrotor: energy balance, the gyroscopic and Euler terms do no work (Q5, Q6)") {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> du(-0.02, 0.02), dw(-500, 500);
   for (int k = 0; k < 200; ++k) {

@@ -60,7 +60,7 @@ TEST_CASE("cli: simulate task and --set override") {
   CHECK(resolved["components"]["pid"]["params"]["kp"] == 0.3);
 }
 
-TEST_CASE("cli: validate prints file:line:col and exits 2; nothing is written") {
+TEST_CASE("cli: validate prints file:line:col and exits 2, nothing is written") {
   std::string dir = TempDir("bad");
   std::string bad = kLoop;
   bad.replace(bad.find("\"narx\""), 6, "\"narxx\"");

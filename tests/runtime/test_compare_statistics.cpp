@@ -114,7 +114,7 @@ double BestAfter(const History& h, long evals) {
 
 }  // namespace
 
-TEST_CASE("compare statistics: a best exactly at the threshold reaches it; std over 2 runs; convergence.csv from the histories") {
+TEST_CASE("compare statistics: a best exactly at the threshold reaches it, std over 2 runs, convergence.csv from the histories") {
   const History h0 = TuneHistory(0), h1 = TuneHistory(1);
   REQUIRE(h0.size() == 6);
   REQUIRE(h1.size() == 6);

@@ -76,7 +76,7 @@ TEST_CASE("fast path: the tracking sums accumulated in the loop equal TrackingMe
   }
 }
 
-TEST_CASE("fast path: only scalar pairs are fused; vector pairs keep OnStep (and their norm per step)") {
+TEST_CASE("fast path: only scalar pairs are fused, vector pairs keep OnStep (and their norm per step)") {
   TrackingPair p;
   p.size = 3;
   TrackingMetrics m(p);

@@ -53,7 +53,7 @@ TEST_CASE("hand-out: guided chunks take remaining / (2 takers), rounded up, neve
   }
 }
 
-TEST_CASE("hand-out: unguided chunks (compare jobs) take the least each, the last one short; empty and aborted") {
+TEST_CASE("hand-out: unguided chunks (compare jobs) take the least each, the last one short, empty and aborted") {
   HandOut jobs(10, 23, 2, 5, false);
   CHECK(Claims(jobs) == Chunks(10, {5, 5, 3}));
   HandOut one(0, 3, 4, 1, false);

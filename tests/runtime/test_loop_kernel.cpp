@@ -253,7 +253,7 @@ TEST_CASE("simulation.loop: a compare run tunes every method on its loop kernel,
   }
 }
 
-TEST_CASE("simulation.loop: an unknown value is refused with the nearest known one; \"kernel\" where none applies fails") {
+TEST_CASE("simulation.loop: an unknown value is refused with the nearest known one, \"kernel\" where none applies fails") {
   CHECK(CompileError(Loop("narx", "", "{\"t_end\": 10, \"dt\": 1, \"loop\": \"kernal\"}"))
             .find("simulation.loop must be \"generic\", \"kernel\" or \"auto\" (did you mean 'kernel'?)") != std::string::npos);
   // A graph with continuous states: "kernel" is an error naming why, "auto" falls back.

@@ -55,7 +55,7 @@ std::string LoadError(const std::string& cfg, const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("model services: a controller learns through its slot; the host logs centres and a-priori RMSE") {
+TEST_CASE("model services: a controller learns through its slot, the host logs centres and a-priori RMSE") {
   Ran r = Simulate(Config(kAsfm));
   REQUIRE(r.outcome.reason == Outcome::Completed);
   const auto yhat = r.ts->Column("ctrl.yhat"), y = r.ts->Column("g.y");
@@ -98,7 +98,7 @@ TEST_CASE("model services: swapping the model type is a JSON edit, with differen
   CHECK(a.ts->Column("ctrl.yhat").back() != yb.back());
 }
 
-TEST_CASE("model services: --set swaps the model on the command line; config.resolved.json shows it") {
+TEST_CASE("model services: --set swaps the model on the command line, config.resolved.json shows it") {
   const std::string dir = TempDir("swapcli");
   WriteFile(dir + "/c.json", Config(kAsfm));
   CommandResult r = Cli("run '" + dir + "/c.json' --out '" + dir + "/out' --quiet"
@@ -117,7 +117,7 @@ TEST_CASE("model services: --set swaps the model on the command line; config.res
   CHECK(ra["components"]["ctrl"]["models"]["m"]["params"]["fuzzy_sets"] == 12);
 }
 
-TEST_CASE("model services: each worker has its own online model; 1 and 2 threads agree bit for bit") {
+TEST_CASE("model services: each worker has its own online model, 1 and 2 threads agree bit for bit") {
   // Tune the plant gain k against the learned prediction: every candidate runs an ASFM model that
   // learns online. A model shared between workers would learn from both at once.
   const std::string dir = TempDir("threads");

@@ -156,7 +156,7 @@ TEST_CASE("nmpc plugin: the excitation adds a seeded test signal to u for its sa
   CHECK(a.ts->Column("ctrl.solves").back() == 21);
 }
 
-TEST_CASE("nmpc plugin: PSO tunes the NMPC's horizons and weights (group nmpc); the best re-evaluates to its fitness") {
+TEST_CASE("nmpc plugin: PSO tunes the NMPC's horizons and weights (group nmpc), the best re-evaluates to its fitness") {
   RunOptions ro;
   ro.quiet = true;
   Experiment e = LoadExperiment(ConfigPath("nmpc_narx_tune_reduced.json"), ro, Registry());

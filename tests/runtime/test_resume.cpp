@@ -154,7 +154,7 @@ TEST_CASE("resume: a checkpoint from another config or another component version
   CHECK_FALSE(Exists(ckpt));
 }
 
-TEST_CASE("resume: --resume without a checkpoint starts afresh; an optimizer that cannot save says it restarts") {
+TEST_CASE("resume: --resume without a checkpoint starts afresh, an optimizer that cannot save says it restarts") {
   const std::string dir = TempDir("resume-none");
   const std::string cfg = TuneConfig(dir, R"({ "type": "pso", "params": { "swarm_size": 10, "generations": 5 } })");
   const CommandResult none = Cli("run '" + cfg + "' --out '" + dir + "/out' --resume");

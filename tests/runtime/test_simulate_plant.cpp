@@ -105,7 +105,7 @@ TEST_CASE("simulate-plant: rows off the dt grid are reported once, with the firs
   CHECK_FALSE(Has(r.output, "warning"));
 }
 
-TEST_CASE("simulate-plant: --dt must be > 0; the one-row message is for one-row tables") {
+TEST_CASE("simulate-plant: --dt must be > 0, the one-row message is for one-row tables") {
   const std::string dir = TempDir("simp-dt");
   WriteFile(dir + "/two.csv", "t,u\n0,0\n1,1\n");
   CommandResult r = Cli("simulate-plant lag1 --input '" + dir + "/two.csv' --out '" + dir + "/y.csv' --dt 0");

@@ -80,7 +80,7 @@ TEST_CASE("sparse jacobian: a small stiff chain gives the dense trajectory, and 
   CHECK(MaxRelativeDifference(*sparse.ts, *dense.ts, ChainColumns()) < 1e-5);
 }
 
-TEST_CASE("sparse jacobian: auto falls back to dense without a pattern; sparse then is refused naming the block") {
+TEST_CASE("sparse jacobian: auto falls back to dense without a pattern, sparse then is refused naming the block") {
   const Compiled none = Compile(Chain("auto", "{\"pattern\": 0}"));
   CHECK(RunCompiled(none, {"p.y"}).solver == "dense");
   const Compiled asked = Compile(Chain("sparse", "{\"pattern\": 0}"));
