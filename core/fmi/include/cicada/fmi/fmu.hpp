@@ -1,0 +1,41 @@
+#pragma once
+// An opened FMU: unpacked into the cache, its model description read. The binary is loaded on the
+// first instance, so an FMU built for another platform can still be described.
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "cicada/fmi/archive_unpack.hpp"
+#include "cicada/fmi/fmu_library.hpp"
+#include "cicada/fmi/model_description.hpp"
+
+namespace cicada::fmi {
+
+enum class Interface { model_exchange, co_simulation };
+
+struct OpenOptions {
+  std::filesystem::path cache_root;  // empty: default_cache_root()
+  UnpackLimits limits;
+};
+
+class Fmu {
+ public:
+  // Throws FmuError naming the archive (see unpack_archive and parse_model_description).
+  static Fmu open(const std::filesystem::path& archive, const OpenOptions& options = {});
+
+  const ModelDescription& description() const;
+  const std::filesystem::path& folder() const;  // the unpacked archive
+  const std::string& name() const;              // the archive's file name, for messages
+  bool has(Interface i) const;
+  const InterfaceInfo& info(Interface i) const;  // throws FmuError if the FMU lacks it
+  // The binary of an interface, opened once and shared by all instances (thread-safe).
+  std::shared_ptr<FmuLibrary> library(Interface i) const;
+
+ private:
+  struct State;
+  std::shared_ptr<State> state_;
+};
+
+const char* interface_name(Interface i);
+
+}  // namespace cicada::fmi

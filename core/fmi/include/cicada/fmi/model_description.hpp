@@ -1,0 +1,78 @@
+#pragma once
+// What modelDescription.xml says, for FMI 2.0 and 3.0 alike: the interfaces, the variables with
+// their types, causalities, start values, bounds and units, and the sizes model exchange needs.
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace cicada::fmi {
+
+enum class FmiVersion { fmi2, fmi3 };
+
+// FMI 2 Real is float64, Integer is int32; Enumeration is an int32 (FMI 2) or int64 (FMI 3).
+enum class VariableType {
+  float64, float32, int8, uint8, int16, uint16, int32, uint32, int64, uint64,
+  boolean, string, enumeration, binary, clock
+};
+enum class Causality {
+  parameter, calculated_parameter, structural_parameter, input, output, local, independent
+};
+enum class Variability { constant, fixed, tunable, discrete, continuous };
+
+struct Variable {
+  std::string name;
+  std::uint32_t value_reference = 0;
+  VariableType type = VariableType::float64;
+  Causality causality = Causality::local;
+  Variability variability = Variability::continuous;
+  std::optional<std::string> start;  // as written (numbers, true/false, or a string)
+  std::optional<double> min, max;    // from the variable, else from its declared type
+  std::string unit;                  // likewise
+  std::string declared_type;
+  std::string description;
+  bool is_array = false;             // an FMI 3 variable with <Dimension>: not a scalar
+};
+
+struct InterfaceInfo {
+  std::string model_identifier;  // the binary's file name without .so
+  bool can_be_instantiated_only_once_per_process = false;
+  bool can_handle_variable_step_size = false;  // co-simulation only
+  bool needs_execution_tool = false;
+};
+
+struct DefaultExperiment {
+  std::optional<double> start_time, stop_time, tolerance, step_size;
+};
+
+struct ModelDescription {
+  FmiVersion version = FmiVersion::fmi2;
+  std::string fmi_version;  // as written: "2.0", "3.0" ...
+  std::string model_name;
+  std::string token;        // FMI 2 guid, FMI 3 instantiationToken
+  std::string description;
+  std::string generation_tool;
+  std::optional<InterfaceInfo> model_exchange, co_simulation;
+  DefaultExperiment default_experiment;
+  std::size_t number_of_event_indicators = 0;
+  std::size_t number_of_continuous_states = 0;
+  std::vector<Variable> variables;
+  std::vector<std::string> unit_names;  // <UnitDefinitions>
+
+  const Variable* find(std::string_view name) const;
+};
+
+// `where` names the file in messages, e.g. "tank.fmu: modelDescription.xml". Throws FmuError:
+// malformed XML (with line:col), an fmiVersion other than 2.0 or 3.x, no interface, a variable
+// without name, value reference or type.
+ModelDescription parse_model_description(std::string_view xml, const std::string& where);
+
+// The numeric value of a start text (true/false as 1/0); nullopt for none or a string.
+std::optional<double> numeric_start(const Variable& v);
+
+const char* type_name(VariableType t);
+const char* causality_name(Causality c);
+
+}  // namespace cicada::fmi
