@@ -84,3 +84,19 @@ if(CICADA_TSAN)
   cicada_runtime_test_target(thread_tests)
   doctest_discover_tests(thread_tests TEST_PREFIX "threads/")
 endif()
+
+# The FMU library (core/fmi, docs/fmi.md) and the project's own test FMUs (tests/fmus), built
+# when libzip and pugixml were found. The Reference FMUs are read from ../shared/fmus beside the
+# repository; the tests that need them say so and pass when it is absent.
+if(TARGET cicada_fmi)
+  add_subdirectory(fmus)
+  file(GLOB fmi_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fmi/*.cpp)
+  add_executable(fmi_tests doctest_main.cpp ${fmi_test_sources})
+  target_link_libraries(fmi_tests PRIVATE cicada::fmi doctest::doctest PkgConfig::LIBZIP)
+  target_compile_definitions(fmi_tests PRIVATE
+    CICADA_TEST_FMU_DIR="${CMAKE_CURRENT_BINARY_DIR}/fmus"
+    CICADA_REFERENCE_FMU_DIR="${PROJECT_SOURCE_DIR}/../shared/fmus"
+    CICADA_FMI_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/fmi_scratch")
+  add_dependencies(fmi_tests cicada_test_fmus)
+  doctest_discover_tests(fmi_tests TEST_PREFIX "fmi/")
+endif()

@@ -5,7 +5,7 @@
 # libzip-dev does not install.
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
-  pkg_check_modules(LIBZIP QUIET IMPORTED_TARGET libzip)
+  pkg_check_modules(LIBZIP QUIET IMPORTED_TARGET GLOBAL libzip)  # GLOBAL: tests/fmi makes archives too
 endif()
 find_package(pugixml QUIET)
 if(NOT LIBZIP_FOUND OR NOT pugixml_FOUND)

@@ -1,0 +1,120 @@
+// modelDescription.xml: what is read from the Reference FMUs and the test FMU, and what is refused.
+#include <doctest/doctest.h>
+
+#include "cicada/fmi/fmu_error.hpp"
+#include "cicada/fmi/model_description.hpp"
+#include "fmu_fixtures.hpp"
+
+using namespace fmi_test;
+
+namespace {
+
+std::string refusal(const std::string& xml) {
+  try {
+    cf::parse_model_description(xml, "bad.fmu: modelDescription.xml");
+  } catch (const cf::FmuError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+}  // namespace
+
+TEST_CASE("the test FMU's description: interfaces, sizes, variables, units through declaredType") {
+  const cf::Fmu fmu = cf::Fmu::open(test_fmu("first_order"), options());
+  const cf::ModelDescription& md = fmu.description();
+  CHECK(md.version == cf::FmiVersion::fmi2);
+  CHECK(md.token == "{c1cada00-f1a5-4f0e-8d2b-000000000001}");
+  REQUIRE(md.model_exchange);
+  REQUIRE(md.co_simulation);
+  CHECK(md.co_simulation->model_identifier == "first_order");
+  CHECK(md.co_simulation->can_handle_variable_step_size);
+  CHECK(md.number_of_continuous_states == 1);
+  CHECK(md.number_of_event_indicators == 1);
+  CHECK(md.default_experiment.step_size == doctest::Approx(0.01));
+  CHECK(md.default_experiment.stop_time == doctest::Approx(5));
+  const cf::Variable* k = md.find("k");
+  REQUIRE(k);
+  CHECK(k->causality == cf::Causality::parameter);
+  CHECK(k->variability == cf::Variability::fixed);
+  CHECK(k->unit == "1/s");                  // from its declared type
+  CHECK(k->min == doctest::Approx(0));      // likewise
+  CHECK(k->max == doctest::Approx(100));    // its own
+  CHECK(cf::numeric_start(*k) == doctest::Approx(1));
+  CHECK(k->description == "rate");
+  const cf::Variable* resets = md.find("resets");
+  REQUIRE(resets);
+  CHECK(resets->type == cf::VariableType::int32);
+  CHECK(resets->variability == cf::Variability::discrete);
+  CHECK(md.find("u")->causality == cf::Causality::input);
+  CHECK(md.find("nope") == nullptr);
+  CHECK(md.unit_names == std::vector<std::string>{"1/s"});
+}
+
+TEST_CASE("FMI 3 descriptions: types by element, unit from the Float64Type, event indicators listed") {
+  const fs::path bb = reference_fmu(3, "BouncingBall");
+  if (bb.empty()) { MESSAGE("skipped: ../shared/fmus is absent"); return; }
+  const cf::Fmu fmu = cf::Fmu::open(bb, options());
+  const cf::ModelDescription& md = fmu.description();
+  CHECK(md.version == cf::FmiVersion::fmi3);
+  CHECK(md.fmi_version == "3.0");
+  CHECK(md.token == "{1AE5E10D-9521-4DE3-80B9-D0EAAA7D5AF1}");
+  CHECK(md.number_of_continuous_states == 2);
+  CHECK(md.number_of_event_indicators == 1);
+  const cf::Variable* g = md.find("g");
+  REQUIRE(g);
+  CHECK(g->unit == "m/s2");
+  CHECK(cf::numeric_start(*g) == doctest::Approx(-9.81));
+  const cf::Variable* e = md.find("e");
+  CHECK(e->variability == cf::Variability::tunable);
+  CHECK(e->min == doctest::Approx(0.5));
+  CHECK(e->max == doctest::Approx(1));
+
+  const cf::Fmu feedthrough = cf::Fmu::open(reference_fmu(3, "Feedthrough"), options());
+  const cf::ModelDescription& ft = feedthrough.description();
+  CHECK(ft.find("Float32_continuous_input")->type == cf::VariableType::float32);
+  CHECK(ft.find("UInt16_output")->type == cf::VariableType::uint16);
+  CHECK(ft.find("Boolean_input")->type == cf::VariableType::boolean);
+  CHECK(ft.find("Enumeration_input")->type == cf::VariableType::enumeration);
+  CHECK(ft.find("Int8_input")->variability == cf::Variability::discrete);  // the default for non-floats
+  const cf::Variable* s = ft.find("String_input");
+  CHECK(s->type == cf::VariableType::string);
+  CHECK(s->start == std::optional<std::string>("Set me!"));  // FMI 3 <Start value=...>
+  CHECK_FALSE(cf::numeric_start(*s));
+}
+
+TEST_CASE("FMI 2 Reference FMUs: units through SimpleType, the state count from <Derivatives>") {
+  const fs::path bb = reference_fmu(2, "BouncingBall");
+  if (bb.empty()) { MESSAGE("skipped: ../shared/fmus is absent"); return; }
+  const cf::Fmu fmu = cf::Fmu::open(bb, options());
+  const cf::ModelDescription& md = fmu.description();
+  CHECK(md.number_of_continuous_states == 2);
+  CHECK(md.number_of_event_indicators == 1);
+  CHECK(md.find("h")->unit == "m");
+  CHECK(md.find("v")->unit == "m/s");
+  CHECK(md.find("e")->unit.empty());
+}
+
+TEST_CASE("malformed XML is refused with line:col") {
+  const std::string xml =
+      "<?xml version=\"1.0\"?>\n<fmiModelDescription fmiVersion=\"2.0\" guid=\"x\">\n"
+      "  <CoSimulation modelIdentifier=\"m\">\n</fmiModelDescription>\n";
+  const std::string e = refusal(xml);
+  CHECK(e.find("bad.fmu: modelDescription.xml:4:3: malformed XML") != std::string::npos);
+}
+
+TEST_CASE("an fmiVersion other than 2.0 or 3.x is refused by name") {
+  const std::string e = refusal("<fmiModelDescription fmiVersion=\"1.0\" guid=\"x\"><CoSimulation modelIdentifier=\"m\"/></fmiModelDescription>");
+  CHECK(e.find("bad.fmu: modelDescription.xml: fmiVersion \"1.0\" is not supported") != std::string::npos);
+  CHECK(refusal("<fmiModelDescription guid=\"x\"/>").find("fmiVersion \"\" is not supported") != std::string::npos);
+}
+
+TEST_CASE("descriptions without an interface, a token, or with a bad variable are refused by name") {
+  CHECK(refusal("<fmiModelDescription fmiVersion=\"2.0\" guid=\"x\"/>").find("neither <ModelExchange> nor <CoSimulation>") != std::string::npos);
+  CHECK(refusal("<fmiModelDescription fmiVersion=\"3.0\"><CoSimulation modelIdentifier=\"m\"/></fmiModelDescription>").find("no instantiationToken") != std::string::npos);
+  const std::string head = "<fmiModelDescription fmiVersion=\"3.0\" instantiationToken=\"t\"><CoSimulation modelIdentifier=\"m\"/><ModelVariables>";
+  CHECK(refusal(head + "<Float64 name=\"a\" valueReference=\"x1\"/></ModelVariables></fmiModelDescription>").find("variable 'a': valueReference \"x1\"") != std::string::npos);
+  CHECK(refusal(head + "<Float64 name=\"a\" valueReference=\"1\" min=\"low\"/></ModelVariables></fmiModelDescription>").find("variable 'a': min \"low\" is not a number") != std::string::npos);
+  CHECK(refusal(head + "<Float64 name=\"a\" valueReference=\"1\" causality=\"sideways\"/></ModelVariables></fmiModelDescription>").find("variable 'a': unknown causality \"sideways\"") != std::string::npos);
+  CHECK(refusal(head + "<Quaternion name=\"q\" valueReference=\"1\"/></ModelVariables></fmiModelDescription>").find("variable 'q': unknown type <Quaternion>") != std::string::npos);
+}
