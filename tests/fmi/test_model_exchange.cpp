@@ -161,4 +161,10 @@ TEST_CASE("a model-exchange call the FMU fails names the function and the time")
   CHECK(me.set_time(0.5) == CICADA_OK);
   CHECK(me.set_time(1.25) == CICADA_ERROR);
   CHECK(me.last_error().find("first_order.fmu: fmi2SetTime at t = 1.25 returned Error: Error [logStatusError]: the test asked me to fail here (t = 1.25)") != std::string::npos);
+  // The next failure quotes only what the FMU said since its own call began.
+  CHECK(me.set_time(1.5) == CICADA_ERROR);
+  const std::string& e = me.last_error();
+  CHECK(e.find("asked me to fail") == e.rfind("asked me to fail"));
+  CHECK(e.find("(t = 1.5)") != std::string::npos);
+  CHECK(me.log().messages().size() == 2);
 }
