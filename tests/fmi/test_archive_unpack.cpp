@@ -125,3 +125,30 @@ TEST_CASE("processes unpacking the same archive at once all get the complete fol
   CHECK(std::distance(fs::directory_iterator(root), fs::directory_iterator()) == 1);
   CHECK(fs::exists(root / cf::sha256_of_file(a) / "modelDescription.xml"));
 }
+
+namespace {
+
+// Rewrites the uncompressed size of every entry in both headers (a lying archive).
+void declare_size(const fs::path& archive, std::uint32_t size) {
+  std::string bytes = read_text(archive);
+  auto patch = [&](const std::string& signature, std::size_t offset) {
+    for (std::size_t at = bytes.find(signature); at != std::string::npos; at = bytes.find(signature, at + 4))
+      for (int i = 0; i < 4; ++i) bytes[at + offset + i] = static_cast<char>((size >> (8 * i)) & 0xFF);
+  };
+  patch(std::string("PK\x03\x04", 4), 22);  // local file header
+  patch(std::string("PK\x01\x02", 4), 24);  // central directory
+  std::ofstream(archive, std::ios::binary) << bytes;
+}
+
+}  // namespace
+
+TEST_CASE("an archive that lies about its sizes is still bounded while unpacking, and leaves nothing") {
+  const std::string zeros(4 << 20, '\0');
+  const fs::path p = make_zip("lying.fmu", {{"resources/zeros.bin", zeros}, {"modelDescription.xml", minimal_md}});
+  declare_size(p, 100);
+  cf::UnpackLimits limits;
+  limits.max_total_bytes = 1 << 20;
+  const std::string e = refusal(p, limits);
+  CHECK(e.find("lying.fmu: unpacks to more than 1048576 bytes") != std::string::npos);
+  CHECK(cache_is_empty());
+}
