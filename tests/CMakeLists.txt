@@ -48,6 +48,10 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME scripts/ieee123_plots COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_ieee123_plots.py)
   add_test(NAME scripts/bsm1_scripts COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bsm1_scripts.py)
+  # SIGTERM / SIGHUP through the CLI: a tiny-max_step run stops, a second signal ends at once, the refusal.
+  add_test(NAME scripts/stop_signals COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_stop_signals.py)
+  set_tests_properties(scripts/stop_signals PROPERTIES ENVIRONMENT
+    "CICADA_CLI=$<TARGET_FILE:cicada>;CICADA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   # cicada-mpi (docs/mpi.md), label mpi; skipped (77) with a message where MPI was not found.
   if(TARGET cicada-mpi)
     set(_cicada_mpi $<TARGET_FILE:cicada-mpi>)

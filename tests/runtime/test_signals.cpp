@@ -114,7 +114,7 @@ TEST_CASE("signals: SIGINT during gnuplot stops the run promptly") {
   CHECK(ReadText(dir + "/out/metrics.json") == "earlier");
 }
 
-TEST_CASE("signals: a second SIGINT ends at once, and the next run removes the staging folder left") {
+TEST_CASE("signals: a second SIGINT ends at once and removes the staging folder") {
   // This gnuplot notes the SIGTERM cicada forwards on the first SIGINT, and goes on: the first
   // SIGINT alone would wait for it for ever.
   const std::string dir = TempDir("sig-twice");
@@ -134,11 +134,11 @@ TEST_CASE("signals: a second SIGINT ends at once, and the next run removes the s
   CHECK(c.exit_code() == 130);
   CHECK(ReadText(dir + "/out/metrics.json") == "earlier");
   const std::string left = dir + "/.out.partial-" + std::to_string(c.pid);
-  CHECK(Exists(left));  // no time to clean up: the process is gone
-  // The next run (without gnuplot this time) removes it, its pid being dead.
+  CHECK_FALSE(Exists(left));  // the handler removed it before it ended the process
+  CHECK_FALSE(AnyPartial(dir));
+  // The next run (without gnuplot this time) replaces the earlier results as usual.
   Finished r = RunCli(ShortSimulate(dir, dir + "/out"), dir, {"PATH=/nonexistent"});
   CHECK(r.status == 0);
-  CHECK_FALSE(Exists(left));
   CHECK(ReadText(dir + "/out/metrics.json") != "earlier");
 }
 

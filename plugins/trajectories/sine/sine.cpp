@@ -2,6 +2,8 @@
 //   r(t) = offset + amplitude sin(2 pi t / period + phase).
 // The defaults give thesis eq. (177), r(k) = sin(k pi / 100), when sampled at 1 s.
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include <cicada/plugin.hpp>
 
@@ -9,7 +11,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 }
 
-class Sine : public cicada::Trajectory {
+class Sine final : public cicada::Trajectory {
  public:
   static constexpr const char* kName = "sine";
 
@@ -30,21 +32,59 @@ class Sine : public cicada::Trajectory {
     s.SampleTime(0.0);
   }
 
-  void DoInit(double, double*) override { w_ = 2.0 * kPi / period_; }
+  void DoInit(double, double*) override {
+    w_ = 2.0 * kPi / period_;
+    held_ = false;
+    keep_ = true;
+  }
 
-  void DoOutput(double t, const double*, const double*, double* out) override {
+  [[gnu::always_inline]] void DoOutput(double t, const double*, const double*, double* out) override {
     const double angle = w_ * t + phase_;
-    const double a = amplitude_ * std::sin(angle);
+    double sin_a, cos_a;
+    if (held_ && Bits(angle) == held_bits_) {
+      sin_a = held_sin_, cos_a = held_cos_;
+    } else {
+      keep_ = !held_;  // a miss: the times do not line up, stop keeping
+      ::sincos(angle, &sin_a, &cos_a);  // glibc's sin and cos to the bit, in one call
+    }
+    const double a = amplitude_ * sin_a;
     out[0] = offset_ + a;
-    out[1] = amplitude_ * w_ * std::cos(angle);
+    out[1] = amplitude_ * w_ * cos_a;
     out[2] = -w_ * w_ * a;
-    for (int i = 1; i <= preview_; ++i) out[2 + i] = offset_ + amplitude_ * std::sin(w_ * (t + i * preview_step_) + phase_);
+    // ahead[0]'s angle is usually the next step's (preview_step = dt and exact times): its sine and
+    // cosine are kept for that step, which then recalls them when its angle is the same to the
+    // bit. So a run pays one sincos a step, as before 'ahead' existed, and every output is still
+    // sin and cos of its own angle.
+    const double next = w_ * (t + 1 * preview_step_) + phase_;
+    if (keep_) {
+      double sin_n, cos_n;
+      ::sincos(next, &sin_n, &cos_n);
+      held_sin_ = sin_n, held_cos_ = cos_n, held_bits_ = Bits(next), held_ = true;
+      out[3] = offset_ + amplitude_ * sin_n;
+    } else {
+      held_ = false;
+      out[3] = offset_ + amplitude_ * std::sin(next);
+    }
+    if (preview_ > 1) FurtherAhead(t, out + 3);
   }
 
  private:
+  static uint64_t Bits(double x) {
+    uint64_t b;
+    std::memcpy(&b, &x, sizeof b);
+    return b;
+  }
+  [[gnu::noinline]] void FurtherAhead(double t, double* ahead) const {
+    for (int i = 2; i <= preview_; ++i) ahead[i - 1] = offset_ + amplitude_ * std::sin(w_ * (t + i * preview_step_) + phase_);
+  }
+
   double amplitude_, period_, phase_, offset_, preview_step_;
   int preview_ = 1;
   double w_ = 0;  // angular frequency [rad/s], derived in DoInit
+  // The sine and cosine kept for the next step's angle (its bits), while the times line up.
+  double held_sin_ = 0, held_cos_ = 0;
+  uint64_t held_bits_ = 0;
+  bool held_ = false, keep_ = true;
 };
 
 CICADA_PLUGIN("sine", Sine)

@@ -10,6 +10,7 @@
 #include <boost/graph/strong_components.hpp>
 #include <boost/graph/topological_sort.hpp>
 
+#include "cicada/runtime/integrator.hpp"
 #include "config/config_access.hpp"
 #include "graph/model_service.hpp"
 
@@ -633,6 +634,9 @@ void GraphBuilder::SimulationTimes(Plan& plan, const Json& sim) {
     if (std::fabs(steps - plan.steps) > 1e-9 * std::max(1.0, steps))
       Error("/simulation/t_end", "t_end - t0 must be a whole number of dt steps");
   }
+  // A max_step no run could finish with (it ignored signals for as long as it ran).
+  const std::string too_fine = MaxStepRefusal(plan.t0, plan.t_end, plan.max_step);
+  if (!too_fine.empty()) Error("/simulation/max_step", too_fine);
 }
 
 // Discrete blocks run on the major-step grid: each period a whole multiple of dt.

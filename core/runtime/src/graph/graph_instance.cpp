@@ -396,6 +396,9 @@ int GraphInstance::RhsThunk(void* ctx, double t, const double* x, double* xdot) 
 
 int GraphInstance::Rhs(double t, const double* x, double* xdot) {
   ++rhs_evals_;
+  // A stop ends the integration here: one major step may take the integrator arbitrarily many
+  // evaluations (a tiny max_step), so its own steps are where a signal must be seen.
+  if (__builtin_expect(StopRequested(), 0)) return -1;
   for (int i : plan_.continuous_order) {
     const Live& l = live_[i];
     const PlannedBlock& b = *l.plan;
@@ -480,6 +483,7 @@ Outcome GraphInstance::Integrate(long k, double t, bool restart) {
   rhs_status_ = 0;
   rhs_message_.clear();
   if (integrator_->Advance(plan_.t0 + (k + 1) * plan_.dt, states_.data()) < 0) {
+    ThrowIfStopRequested();  // Rhs refused because of a stop: not a failure of the run
     if (rhs_status_ < 0 && rhs_status_ != CICADA_DISCARD) return Fail(Outcome::Failed, rhs_t_, rhs_block_, rhs_message_);
     std::string why = integrator_->message();
     if (!rhs_message_.empty()) why += " (" + rhs_message_ + ")";
@@ -723,10 +727,14 @@ Outcome GraphInstance::Loop(StepObserver* observer, InputProvider* external,
     }
     return true;
   };
+  // In chunks sized by elapsed time, so that a long simulation stops within milliseconds of a
+  // signal at no cost per step (StopPoll; the inner loop is the plain loop over k).
   bool ok = true;
-  for (long k = 0; k < steps && ok; ++k) {
-    if (__builtin_expect((k & 4095) == 4095, 0)) ThrowIfStopRequested();  // a long simulation stops promptly
-    ok = step(std::false_type{}, k);
+  stop_poll_.Start(steps);
+  for (long k = 0; k < steps && ok;) {
+    const long end = std::min(steps, k + stop_poll_.chunk());
+    for (; k < end && ok; ++k) ok = step(std::false_type{}, k);
+    if (ok && k < steps) stop_poll_.Check();
   }
   if (ok) step(std::true_type{}, steps);
 

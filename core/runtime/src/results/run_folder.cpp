@@ -26,6 +26,7 @@ RunFolder::RunFolder(const std::string& target, const std::vector<std::string>& 
   staging_ = (parent / ("." + t.filename().string() + ".partial-" + std::to_string(::getpid()))).string();
   fs::create_directory(staging_, ec);
   if (ec) throw RunError("cannot create folder " + staging_ + ": " + ec.message());
+  stop_slot_ = RegisterStopFolder(staging_);  // a second signal removes it before it ends the process
   Write(kRunFolderMarker, "This folder was written by cicada; a later run with the same --out may replace it.\n");
 }
 
@@ -34,6 +35,7 @@ RunFolder::~RunFolder() {
     boost::system::error_code ec;
     fs::remove_all(staging_, ec);
   }
+  ReleaseStopFolder(stop_slot_);
 }
 
 std::string RunFolder::PathOf(const std::string& name) const { return (fs::path(staging_) / name).string(); }
@@ -62,6 +64,8 @@ void RunFolder::Commit() {
     throw RunError("cannot move results into " + target_);
   }
   committed_ = true;
+  ReleaseStopFolder(stop_slot_);
+  stop_slot_ = -1;
   if (!old.empty()) fs::remove_all(old, ec);
 }
 

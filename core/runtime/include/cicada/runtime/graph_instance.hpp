@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cicada/runtime/integrator.hpp"
+#include "cicada/runtime/interrupt.hpp"
 #include "cicada/runtime/loop_kernel.hpp"
 #include "cicada/runtime/plan.hpp"
 
@@ -116,6 +117,7 @@ class GraphInstance {
                                 std::vector<void*>* functions) const;
 
   const Plan& plan_;
+  StopPoll stop_poll_;  // the major-step loop's chunks between stop polls, learned across runs
   std::vector<Live> live_;
   std::vector<double> signals_, states_, inputs_;
   std::vector<int> u_offset_;

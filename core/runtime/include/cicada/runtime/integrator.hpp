@@ -44,6 +44,13 @@ class Integrator {
   virtual IntegratorStatistics statistics() const { return {}; }
 };
 
+// The most integrator steps a run may need at its max_step, (t_end - t0) / max_step: past this a
+// run cannot finish in any reasonable time (10^9 steps at >= 4 derivative evaluations each is
+// hours even for the cheapest plant), so validation refuses it (docs/experiments.md).
+constexpr double kMaxIntegratorSteps = 1e9;
+// "" when max_step (0: no limit) is possible over [t0, t_end], else why not, naming the count.
+std::string MaxStepRefusal(double t0, double t_end, double max_step);
+
 // name: "cvode" | "arkode" | "rk4". Throws std::invalid_argument for another name.
 std::unique_ptr<Integrator> MakeIntegrator(const std::string& name, int n, RhsFn rhs, void* ctx,
                                            const IntegratorOptions& options, double major_step);

@@ -1,10 +1,14 @@
 // Stopping on SIGINT, SIGTERM and SIGHUP: the handler only records the signal; the work polls at
-// safe points (between optimizer batches, between compare runs, every few thousand simulation
-// steps) and throws Interrupted, so that destructors remove what the run had half written and
-// the host exits 128 + signal. A second SIGINT ends the process at once (exit 130).
+// safe points (between optimizer batches, between compare runs, every few milliseconds of a
+// simulation's major steps, every derivative evaluation of an integrator) and throws Interrupted,
+// so that destructors remove what the run had half written and the host exits 128 + signal. A
+// second one of these signals ends the process at once (exit 128 + that signal), after removing
+// the staging folders registered with RegisterStopFolder.
 #pragma once
 
+#include <chrono>
 #include <stdexcept>
+#include <string>
 
 namespace cicada::runtime {
 
@@ -29,6 +33,32 @@ void InstallStopHandlers();
 void RequestStop(int sig);
 // Forgets a request (tests, which go on after an Interrupted).
 void ClearStopRequest();
+
+// A folder the handler removes before it ends the process on a second signal (a run's staging
+// folder). Returns a slot for ReleaseStopFolder, or -1 when none is free (then the folder stays,
+// as before, and the next run into the same target removes it).
+int RegisterStopFolder(const std::string& path);
+void ReleaseStopFolder(int slot);
+
+// Polls for a stop between chunks of simulation steps, sized by elapsed time: a chunk doubles while
+// it takes under a millisecond and shrinks to ~2 ms' worth when it takes over four, so the stop
+// flag is read every few milliseconds whatever a step costs, and a fast loop reads the clock once
+// per ~10^5 steps.
+// The size is kept across runs (one poller per graph instance), so short runs that fit in one
+// chunk never read the clock at all.
+class StopPoll {
+ public:
+  long chunk() const { return chunk_; }
+  // At the start of a run of `steps` steps: the clock, only if a chunk will end within it.
+  void Start(long steps) {
+    if (steps > chunk_) last_ = std::chrono::steady_clock::now();
+  }
+  void Check();  // throws Interrupted; then resizes the chunk
+
+ private:
+  long chunk_ = 1;
+  std::chrono::steady_clock::time_point last_{};
+};
 
 // A child process the handler forwards the stop to (SIGTERM), so that waiting for it ends
 // promptly; 0 = none. One at a time (the plots are drawn one after another).

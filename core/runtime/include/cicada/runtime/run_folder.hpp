@@ -32,6 +32,7 @@ class RunFolder {
   std::string target_, staging_;
   std::vector<std::string> inputs_;
   bool committed_ = false;
+  int stop_slot_ = -1;  // RegisterStopFolder's slot for the staging folder
 };
 
 }  // namespace cicada::runtime

@@ -1,0 +1,140 @@
+#!/usr/bin/env bash
+# Speed of the working tree against a revision: builds REV's benchmarks in a temporary folder
+# (git worktree + ccache), then runs each benchmark alternately from REV's build and from this
+# tree's (old, new, new, old, ...), `repeats` times, and prints every figure's ratio new/old as
+# the median and the min-max over the repeats (< 1: the working tree is faster, for times).
+# Run it before any change to the runtime's loop, the SDK's call path or a plugin on the hot path
+# (docs/performance.md), and quote its output.
+#
+#   scripts/bench_against.sh REV [repeats=3]
+#
+# Environment: BUILD_DIR (this tree's build, default build/), JOBS (default 2),
+# BENCH_ONLY (space-separated benchmark names to run, default all that REV has).
+# The build uses ccache when it is installed (CCACHE_DIR, CCACHE_BASEDIR as set by the caller).
+set -euo pipefail
+
+rev=${1:?usage: scripts/bench_against.sh REV [repeats=3]}
+repeats=${2:-3}
+root=$(git rev-parse --show-toplevel)
+new_build=${BUILD_DIR:-$root/build}
+jobs=${JOBS:-2}
+old_hash=$(git -C "$root" rev-parse --short "$rev^{commit}")
+
+# name|arguments: the figures come from the lines parsed in the Python part below.
+benches=(
+  "bench_plugin_boundary|9"
+  "bench_host_loop|7"
+  "bench_tune_threads|@OUT@ 5"
+  "bench_mpc_pid_flight|21 20 @OUT@"
+  "bench_nmpc|3"
+  "bench_bsm1|5"
+  "bench_ieee123|15"
+)
+
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/cicada-bench-against-$old_hash.XXXXXX")
+cleanup() {
+  git -C "$root" worktree remove --force "$tmp/src" >/dev/null 2>&1 || true
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+
+launcher=()
+if command -v ccache >/dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
+
+echo "== building $rev ($old_hash) in $tmp" >&2
+git -C "$root" worktree add --detach "$tmp/src" "$old_hash" >/dev/null 2>&1
+cmake -S "$tmp/src" -B "$tmp/build" -DCMAKE_BUILD_TYPE=Release -DCICADA_BUILD_TESTS=OFF "${launcher[@]}" >/dev/null
+# Everything but the tests: the benchmarks load plugins from their own build's folder.
+nice cmake --build "$tmp/build" -j"$jobs" >"$tmp/build-old.log" 2>&1 || { tail -30 "$tmp/build-old.log" >&2; exit 1; }
+echo "== building the working tree in $new_build" >&2
+nice cmake --build "$new_build" -j"$jobs" >"$tmp/build-new.log" 2>&1 || { tail -30 "$tmp/build-new.log" >&2; exit 1; }
+
+mkdir -p "$tmp/out"
+run() {  # which name args repeat
+  local which=$1 name=$2 args=$3 r=$4 dir
+  if [ "$which" = old ]; then dir=$tmp/build/bin; else dir=$new_build/bin; fi
+  args=${args//@OUT@/$tmp/run-$which}
+  # shellcheck disable=SC2086
+  "$dir/$name" $args >"$tmp/out/$name.$which.$r" 2>&1 || echo "($name exited $?)" >>"$tmp/out/$name.$which.$r"
+}
+
+echo "== load before: $(uptime)" >&2
+for entry in "${benches[@]}"; do
+  name=${entry%%|*}
+  args=${entry#*|}
+  if [ -n "${BENCH_ONLY:-}" ] && [[ " $BENCH_ONLY " != *" $name "* ]]; then continue; fi
+  if [ ! -x "$tmp/build/bin/$name" ] || [ ! -x "$new_build/bin/$name" ]; then
+    echo "$name: not built at $old_hash or here, skipped" >&2
+    continue
+  fi
+  echo "== $name $args ($repeats alternating pairs)" >&2
+  for ((r = 1; r <= repeats; r++)); do
+    if ((r % 2)); then run old "$name" "$args" "$r"; run new "$name" "$args" "$r"
+    else run new "$name" "$args" "$r"; run old "$name" "$args" "$r"; fi
+  done
+done
+echo "== load after: $(uptime)" >&2
+
+python3 - "$tmp/out" "$repeats" "$old_hash" <<'PY'
+import os, re, statistics, sys
+out, repeats, rev = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+num = r"([0-9]+(?:\.[0-9]+)?(?:e[-+]?[0-9]+)?)"
+# Per benchmark: (figure name, regex; several matches in one output give their median).
+rules = {
+    "bench_plugin_boundary": [
+        ("generic loop ns/step", r"through plugins :\s+" + num + r" ms"),
+        ("loop kernel ns/step", r"loop kernel     :\s+" + num + r" ms"),
+        ("inline C++ ns/step", r"inline C\+\+      :\s+" + num + r" ms"),
+        ("ratio generic/inline", r"generic loop: " + num),
+        ("ratio kernel/inline", r"loop kernel : " + num),
+    ],
+    "bench_host_loop": [(None, r"^  (\S.*?\S)\s+" + num + r" ms\s+[0-9.]+ ns/step\s+ratio")],
+    "bench_tune_threads": [
+        ("1 thread evaluations/s", r"threads 1: \d+ evaluations in [0-9.]+ s \(" + num + r" evaluations/s\)"),
+        ("2 threads evaluations/s", r"threads 2: \d+ evaluations in [0-9.]+ s \(" + num + r" evaluations/s\)"),
+    ],
+    "bench_mpc_pid_flight": [
+        ("MPC-PID flight ms", r"MPC-PID     :\s+" + num + r" ms"),
+        ("PID cascade flight ms", r"PID cascade :\s+" + num + r" ms"),
+        ("CPSO tuning s", r"flights in " + num + r" s"),
+    ],
+    "bench_nmpc": [(None, r"^(\S.*)\n\s+step mean CPU " + num + r" us")],
+    "bench_bsm1": [("CPU ms (median)", r"CPU  median of \d+:\s+" + num + r" ms")],
+    "bench_ieee123": [(None, r"^  (\S.*?\S)\s+median\s+" + num + r" us/eval")],
+}
+
+def figures(text, rule):
+    got = {}
+    for label, rx in rule:
+        for m in re.finditer(rx, text, re.M):
+            key = label if label else m.group(1).strip()
+            got.setdefault(key, []).append(float(m.group(m.lastindex)))
+    return {k: statistics.median(v) for k, v in got.items()}
+
+print(f"new (working tree) / old ({rev}), {repeats} alternating pairs: median (min-max) of the per-pair ratios")
+for name, rule in rules.items():
+    pairs = []
+    for r in range(1, repeats + 1):
+        paths = [os.path.join(out, f"{name}.{w}.{r}") for w in ("old", "new")]
+        if not all(os.path.exists(p) for p in paths):
+            break
+        old, new = (figures(open(p).read(), rule) for p in paths)
+        pairs.append((old, new))
+    if not pairs:
+        continue
+    print(name)
+    for key in pairs[0][0]:
+        ratios = [n[key] / o[key] for o, n in pairs if key in n and key in o and o[key] > 0]
+        olds = [o[key] for o, n in pairs if key in o]
+        news = [n[key] for o, n in pairs if key in n]
+        if not ratios:
+            print(f"  {key:45s} (not in both outputs)")
+            continue
+        print(f"  {key:45s} {statistics.median(ratios):6.3f} ({min(ratios):.3f}-{max(ratios):.3f})"
+              f"   old median {statistics.median(olds):.6g}, new median {statistics.median(news):.6g}")
+PY
+for f in "$tmp"/out/*; do
+  if grep -q 'MISMATCH\|bit-identical: NO\|exited [1-9]' "$f"; then echo "warning: $(basename "$f"): $(grep -m1 'MISMATCH\|NO\|exited' "$f")" >&2; fi
+done
