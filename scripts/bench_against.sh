@@ -9,8 +9,13 @@
 #   scripts/bench_against.sh REV [repeats=3]
 #
 # Environment: BUILD_DIR (this tree's build, default build/), JOBS (default 2),
-# BENCH_ONLY (space-separated benchmark names to run, default all that REV has).
+# BENCH_ONLY (space-separated benchmark names to run, default all that REV has),
+# OLD_BUILD (an existing build folder of REV to use instead of building one), SKIP_NEW_BUILD=1
+# (this tree's build is up to date: do not build it).
 # The build uses ccache when it is installed (CCACHE_DIR, CCACHE_BASEDIR as set by the caller).
+# REV's build folder sits inside its worktree (src/build), as build/ sits in this tree, so that
+# with a CCACHE_BASEDIR above both (and TMPDIR below it) the compiler's relative paths are the
+# same and unchanged files come from the cache.
 set -euo pipefail
 
 rev=${1:?usage: scripts/bench_against.sh REV [repeats=3]}
@@ -43,18 +48,23 @@ if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
 
-echo "== building $rev ($old_hash) in $tmp" >&2
-git -C "$root" worktree add --detach "$tmp/src" "$old_hash" >/dev/null 2>&1
-cmake -S "$tmp/src" -B "$tmp/build" -DCMAKE_BUILD_TYPE=Release -DCICADA_BUILD_TESTS=OFF "${launcher[@]}" >/dev/null
-# Everything but the tests: the benchmarks load plugins from their own build's folder.
-nice cmake --build "$tmp/build" -j"$jobs" >"$tmp/build-old.log" 2>&1 || { tail -30 "$tmp/build-old.log" >&2; exit 1; }
-echo "== building the working tree in $new_build" >&2
-nice cmake --build "$new_build" -j"$jobs" >"$tmp/build-new.log" 2>&1 || { tail -30 "$tmp/build-new.log" >&2; exit 1; }
+old_build=${OLD_BUILD:-$tmp/src/build}
+if [ -z "${OLD_BUILD:-}" ]; then
+  echo "== building $rev ($old_hash) in $tmp" >&2
+  git -C "$root" worktree add --detach "$tmp/src" "$old_hash" >/dev/null 2>&1
+  cmake -S "$tmp/src" -B "$old_build" -DCMAKE_BUILD_TYPE=Release -DCICADA_BUILD_TESTS=OFF "${launcher[@]}" >/dev/null
+  # Everything but the tests: the benchmarks load plugins from their own build's folder.
+  nice cmake --build "$old_build" -j"$jobs" >"$tmp/build-old.log" 2>&1 || { tail -30 "$tmp/build-old.log" >&2; exit 1; }
+fi
+if [ -z "${SKIP_NEW_BUILD:-}" ]; then
+  echo "== building the working tree in $new_build" >&2
+  nice cmake --build "$new_build" -j"$jobs" >"$tmp/build-new.log" 2>&1 || { tail -30 "$tmp/build-new.log" >&2; exit 1; }
+fi
 
 mkdir -p "$tmp/out"
 run() {  # which name args repeat
   local which=$1 name=$2 args=$3 r=$4 dir
-  if [ "$which" = old ]; then dir=$tmp/build/bin; else dir=$new_build/bin; fi
+  if [ "$which" = old ]; then dir=$old_build/bin; else dir=$new_build/bin; fi
   args=${args//@OUT@/$tmp/run-$which}
   # shellcheck disable=SC2086
   "$dir/$name" $args >"$tmp/out/$name.$which.$r" 2>&1 || echo "($name exited $?)" >>"$tmp/out/$name.$which.$r"
@@ -65,7 +75,7 @@ for entry in "${benches[@]}"; do
   name=${entry%%|*}
   args=${entry#*|}
   if [ -n "${BENCH_ONLY:-}" ] && [[ " $BENCH_ONLY " != *" $name "* ]]; then continue; fi
-  if [ ! -x "$tmp/build/bin/$name" ] || [ ! -x "$new_build/bin/$name" ]; then
+  if [ ! -x "$old_build/bin/$name" ] || [ ! -x "$new_build/bin/$name" ]; then
     echo "$name: not built at $old_hash or here, skipped" >&2
     continue
   fi
@@ -84,9 +94,9 @@ num = r"([0-9]+(?:\.[0-9]+)?(?:e[-+]?[0-9]+)?)"
 # Per benchmark: (figure name, regex; several matches in one output give their median).
 rules = {
     "bench_plugin_boundary": [
-        ("generic loop ns/step", r"through plugins :\s+" + num + r" ms"),
-        ("loop kernel ns/step", r"loop kernel     :\s+" + num + r" ms"),
-        ("inline C++ ns/step", r"inline C\+\+      :\s+" + num + r" ms"),
+        ("generic loop ms", r"through plugins :\s+" + num + r" ms"),
+        ("loop kernel ms", r"loop kernel     :\s+" + num + r" ms"),
+        ("inline C++ ms", r"inline C\+\+      :\s+" + num + r" ms"),
         ("ratio generic/inline", r"generic loop: " + num),
         ("ratio kernel/inline", r"loop kernel : " + num),
     ],

@@ -45,7 +45,7 @@ struct Block {
   }
 };
 
-// The hand-written host loop for sine -> PID -> NARX: signals {r, rd, rdd, u, y}, the PID's
+// The hand-written host loop for sine -> PID -> NARX: signals {r, rd, rdd, ahead, u, y}, the PID's
 // inputs {r, y} copied, the NARX advanced (ABI 1.2) at the end of the step, as the runtime runs
 // this graph. kCheck: the runtime's divergence test (a finite sum of the signals no safe range
 // covers, y in its safe range); kSums: the tracking objective's SAE, ISE and count.
@@ -58,24 +58,24 @@ template <bool kCheck, bool kSums>
   auto out = sine.api->output;
   auto step = pid.api->step;
   auto advance = narx.api->advance;
-  if (narx.api->output(narx.h, 0.0, nullptr, 0, sig + 3, 1, sig + 4, 1) < 0) return NAN;
+  if (narx.api->output(narx.h, 0.0, nullptr, 0, sig + 4, 1, sig + 5, 1) < 0) return NAN;
   for (long k = 0; k <= kSteps; ++k) {
     const double t = k * quickstart::kDt;
     const bool last = k == kSteps;
-    if (out(sine.h, t, nullptr, 0, nullptr, 0, sig, 3) < 0) return NAN;
-    pin[0] = sig[0], pin[1] = sig[4];
-    if ((last ? pid.api->output(pid.h, t, nullptr, 0, pin, 2, sig + 3, 1) : step(pid.h, t, pin, 2, sig + 3, 1)) < 0)
+    if (out(sine.h, t, nullptr, 0, nullptr, 0, sig, 4) < 0) return NAN;  // r, rd, rdd and ahead (preview 1)
+    pin[0] = sig[0], pin[1] = sig[5];
+    if ((last ? pid.api->output(pid.h, t, nullptr, 0, pin, 2, sig + 4, 1) : step(pid.h, t, pin, 2, sig + 4, 1)) < 0)
       return NAN;
     if (kCheck) {
-      const double s = (sig[0] + sig[1]) + (sig[2] + sig[3]);
-      if (__builtin_expect(!(s - s == 0.0) | !((sig[4] >= -1e6) & (sig[4] <= 1e6)), 0)) return NAN;
+      const double s = ((sig[0] + sig[1]) + (sig[2] + sig[3])) + sig[4];
+      if (__builtin_expect(!(s - s == 0.0) | !((sig[5] >= -1e6) & (sig[5] <= 1e6)), 0)) return NAN;
     }
     if (kSums && k > 0) {
-      const double e = sig[0] - sig[4];
+      const double e = sig[0] - sig[5];
       sae += std::fabs(e), ise += e * e, ++n;
     }
     if (last) break;
-    if (advance(narx.h, t, sig + 3, 1, (k + 1) * quickstart::kDt, sig + 4, 1) < 0) return NAN;
+    if (advance(narx.h, t, sig + 4, 1, (k + 1) * quickstart::kDt, sig + 5, 1) < 0) return NAN;
   }
   return kSums ? sae + 0.0 * (ise + n) : 0.0;  // ise and n enter (times 0) so that they are computed
 }
@@ -130,7 +130,8 @@ int main(int argc, char** argv) {
   for (size_t i = 0; i < ways.size(); ++i) {
     const double ms = quickstart::Median(ways[i].ms);
     std::printf("  %-45s %8.2f ms  %6.1f ns/step  ratio %.3f\n", ways[i].what, ms, ms / kSteps * 1e6, ms / base);
-    if (i < 5 && std::fabs(ways[i].sae - ways[0].sae) > 1e-9 * std::fabs(ways[0].sae)) same = false;
+    // Written so that a NaN (a loop that stopped on an error) is a mismatch too.
+    if (i < 5 && !(std::fabs(ways[i].sae - ways[0].sae) <= 1e-9 * std::fabs(ways[0].sae))) same = false;
   }
   if (!same) {
     std::printf("  MISMATCH: the loops compute different SAE\n");

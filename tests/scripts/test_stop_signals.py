@@ -47,6 +47,11 @@ def wait_for(condition, bound=BOUND):
     return condition()
 
 
+def read(path):
+    with open(path) as f:
+        return f.read()
+
+
 def partials(folder):
     return [n for n in os.listdir(folder) if "partial" in n]
 
@@ -92,10 +97,10 @@ class StopSignals(unittest.TestCase):
             code = p.wait(timeout=BOUND)
         except subprocess.TimeoutExpired:
             self.fail("SIGTERM did not stop the run within %g s" % BOUND)
-        self.assertEqual(code, 143, open(os.path.join(self.dir, "log")).read())
+        self.assertEqual(code, 143, read(os.path.join(self.dir, "log")))
         self.assertFalse(os.path.exists(os.path.join(self.dir, "out")))
         self.assertEqual(partials(self.dir), [])
-        self.assertIn("interrupted by SIGTERM", open(os.path.join(self.dir, "log")).read())
+        self.assertIn("interrupted by SIGTERM", read(os.path.join(self.dir, "log")))
 
     def fake_gnuplot(self):
         """A gnuplot first in PATH that notes the SIGTERM cicada forwards and goes on for ever."""
@@ -112,7 +117,7 @@ class StopSignals(unittest.TestCase):
 
     def kill_fake_gnuplot(self):
         try:
-            pid = int(open(os.path.join(self.dir, "gnuplot.pid")).read())
+            pid = int(read(os.path.join(self.dir, "gnuplot.pid")))
             os.kill(pid, signal.SIGKILL)
         except (OSError, ValueError):
             pass
