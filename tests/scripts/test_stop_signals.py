@@ -63,6 +63,7 @@ class StopSignals(unittest.TestCase):
         self.children = []
 
     def tearDown(self):
+        self.kill_fake_gnuplot()  # before the folder with its pid file goes
         for p in self.children:
             if p.poll() is None:
                 p.kill()
@@ -127,7 +128,6 @@ class StopSignals(unittest.TestCase):
             config = json.load(f)
         config["task"] = {"kind": "simulate"}
         p = self.start(self.write_config(config), env=self.fake_gnuplot())
-        self.addCleanup(self.kill_fake_gnuplot)
         self.assertTrue(wait_for(lambda: os.path.exists(os.path.join(self.dir, "gnuplot.pid"))), "gnuplot never ran")
         staging = self.staging(p)
         self.assertTrue(os.path.isdir(staging))
