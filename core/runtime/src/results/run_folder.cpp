@@ -42,10 +42,12 @@ RunFolder::RunFolder(const std::string& target, const std::vector<RunInput>& inp
   if (::mkdir(staging_.c_str(), 0755) != 0)
     throw RunError("cannot create folder " + staging_ + ": " + FileErrorText(errno));
   made_ = true;
+  stop_slot_ = RegisterStopFolder(staging_);  // a second signal removes it before it ends the process
   try {
     Write(kRunFolderMarker, "This folder was written by cicada; a later run with the same --out may replace it.\n");
   } catch (...) {  // no destructor runs for an object that was never made
     boost::system::error_code ec;
+    ReleaseStopFolder(stop_slot_);
     fs::remove_all(staging_, ec);
     throw;
   }
@@ -56,6 +58,7 @@ RunFolder::~RunFolder() {
     boost::system::error_code ec;
     fs::remove_all(staging_, ec);
   }
+  ReleaseStopFolder(stop_slot_);
 }
 
 std::string RunFolder::PathOf(const std::string& name) const { return (fs::path(staging_) / name).string(); }
@@ -82,6 +85,8 @@ void RunFolder::Commit() {
     throw RunError("cannot move results into " + target_ + ": " + FileErrorText(err));
   }
   committed_ = true;
+  ReleaseStopFolder(stop_slot_);
+  stop_slot_ = -1;
   if (!old.empty()) fs::remove_all(old, ec);
 }
 

@@ -41,6 +41,7 @@ class RunFolder {
   TargetLock lock_;     // after target_ and inputs_: made from them
   std::string staging_;
   bool made_ = false, committed_ = false;
+  int stop_slot_ = -1;  // RegisterStopFolder's slot for the staging folder
 };
 
 }  // namespace cicada::runtime
