@@ -85,7 +85,7 @@ class StopSignals(unittest.TestCase):
         return path
 
     def staging(self, p):
-        return os.path.join(self.dir, ".out.partial-%d" % p.pid)
+        return os.path.join(self.dir, ".out.partial-%d-1" % p.pid)  # the first run folder of that process
 
     def test_sigterm_stops_a_run_inside_a_tiny_step_integration(self):
         # 0.1 s at max_step 1e-10: 10^9 RK4 steps, hours of work, yet within the refusal limit.
