@@ -105,6 +105,8 @@ TEST_CASE("rbf model file: an input box that is empty, inverted or infinite is r
       {R"("input_min": [0, 1], "input_max": [1, 1])", "input_min[1] = 1 must be below input_max[1] = 1"},
       {R"("input_min": [2, 0], "input_max": [1, 1])", "input_min[0] = 2 must be below input_max[0] = 1"},
       {R"("input_min": [0, 0], "input_max": [0.5, -3e-7])", "input_min[1] = 0 must be below input_max[1] = -3e-07"},
+      // Lengths first: the box check read input_max past its end (found by .ci/fuzz).
+      {R"("input_min": [0, -2.5], "input_max": [1])", "input_min has 2 values and input_max 1"},
       // Non-finite bounds cannot be written in JSON; the parser refuses them first.
       {R"("input_min": [0, 0], "input_max": [1e999, 1])", "number overflow parsing '1e999'"},
   };

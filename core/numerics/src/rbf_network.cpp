@@ -215,6 +215,9 @@ std::string Shown(double v) {
 // The input box the network normalises by: finite, and min < max in every input (an empty or
 // inverted box divides by nothing or mirrors the inputs; asfm_model refuses the same).
 void CheckInputBox(const InputScaling& s) {
+  if (s.min.size() != s.max.size())  // before the loop below reads both at each index
+    Refuse("input_min has " + std::to_string(s.min.size()) + " values and input_max " + std::to_string(s.max.size()) +
+           "; they must have one per input");
   for (Eigen::Index i = 0; i < s.min.size(); ++i) {
     const std::string at = "[" + std::to_string(i) + "]";
     if (!std::isfinite(s.min[i]) || !std::isfinite(s.max[i]))
