@@ -1,24 +1,15 @@
 // Issue 22, class 11: one mistake, one message, in plain words. A folder given where a file is
 // expected says "is a folder"; a plugin's message is cut to a sane length, marked as cut, and its
 // control bytes are escaped before they reach the terminal.
-#include <fstream>
-#include <sstream>
-
 #include <doctest/doctest.h>
 
+#include "child.hpp"
 #include "cicada/runtime/message_text.hpp"
 #include "support.hpp"
 
 using namespace test;
 
 namespace {
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::string Count(const std::string& text, const std::string& what) {
   size_t n = 0;
@@ -31,7 +22,7 @@ std::string Count(const std::string& text, const std::string& what) {
 TEST_CASE("one message: a mistake that used to cascade gives one line") {
   const std::string dir = TempDir("cascades");
   WriteFile(dir + "/d.csv", "t,a,b\n0,1,2\n1,2,3\n");
-  Json nmpc = Json::parse(Read(std::string(CICADA_SOURCE_DIR) + "/configs/nmpc_narx_offline.json"));
+  Json nmpc = Json::parse(ReadText(std::string(CICADA_SOURCE_DIR) + "/configs/nmpc_narx_offline.json"));
   nmpc["components"]["ctrl"]["models"]["m0"]["type"] = "rbf_modle";
   Json lag = Json::parse(R"({"components": {"s": {"type": "step"}, "lag1": {"type": "test_lag"}},
      "connections": ["s.r -> lag1.u"], "simulation": {"t_end": 2, "dt": 1},
