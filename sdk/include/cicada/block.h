@@ -9,6 +9,8 @@
  *   1.4  appended the model-service entries `model_sizes`, `predict`, `jacobian`, `learn`,
  *        `model_size` (blocks of kind MODEL) and `bind_models` (blocks that declare model slots),
  *        all optional; see cicada/model.h.
+ *   1.5  appended `configured_descriptor` (a descriptor decided by configure, for components
+ *        whose shape comes from a file such as an FMU), optional.
  *
  * A block has input ports, output ports, an optional continuous state (integrated by the host),
  * optional discrete state (kept inside the instance) and parameters. Its JSON descriptor (see
@@ -159,6 +161,23 @@ typedef struct cicada_block_api {
    * Return ERROR with last_error to refuse (e.g. a model that cannot learn where the block
    * needs one that does). */
   cicada_status (*bind_models)(cicada_block b, int32_t n, const cicada_model_ref* refs);
+
+  /* ---- 1.5: optional; check struct_size before use, may be NULL ---- */
+
+  /* Blocks whose shape comes from their configuration: the static descriptor has
+   * "shape": "configured" (an FMU, whose ports and parameters are in its modelDescription.xml).
+   * CONFIGURED or RUNNING: this instance's descriptor, in describe()'s JSON form (kind, name,
+   * inputs, outputs, parameters, states, sample_time, ...), as its configuration decided. It lists
+   * every parameter of the static descriptor, declared as there, then those the configuration
+   * adds. Valid until the next configure, reset or destroy of b; NULL with last_error on failure.
+   *
+   * The host's protocol: it creates a probe instance and configures it with the static
+   * descriptor's parameters only (defaults filled in, checked), reads configured_descriptor, and
+   * from then on treats that as the component's descriptor: the config's parameters are checked
+   * against it, and every instance created to run is configured with all of its parameters. So
+   * configure must accept both the static parameters alone and the full set, and the same static
+   * parameters must always give the same shape. */
+  const char* (*configured_descriptor)(cicada_block b);
 } cicada_block_api;
 /* [block-api] */
 
