@@ -3,7 +3,7 @@
 //   cicada run CONFIG.json [--out DIR] [--set path=value]... [--threads N] [--seed S] [--quiet] [--resume]
 //   cicada validate CONFIG.json [--set path=value]...
 //   cicada plugins [--json]
-//   cicada describe NAME
+//   cicada describe NAME | FILE   (FILE: one a component opens, e.g. tank.fmu)
 //   cicada simulate-plant NAME --input u.csv --out y.csv [--params JSON] [--dt S] [--t-end S]
 //                         [--integrator I] [--rtol R] [--atol A]
 //   cicada new KIND NAME [--dir DIR]
@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
 
   std::string name;
   auto* describe = app.add_subcommand("describe", "print a component's descriptor");
-  describe->add_option("name", name, "component name")->required();
+  describe->add_option("name", name, "component name, or a file a component opens (e.g. tank.fmu)")->required();
 
   SimulatePlantOptions sp;
   std::string params_json;
@@ -195,14 +195,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*describe) {
-      if (auto* b = registry.FindBlock(name)) std::cout << b->descriptor.raw.dump(2) << "\n";
-      else if (auto* o = registry.FindOptimizer(name)) std::cout << o->descriptor.raw.dump(2) << "\n";
-      else {
-        std::vector<std::string> all = registry.BlockNames();
-        for (auto& n : registry.OptimizerNames()) all.push_back(n);
-        std::cerr << "unknown component '" << name << "'" << NearestHint(name, all) << registry.SkippedNote() << "\n";
-        return kBadInput;
-      }
+      // A name, or a file that a component opens (a ConfigError, exit 2, when it refuses it).
+      std::cout << DescribeComponent(registry, name).raw.dump(2) << "\n";
       return 0;
     }
     if (*scaffold) {

@@ -8,6 +8,9 @@
  *   1.4  model services: cicada_block_api.model_sizes, predict, jacobian, learn, model_size and
  *        bind_models appended; cicada_model_api and cicada_model_ref (cicada/model.h). A 1.3
  *        plugin still loads: its blocks just offer no model service and take no models.
+ *   1.5  cicada_block_api.configured_descriptor appended: a descriptor decided by configure, for
+ *        blocks whose static descriptor says "shape": "configured" (FMUs). A 1.4 plugin still
+ *        loads: its blocks keep their static descriptors.
  *
  * Rules every table and struct here follows (the headers are the spec):
  *   - Plain C99; nothing of C++ crosses. Fixed-width integers and double only.
@@ -29,7 +32,7 @@ extern "C" {
 
 /* [abi-version] */
 #define CICADA_ABI_MAJOR 1
-#define CICADA_ABI_MINOR 4
+#define CICADA_ABI_MINOR 5
 #define CICADA_ABI_VERSION ((uint32_t)((CICADA_ABI_MAJOR << 16) | CICADA_ABI_MINOR))
 #define CICADA_ABI_MAJOR_OF(v) ((uint32_t)(v) >> 16)
 #define CICADA_ABI_MINOR_OF(v) ((uint32_t)(v) & 0xFFFFu)

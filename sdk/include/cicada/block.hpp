@@ -424,7 +424,8 @@ struct BlockTable {
         kService ? &ModelSizes : nullptr, kService ? &Predict : nullptr,
         kOwnJacobian ? &Jacobian : nullptr, kOwnLearn ? &Learn : nullptr,
         kService ? &ModelSize : nullptr,
-        spec().model_slots().empty() ? nullptr : &BindModels};
+        spec().model_slots().empty() ? nullptr : &BindModels,
+        nullptr};  // configured_descriptor: an SDK class's shape is its static descriptor
     return &api;
   }
 };

@@ -148,7 +148,7 @@ std::shared_ptr<const Plan> DerivedPlan(const JsonDocument& doc, const PluginReg
   for (auto& [name, cptr] : touched) {
     const Json& c = comps[name];
     const BlockFactory* f = registry.FindBlock(c.value("type", ""));
-    if (!f) continue;
+    if (!f || f->descriptor.shape_configured) continue;  // a configured shape's are checked by the build
     std::vector<Diagnostic> pe;
     ResolveParameters(doc, PointerJoin(cptr, "params"), f->descriptor, c.value("params", Json()), pe);
     AppendPrefixed(errs, pe, who);
@@ -615,6 +615,24 @@ const std::vector<std::string>& TaskKinds() {
 
 namespace {
 
+// The first component of every graph the task flies that may live only once in a process (ABI 1.5
+// "one_instance_per_process": an FMU that says canBeInstantiatedOnlyOncePerProcess), as
+// "component 'x' (type)", or "".
+std::string OncePerProcessComponent(const Plan& plan, const TaskSpec& t) {
+  std::vector<const Plan*> plans = {&plan};
+  for (const MethodSpec& m : t.methods) plans.push_back(m.graph.plan.get());
+  for (const BaselineSpec& b : t.baselines) plans.push_back(b.graph.plan.get());
+  for (const EvaluationSpec& v : t.also_evaluate) {
+    for (const FlightGraph& g : v.graphs) plans.push_back(g.plan.get());
+    for (const BaselineSpec& b : v.baselines) plans.push_back(b.graph.plan.get());
+  }
+  for (const Plan* p : plans)
+    for (const PlannedBlock& b : p ? p->blocks : std::vector<PlannedBlock>())
+      if (b.descriptor && b.descriptor->one_instance_per_process)
+        return "component '" + b.name + "' (" + b.descriptor->name + ")";
+  return "";
+}
+
 TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, PluginRegistry& registry, const RunOptions& ro) {
   std::vector<Diagnostic> errs;
   TaskSpec t;
@@ -653,6 +671,14 @@ TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, PluginRegistry& re
     const bool methods_ok = t.kind == "compare" && task.contains("methods") && task["methods"].is_array() &&
                             t.methods.size() == task["methods"].size();
     if (signals_ok && methods_ok) ParseCompareGraphs(doc, plan, registry, t, errs);
+    // One instance per worker thread would be two in this process: one thread (each MPI rank is a process).
+    const std::string once = t.threads > 1 ? OncePerProcessComponent(plan, t) : "";
+    if (!once.empty()) {
+      if (!ro.quiet)
+        std::fprintf(stderr, "note: %s can be instantiated only once per process: running with one thread instead of %d\n",
+                     once.c_str(), t.threads);
+      t.threads = 1;
+    }
     if (t.optimizer && t.optimizer->descriptor.sequential_only && t.threads > 1 && !ro.quiet)
       std::fprintf(stderr, "note: optimizer '%s' is sequential: candidates are evaluated one at a time\n",
                    t.optimizer->descriptor.name.c_str());

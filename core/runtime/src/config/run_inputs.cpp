@@ -26,7 +26,7 @@ void AddPlan(std::vector<RunInput>& out, const Plan& plan, const std::string& gr
   for (const PlannedBlock& b : plan.blocks) {
     if (!b.factory) continue;
     const std::string who = "component '" + b.name + "' (" + b.factory->descriptor.name + ")" + graph;
-    AddParams(out, b.factory->descriptor, b.params, who);
+    AddParams(out, *b.descriptor, b.params, who);  // its shape's parameters: a configured one's file too
     for (const PlannedModel& m : b.models)
       if (m.factory)
         AddParams(out, m.factory->descriptor, m.params,

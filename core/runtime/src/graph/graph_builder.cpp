@@ -11,6 +11,7 @@
 #include <boost/graph/strong_components.hpp>
 #include <boost/graph/topological_sort.hpp>
 
+#include "cicada/runtime/configured_shape.hpp"
 #include "cicada/runtime/integrator.hpp"
 #include "cicada/runtime/whole_number.hpp"
 #include "config/config_access.hpp"
@@ -208,7 +209,7 @@ static bool FailedSlot(const Plan& plan, const std::string& signal) {
   const std::string block = signal.substr(0, dot), slot = signal.substr(dot + 1, second - dot - 1);
   for (const PlannedBlock& b : plan.blocks) {
     if (b.name != block || !b.factory) continue;
-    const auto& slots = b.factory->descriptor.model_slots;
+    const auto& slots = b.descriptor->model_slots;
     const bool declared = std::any_of(slots.begin(), slots.end(), [&](const ModelSlotInfo& s) { return s.name == slot; });
     const bool held = std::any_of(b.models.begin(), b.models.end(), [&](const PlannedModel& m) { return m.slot == slot; });
     return declared && !held;
@@ -218,6 +219,60 @@ static bool FailedSlot(const Plan& plan, const std::string& signal) {
 
 // "plant.y", "plant.c_out[2]" -> "plant".
 static std::string BlockOf(const std::string& dotted) { return dotted.substr(0, dotted.find('.')); }
+
+// Why signal "block.port" is unknown: the reason its component gives for a name that is not a port
+// (ABI 1.5 "unavailable_ports"), else the nearest signal's name.
+static std::string UnavailableOrHint(const Plan& plan, const std::string& signal) {
+  const std::string block = BlockOf(signal), port = signal.substr(std::min(signal.size(), block.size() + 1));
+  for (const PlannedBlock& b : plan.blocks) {
+    if (b.name != block || !b.descriptor) continue;
+    auto it = b.descriptor->unavailable_ports.find(port);
+    if (it != b.descriptor->unavailable_ports.end()) return ": '" + port + "' is " + it->second;
+  }
+  return NearestHint(signal, plan.signal_names);
+}
+
+// The folder a component's relative `file` parameter is resolved against: the config's ("" for
+// a config that is not a file, e.g. simulate-plant's: the working directory).
+static std::string ConfigFolder(const JsonDocument& doc) {
+  const boost::filesystem::path file(doc.file());
+  return file.filename().string().find('<') == 0 ? std::string() : file.parent_path().string();
+}
+
+// The shape of component `name` of type f: f's static descriptor, or for a shape-configured type
+// its configured descriptor (ABI 1.5: the static parameters resolved, unknown keys left for later,
+// the file resolved against the config's folder and written back into `given`, then the probe).
+// Null when reported.
+std::shared_ptr<const Descriptor> GraphBuilder::ComponentShape(const std::string& cptr, const std::string& name,
+                                                               const BlockFactory& f, Json& given) {
+  if (!f.descriptor.shape_configured) return StaticShape(f);
+  const std::string pptr = PointerJoin(cptr, "params");
+  Json static_given = given;
+  if (given.is_object())
+    for (auto it = given.begin(); it != given.end(); ++it)
+      if (f.descriptor.ParamIndex(it.key()) < 0) static_given.erase(it.key());
+  const size_t before = errors_.size();
+  Json static_params = ResolveParams(pptr, f.descriptor, static_given);
+  if (errors_.size() != before) return nullptr;
+  const std::string who = "component '" + name + "' (" + f.descriptor.name + ")";
+  if (!f.descriptor.opens.empty() && static_params.contains("file") && static_params["file"].is_string()) {
+    std::string why;
+    const std::string file = ResolveOpenedFile(static_params["file"].get<std::string>(), ConfigFolder(doc_), why);
+    if (file.empty()) {
+      Error(given.is_object() && given.contains("file") ? PointerJoin(pptr, "file") : pptr, who + ": " + why);
+      return nullptr;
+    }
+    static_params["file"] = file;
+    if (given.is_null()) given = Json::object();
+    if (given.is_object()) given["file"] = file;
+  }
+  try {
+    return registry_.ConfiguredShape(f, static_params);
+  } catch (const std::exception& e) {
+    Error(cptr, who + " " + e.what());
+    return nullptr;
+  }
+}
 
 void GraphBuilder::BuildComponents(Plan& plan) {
   const Json& root = doc_.root();
@@ -237,8 +292,10 @@ void GraphBuilder::BuildComponents(Plan& plan) {
     b.name = it.key();
     b.factory = f;
     size_t before = errors_.size();
-    b.params = ResolveParams(PointerJoin(cptr, "params"), f->descriptor, c.value("params", Json()));
-    if (errors_.size() != before) {
+    Json given = c.value("params", Json());
+    b.descriptor = ComponentShape(cptr, b.name, *f, given);
+    if (b.descriptor) b.params = ResolveParams(PointerJoin(cptr, "params"), *b.descriptor, given);
+    if (errors_.size() != before || !b.descriptor) {
       AddPlaceholder(plan, b.name);
       continue;
     }
@@ -279,7 +336,7 @@ const BlockFactory* GraphBuilder::ComponentFactory(const std::string& cptr, cons
 
 // Port sizes, state count and sample time from the descriptor and the resolved parameters.
 void GraphBuilder::SizeBlock(const std::string& cptr, PlannedBlock& b) {
-  const Descriptor& d = b.factory->descriptor;
+  const Descriptor& d = *b.descriptor;
   const std::string& type = d.name;
   auto size_of = [&](int value, const std::string& param) -> int {
     if (param.empty()) return value;
@@ -327,6 +384,11 @@ const BlockFactory* GraphBuilder::ModelType(const std::string& tptr, const std::
                     "cannot fill " + for_slot);
     return nullptr;
   }
+  if (f->descriptor.shape_configured) {
+    Error(tptr, "model type '" + type + "' takes its shape from its configuration (ABI 1.5), which a model slot "
+                    "does not support yet");
+    return nullptr;
+  }
   if (f->descriptor.states != 0 || !f->descriptor.states_param.empty()) {
     Error(tptr, "model type '" + type + "' declares continuous states; a model service has none");
     return nullptr;
@@ -338,7 +400,7 @@ const BlockFactory* GraphBuilder::ModelType(const std::string& tptr, const std::
 // each a model-service type with its parameters. Sizes the model reports are checked at
 // validation (configure_check.cpp), where the model is configured.
 void GraphBuilder::BuildModels(const std::string& cptr, const Json& c, PlannedBlock& b) {
-  const Descriptor& d = b.factory->descriptor;
+  const Descriptor& d = *b.descriptor;
   const std::string who = "component '" + b.name + "' (" + d.name + ")";
   const Json models = c.value("models", Json::object());
   const std::string mptr = PointerJoin(cptr, "models");
@@ -396,7 +458,7 @@ void GraphBuilder::BuildModel(const std::string& cptr, const std::string& sptr, 
   auto width = [&](int value, const std::string& param) -> int {
     if (param.empty()) return value;
     if (!b.params.contains(param) || !b.params[param].is_number_integer()) {
-      Error(cptr, "descriptor of '" + b.factory->descriptor.name + "' sizes model slot '" + slot.name + "' by '" +
+      Error(cptr, "descriptor of '" + b.descriptor->name + "' sizes model slot '" + slot.name + "' by '" +
                       param + "', not an integer parameter");
       return 0;
     }
@@ -414,7 +476,7 @@ static void LayOutSignals(Plan& plan) {
   for (auto& b : plan.blocks) {
     b.y_offset = off;
     if (!b.factory) continue;
-    const auto& outs = b.factory->descriptor.outputs;
+    const auto& outs = b.descriptor->outputs;
     int o = off;
     for (size_t i = 0; i < outs.size(); ++i) {
       std::string n = b.name + "." + outs[i].name;
@@ -465,7 +527,7 @@ void GraphBuilder::BuildConnections(Plan& plan) {
   for (size_t bi = 0; bi < plan.blocks.size(); ++bi) {
     auto& b = plan.blocks[bi];
     if (!b.factory) continue;
-    const auto& ins = b.factory->descriptor.inputs;
+    const auto& ins = b.descriptor->inputs;
     for (size_t i = 0; i < ins.size(); ++i)
       if (!connected.count({(int)bi, (int)i}) && !options_.external_inputs)
         Error(PointerJoin("/components", b.name), "input " + b.name + "." + ins[i].name + " is not connected");
@@ -511,9 +573,9 @@ void GraphBuilder::Connect(Plan& plan, const std::string& ptr, const std::string
   if (fi < 0 || ti < 0) return;
   if (!plan.blocks[fi].factory || !plan.blocks[ti].factory) {
     // An end that failed was reported: count a healthy input as connected (not "not connected").
-    if (const BlockFactory* f = plan.blocks[ti].factory)
-      for (size_t i = 0; i < f->descriptor.inputs.size(); ++i)
-        if (f->descriptor.inputs[i].name == tp) connected[{ti, (int)i}] = from_s;
+    if (const Descriptor* d = plan.blocks[ti].factory ? plan.blocks[ti].descriptor.get() : nullptr)
+      for (size_t i = 0; i < d->inputs.size(); ++i)
+        if (d->inputs[i].name == tp) connected[{ti, (int)i}] = from_s;
     return;
   }
   PlannedBlock& from = plan.blocks[fi];
@@ -549,8 +611,9 @@ void GraphBuilder::Connect(Plan& plan, const std::string& ptr, const std::string
 // name, or with a note when the port exists on the other side.
 int GraphBuilder::PortIndex(const std::string& ptr, const PlannedBlock& b, const std::string& block,
                             const std::string& port, bool output) {
-  const auto& ports = output ? b.factory->descriptor.outputs : b.factory->descriptor.inputs;
-  const auto& others = output ? b.factory->descriptor.inputs : b.factory->descriptor.outputs;
+  const Descriptor& d = *b.descriptor;
+  const auto& ports = output ? d.outputs : d.inputs;
+  const auto& others = output ? d.inputs : d.outputs;
   int index = -1;
   std::vector<std::string> names;
   for (size_t i = 0; i < ports.size(); ++i) {
@@ -561,8 +624,11 @@ int GraphBuilder::PortIndex(const std::string& ptr, const PlannedBlock& b, const
   bool other_side = false;
   for (auto& p : others) other_side = other_side || p.name == port;
   const std::string side = output ? "output" : "input", other = output ? "input" : "output";
-  Error(ptr, "component '" + block + "' (" + b.factory->descriptor.name + ") has no " + side + " '" + port + "'" +
-                 (other_side ? std::string(" ('" + port + "' is an " + other + ")") : NearestHint(port, names)));
+  const auto unavailable = d.unavailable_ports.find(port);
+  Error(ptr, "component '" + block + "' (" + d.name + ") has no " + side + " '" + port + "'" +
+                 (unavailable != d.unavailable_ports.end() ? ": '" + port + "' is " + unavailable->second
+                  : other_side ? std::string(" ('" + port + "' is an " + other + ")")
+                               : NearestHint(port, names)));
   return -1;
 }
 
@@ -574,7 +640,7 @@ void GraphBuilder::BuildOrder(Plan& plan) {
   for (int bi = 0; bi < n; ++bi) {
     auto& b = plan.blocks[bi];
     if (!b.factory) return;
-    const auto& d = b.factory->descriptor;
+    const auto& d = *b.descriptor;
     std::set<std::string> read;
     for (auto& o : d.outputs) {
       if (o.depends_on) read.insert(o.depends_on->begin(), o.depends_on->end());
@@ -701,7 +767,7 @@ void GraphBuilder::SimulationSolvers(Plan& plan, const Json& sim) {
     integ = "rk4";
     for (auto& b : plan.blocks) {
       if (!b.factory || b.nx == 0) continue;
-      const std::string& pref = b.factory->descriptor.integrator;
+      const std::string& pref = b.descriptor->integrator;
       if (pref == "cvode") integ = "cvode";
       else if (pref == "arkode" && integ == "rk4") integ = "arkode";
     }
@@ -743,7 +809,7 @@ void GraphBuilder::LoggedSignals(Plan& plan, const Json& sim) {
         if (!plan.signals.count(s) && (Failed(plan, BlockOf(s)) || FailedSlot(plan, s)))
           continue;  // reported with the component or its model
         if (!plan.signals.count(s))
-          Error("/simulation/log/" + std::to_string(i), "unknown signal '" + s + "'" + NearestHint(s, plan.signal_names));
+          Error("/simulation/log/" + std::to_string(i), "unknown signal '" + s + "'" + UnavailableOrHint(plan, s));
         else plan.logged.push_back(s);
       }
   } else {
@@ -803,7 +869,7 @@ void GraphBuilder::BuildTunables(Plan& plan) {
 
 // Block b's tunable elements, each with its set_parameters slot, bounds, group and initial value.
 void GraphBuilder::CollectTunables(PlannedBlock& b, int bi, TunableCandidates& c) {
-  const auto& ps = b.factory->descriptor.parameters;
+  const auto& ps = b.descriptor->parameters;
   // Per-element groups matter only for tunable vectors; ask the component only then, so
   // validation creates no instance of any other block.
   bool tunable_vector = false;

@@ -369,7 +369,7 @@ std::string GraphInstance::ElementName(int block, int i) const {
   for (size_t p = 0; p < b.output_sizes.size(); ++p) {
     const int size = b.output_sizes[p];
     if (i < off + size) {
-      const std::string n = b.name + "." + b.factory->descriptor.outputs[p].name;
+      const std::string n = b.name + "." + b.descriptor->outputs[p].name;
       return size > 1 ? n + "[" + std::to_string(i - off) + "]" : n;
     }
     off += size;

@@ -1,5 +1,6 @@
 #include "cicada/runtime/component_summary.hpp"
 
+#include "cicada/runtime/configured_shape.hpp"
 #include "cicada/runtime/diagnostics.hpp"
 
 namespace cicada::runtime {
@@ -22,9 +23,10 @@ Json ComponentList(const PluginRegistry& registry) {
   return all;
 }
 
-const Descriptor& DescribeComponent(const PluginRegistry& registry, const std::string& name) {
+Descriptor DescribeComponent(const PluginRegistry& registry, const std::string& name) {
   if (auto* b = registry.FindBlock(name)) return b->descriptor;
   if (auto* o = registry.FindOptimizer(name)) return o->descriptor;
+  if (const BlockFactory* opener = OpenerOf(registry, name)) return DescribeFile(registry, *opener, name);
   std::vector<std::string> all = registry.BlockNames();
   for (auto& n : registry.OptimizerNames()) all.push_back(n);
   throw ConfigError("unknown component '" + name + "'" + NearestHint(name, all) + registry.SkippedNote());

@@ -26,6 +26,19 @@ PortInfo ReadPort(const Json& j, bool output) {
   return p;
 }
 
+// The ABI 1.5 keys: "shape", "opens", "unavailable_ports", "one_instance_per_process".
+void ReadShapeKeys(const Json& j, Descriptor& d) {
+  const std::string shape = j.value("shape", "static");
+  if (shape != "static" && shape != "configured")
+    throw std::runtime_error("\"shape\" must be \"static\" or \"configured\", got \"" + shape + "\"");
+  d.shape_configured = shape == "configured";
+  d.opens = j.value("opens", std::vector<std::string>());
+  for (const std::string& e : d.opens)
+    if (e.size() < 2 || e[0] != '.') throw std::runtime_error("\"opens\" lists file extensions such as \".fmu\", got \"" + e + "\"");
+  d.unavailable_ports = j.value("unavailable_ports", std::map<std::string, std::string>());
+  d.one_instance_per_process = j.value("one_instance_per_process", false);
+}
+
 }  // namespace
 
 Descriptor Descriptor::FromJson(const std::string& text) {
@@ -72,6 +85,7 @@ Descriptor Descriptor::FromJson(const std::string& text) {
   }
   d.sequential_only = j.value("sequential_only", false);
   d.max_batch = j.value("max_batch", 0);
+  ReadShapeKeys(j, d);
   return d;
 }
 

@@ -12,6 +12,7 @@
 #include <boost/filesystem.hpp>
 
 #include "cicada/runtime/diagnostics.hpp"
+#include "cicada/runtime/configured_shape.hpp"
 #include "plugins/descriptor_check.hpp"
 
 namespace cicada::runtime {
@@ -86,6 +87,9 @@ void ReadTables(const cicada_plugin_info& info, const std::string& path, const s
                                  VersionString(api->abi_version) + ", the host " +
                                  VersionString(CICADA_ABI_VERSION));
       blocks.push_back(BlockFactory{api, CheckedDescriptor(api->describe(), api->name), canonical});
+      if (blocks.back().descriptor.shape_configured && !OffersConfiguredShape(api))
+        throw std::runtime_error(std::string("component '") + api->name + "' says \"shape\": \"configured\" but its "
+                                 "table has no configured_descriptor (ABI 1.5)");
     }
     for (int i = 0; i < info.n_optimizers; ++i) {
       const cicada_optimizer_api* api = info.optimizers[i];
@@ -259,6 +263,10 @@ void PluginRegistry::LoadDefault(const std::vector<std::string>& extra_paths) {
 }
 
 void PluginRegistry::Unload() {
+  {
+    std::lock_guard<std::mutex> lock(shapes_mutex_);
+    shapes_.clear();
+  }
   blocks_.clear();
   optimizers_.clear();
   loaded_paths_.clear();
@@ -268,6 +276,22 @@ void PluginRegistry::Unload() {
 void PluginRegistry::AddNativeBlock(const cicada_block_api* api) {
   if (FindBlock(api->name)) return;
   blocks_.push_back(BlockFactory{api, Descriptor::FromJson(api->describe()), "<built-in>"});
+}
+
+std::shared_ptr<const Descriptor> PluginRegistry::ConfiguredShape(const BlockFactory& f, const Json& static_params) const {
+  const std::string key = f.library + '\n' + f.descriptor.name + '\n' + static_params.dump();
+  std::lock_guard<std::mutex> lock(shapes_mutex_);  // one probe per key, even when asked at once
+  auto it = shapes_.find(key);
+  if (it != shapes_.end()) return it->second;
+  ++probes_made_;
+  auto shape = std::make_shared<const Descriptor>(ProbeShape(f, static_params, f.descriptor.name));
+  shapes_.emplace(key, shape);
+  return shape;
+}
+
+int PluginRegistry::probes_made() const {
+  std::lock_guard<std::mutex> lock(shapes_mutex_);
+  return probes_made_;
 }
 
 const BlockFactory* PluginRegistry::FindBlock(const std::string& name) const {

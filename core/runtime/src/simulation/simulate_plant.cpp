@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "cicada/runtime/configured_shape.hpp"
 #include "cicada/runtime/csv.hpp"
 #include "cicada/runtime/graph_builder.hpp"
 #include "cicada/runtime/graph_instance.hpp"
@@ -39,8 +40,7 @@ std::string Num(double v) {
 // The output period: --dt, else the block's sample time (its parameter as given, or its default, or
 // a fixed one), else the table's first interval. A sample time <= 0 (or not a number, which the
 // graph builder reports) is a continuous block's.
-double ChooseDt(const BlockFactory& f, const SimulatePlantOptions& o, const CsvTable& table) {
-  const Descriptor& d = f.descriptor;
+double ChooseDt(const Descriptor& d, const SimulatePlantOptions& o, const CsvTable& table) {
   if (o.dt) {
     if (!(*o.dt > 0)) throw ConfigError("--dt must be > 0, got " + Num(*o.dt));
     return *o.dt;
@@ -87,7 +87,7 @@ std::string SimulatePlant(PluginRegistry& registry, const SimulatePlantOptions& 
     if (v && !(*v > 0)) throw ConfigError(std::string(name) + " must be > 0, got " + Num(*v));
 
   const double t0 = table.rows.front()[0];
-  const double dt = ChooseDt(*f, o, table);
+  const double dt = ChooseDt(*ShapeOf(registry, *f, o.params, ""), o, table);  // a configured shape's own
   double t_end = o.t_end ? *o.t_end : table.rows.back()[0];
   if (!(t_end > t0)) throw ConfigError("t_end must be after the table's first time (give --t-end for a one-row table)");
   double steps = std::floor((t_end - t0) / dt + 1e-9);

@@ -15,7 +15,9 @@ Json ComponentSummary(const Descriptor& d, const std::string& library);
 Json ComponentList(const PluginRegistry& registry);
 
 // The descriptor `cicada describe NAME` prints; throws ConfigError "unknown component 'NAME'"
-// with the nearest name, as the CLI says it.
-const Descriptor& DescribeComponent(const PluginRegistry& registry, const std::string& name);
+// with the nearest name, as the CLI says it. NAME may also be a file that a component opens
+// (its descriptor's "opens", e.g. tank.fmu): that component's configured descriptor for it
+// (configured_shape.hpp), or ConfigError for a missing file or a refusal.
+Descriptor DescribeComponent(const PluginRegistry& registry, const std::string& name);
 
 }  // namespace cicada::runtime

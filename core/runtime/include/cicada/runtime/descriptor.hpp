@@ -3,6 +3,7 @@
 #pragma once
 
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,6 +55,14 @@ struct Descriptor {
   std::string sample_time_param;
   bool sequential_only = false;
   int max_batch = 0;
+  // ABI 1.5 (docs/writing-a-plugin.md, "Components shaped by their configuration"). In a static
+  // descriptor: "shape": "configured" (the shape is configured_descriptor's) and "opens", the
+  // file extensions its parameter `file` opens. In a configured one: names that are not ports,
+  // with the reason, and whether only one instance may live in a process.
+  bool shape_configured = false;
+  std::vector<std::string> opens;  // ".fmu", with the dot
+  std::map<std::string, std::string> unavailable_ports;
+  bool one_instance_per_process = false;
   Json raw;
 
   static Descriptor FromJson(const std::string& json_text);  // throws std::runtime_error

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,6 +31,8 @@ class GraphBuilder {
   void BuildComponents(Plan& plan);
   const BlockFactory* ComponentFactory(const std::string& cptr, const std::string& name, const Json& c,
                                        Plan& plan);          // null: reported
+  std::shared_ptr<const Descriptor> ComponentShape(const std::string& cptr, const std::string& name,
+                                                   const BlockFactory& f, Json& given);  // null: reported
   void SizeBlock(const std::string& cptr, PlannedBlock& b);  // ports, states, sample time
   void BuildModels(const std::string& cptr, const Json& c, PlannedBlock& b);  // the "models" entry
   void BuildModel(const std::string& cptr, const std::string& sptr, const std::string& who, const ModelSlotInfo& slot,

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,9 @@ struct PlannedModel {
 struct PlannedBlock {
   std::string name;  // instance name from the config
   const BlockFactory* factory = nullptr;
+  // This component's shape: its ports, states, sample time and parameters. The factory's static
+  // descriptor, or for a shape-configured type (ABI 1.5) the one its configuration decided.
+  std::shared_ptr<const Descriptor> descriptor;
   Json params;       // every declared parameter with its value, sent at configure
   int nu = 0, ny = 0, nx = 0;
   std::vector<int> input_sizes, output_sizes;

@@ -5,7 +5,9 @@
 // cicada_*.so in those folders, or a file path given directly.
 #pragma once
 
+#include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
@@ -75,6 +77,13 @@ class PluginRegistry {
   // Registers a host-native block (not from a library), e.g. the table input of simulate-plant.
   void AddNativeBlock(const cicada_block_api* api);
 
+  // The configured descriptor of a shape-configured component type f (configured_shape.hpp),
+  // probed once per set of static parameters and kept until Unload: every graph of an
+  // experiment (methods, baselines, each rank's) asks for it. Throws std::runtime_error as
+  // ProbeShape; a refusal is not kept. Safe from several threads.
+  std::shared_ptr<const Descriptor> ConfiguredShape(const BlockFactory& f, const Json& static_params) const;
+  int probes_made() const;  // how many probes ConfiguredShape has made (tests)
+
  private:
   struct Opened;
   std::optional<Opened> Open(const std::string& path) const;  // throws ConfigError
@@ -87,6 +96,9 @@ class PluginRegistry {
   std::vector<std::string> loaded_paths_;
   std::vector<std::string> skipped_;
   std::string builtin_folder_;  // empty: BuiltinPluginFolder()
+  mutable std::mutex shapes_mutex_;
+  mutable std::map<std::string, std::shared_ptr<const Descriptor>> shapes_;  // library, type, params
+  mutable int probes_made_ = 0;
 };
 
 }  // namespace cicada::runtime
