@@ -69,10 +69,12 @@ struct Running {
 
 using namespace block_table_test;
 
-TEST_CASE("sdk block table: 1.4 layout, with step and advance filled in") {
+TEST_CASE("sdk block table: 1.5 layout, with step and advance filled in, no configured descriptor") {
   const cicada_block_api* api = cicada::BlockTable<Recorder>::Api();
   CHECK(api->abi_version == CICADA_ABI_VERSION);
-  CHECK(CICADA_ABI_MINOR_OF(api->abi_version) == 4);
+  CHECK(CICADA_ABI_MINOR_OF(api->abi_version) == 5);
+  REQUIRE(CICADA_HAS_FIELD(api, cicada_block_api, configured_descriptor));
+  CHECK(!api->configured_descriptor);  // an SDK class's shape is its static descriptor
   CHECK(api->struct_size >= offsetof(cicada_block_api, jacobian_pattern) + sizeof(api->jacobian_pattern));
   CHECK(static_cast<bool>(api->step));
   CHECK(static_cast<bool>(api->advance));
