@@ -297,5 +297,44 @@ class Plugins(unittest.TestCase):
         self.assertIn("did you mean 'pid'?", str(caught.exception))
 
 
+# The shaped test plant (tests/plugins/shaped, ABI 1.5): its ports and parameters come from a file.
+SHAPED = os.path.join(os.environ["CICADA_TEST_PLUGIN_DIR"], "shaped")
+TANK = {"inputs": [{"name": "u", "unit": "K"}], "outputs": [{"name": "y", "depends_on": []}], "states": 1,
+        "parameters": [{"name": "k", "default": 2, "lo": 0, "hi": 5, "unit": "1/s"}]}
+
+
+class ShapedComponent(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.shape = os.path.join(self.tmp.name, "tank.shape")
+        with open(self.shape, "w") as f:
+            json.dump(TANK, f)
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_describe_a_file_as_the_cli_does(self):
+        env = dict(os.environ, CICADA_PLUGIN_PATH=SHAPED)
+        code = "import cicada, json, sys; print(json.dumps(cicada.describe(sys.argv[1])))"
+        p = subprocess.run([sys.executable, "-c", code, self.shape], capture_output=True, text=True, env=env)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        c = subprocess.run([CLI, "describe", self.shape], capture_output=True, text=True, env=env)
+        self.assertEqual(c.returncode, 0, c.stderr)
+        self.assertEqual(json.loads(p.stdout), json.loads(c.stdout))
+        self.assertEqual(json.loads(p.stdout)["inputs"][0]["name"], "u")
+
+    def test_run_flies_the_files_shape(self):
+        config = os.path.join(self.tmp.name, "config.json")
+        with open(config, "w") as f:
+            json.dump({"plugin_paths": [SHAPED],
+                       "components": {"s": {"type": "step", "params": {"initial": 1, "t_step": 0}},
+                                      "plant": {"type": "shaped", "params": {"file": "tank.shape", "k": 1}}},
+                       "connections": ["s.r -> plant.u"],
+                       "simulation": {"t_end": 2, "dt": 0.1, "integrator": "rk4"}}, f)
+        r = cicada.run(config)
+        y = r["timeseries"]["plant.y"]
+        self.assertAlmostEqual(y[-1], 1 - np.exp(-2.0), places=5)
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)

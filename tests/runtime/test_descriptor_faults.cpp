@@ -14,7 +14,7 @@ struct FaultCase {
   const char* fault;    // what the one-line warning must say
 };
 
-// bad_descriptor.c's faults in order (BAD_DESCRIPTOR = 1 ... 13), then the SDK's throwing Declare().
+// bad_descriptor.c's faults in order (BAD_DESCRIPTOR = 1 ... 15), then the SDK's throwing Declare().
 const FaultCase kFaults[] = {
     {"cicada_test_bad_descriptor_1.so", "1 block(s) announced, but the block list is NULL"},
     {"cicada_test_bad_descriptor_2.so", "block table 0: is NULL"},
@@ -24,11 +24,14 @@ const FaultCase kFaults[] = {
     {"cicada_test_bad_descriptor_6.so", "component 'broken': output 'y' is declared twice"},
     {"cicada_test_bad_descriptor_7.so", "component 'broken': parameter 'k': default 5 is outside [0, 1]"},
     {"cicada_test_bad_descriptor_8.so", "component 'broken': parameter 'k': min 2 is above max 1"},
-    {"cicada_test_bad_descriptor_9.so", "the plugin chose 1.5, newer than the host's 1.4"},
+    {"cicada_test_bad_descriptor_9.so", "the plugin chose 1.6, newer than the host's 1.5"},
     {"cicada_test_bad_descriptor_10.so", "component 'broken': describe() returned NULL"},
     {"cicada_test_bad_descriptor_11.so", "component 'broken': its descriptor is not valid"},
     {"cicada_test_bad_descriptor_12.so", "component 'broken': an entry the host calls (describe, create"},
     {"cicada_test_bad_descriptor_13.so", "negative component count (-1 blocks, 0 optimizers)"},
+    {"cicada_test_bad_descriptor_14.so",
+     "component 'broken' says \"shape\": \"configured\" but its table has no configured_descriptor (ABI 1.5)"},
+    {"cicada_test_bad_descriptor_15.so", "\"shape\" must be \"static\" or \"configured\", got \"dynamic\""},
     {"cicada_test_throwing_declare.so", "a component's Declare() failed: parameter 'k' declared twice"},
 };
 

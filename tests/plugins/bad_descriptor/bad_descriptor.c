@@ -21,6 +21,8 @@
 #define MALFORMED_DESCRIPTOR 11 /* describe() returns text that is not JSON */
 #define NULL_ENTRY_POINT 12     /* create = NULL */
 #define NEGATIVE_COUNT 13       /* n_blocks = -1 */
+#define SHAPE_WITHOUT_ENTRY 14  /* "shape": "configured" in a table without configured_descriptor */
+#define UNKNOWN_SHAPE 15        /* "shape": "dynamic" */
 
 #define FAULT BAD_DESCRIPTOR
 
@@ -44,6 +46,10 @@ static const char* Describe(void) {
   return 0;
 #elif FAULT == MALFORMED_DESCRIPTOR
   return "{\"kind\":\"plant\",";
+#elif FAULT == SHAPE_WITHOUT_ENTRY
+  return "{\"kind\":\"plant\",\"name\":\"broken\",\"shape\":\"configured\",\"opens\":[\".x\"]}";
+#elif FAULT == UNKNOWN_SHAPE
+  return "{\"kind\":\"plant\",\"name\":\"broken\",\"shape\":\"dynamic\"}";
 #else
   return "{\"kind\":\"plant\",\"name\":\"broken\",\"outputs\":[{\"name\":\"y\"}]}";
 #endif
