@@ -290,3 +290,32 @@ TEST_CASE("configured shape: one_instance_per_process runs a two-thread tune on 
     CHECK(Json::parse(Read(plain + "/out/metrics.json"))["threads"] == 2);
   }
 }
+
+TEST_CASE("configured shape: a tune killed mid-way resumes to the uninterrupted run's results") {
+  const std::string dir = ShapedFolder("shape-resume", ShapedConfig(R"({"file": "tank.shape"})", kShapedTune));
+  const std::string run = "run '" + dir + "/config.json' --quiet --out '" + dir;
+  REQUIRE(Cli(run + "/full'", "/").status == 0);
+  setenv("CICADA_TEST_KILL_AFTER", "3", 1);
+  const CommandResult killed = Cli(run + "/cut'", "/");
+  unsetenv("CICADA_TEST_KILL_AFTER");
+  CHECK(killed.status != 0);
+  REQUIRE(Exists(dir + "/.cut.checkpoint/tune.entry"));
+  const CommandResult resumed = Cli(run + "/cut' --resume", "/");
+  REQUIRE_MESSAGE(resumed.status == 0, resumed.output);
+  CHECK(Read(dir + "/cut/history.csv") == Read(dir + "/full/history.csv"));
+  const Json a = Json::parse(Read(dir + "/full/metrics.json")), b = Json::parse(Read(dir + "/cut/metrics.json"));
+  CHECK(a["best_fitness"].get<double>() == b["best_fitness"].get<double>());  // bit-identical
+  CHECK(a["best_parameters_flat"] == b["best_parameters_flat"]);
+}
+
+TEST_CASE("configured shape: --out may not hold the file the component opens, wherever the run starts") {
+  const std::string dir = TempDir("shape-guard");
+  std::system(("mkdir -p '" + dir + "/config' '" + dir + "/models'").c_str());
+  WriteFile(dir + "/models/tank.shape", kTankShape);
+  WriteFile(dir + "/config/config.json", ShapedConfig(R"({"file": "../models/tank.shape"})"));
+  const CommandResult r = Cli("run '" + dir + "/config/config.json' --out '" + dir + "/models'", "/");
+  CHECK(r.status == 2);
+  CHECK_MESSAGE(Has(r.output, "it contains " + dir + "/models/tank.shape, which this run reads"), r.output);
+  CHECK_MESSAGE(Has(r.output, "component 'plant' (shaped)"), r.output);
+  CHECK(Exists(dir + "/models/tank.shape"));
+}

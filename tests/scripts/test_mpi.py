@@ -137,6 +137,31 @@ class TestTuneClosedLoop(MpiCase):
         self.assertFalse(os.path.exists(out))
 
 
+class TestShaped(MpiCase):
+    def test_shaped_plant_bit_identical(self):
+        """A component shaped by its file (ABI 1.5, tests/plugins/shaped): each rank probes it itself,
+        resolves the file against the config's folder, and the results are one thread's."""
+        plugins = os.path.join(os.environ.get("CICADA_TEST_PLUGIN_DIR", ""), "shaped")
+        if not os.path.isdir(plugins):
+            self.skipTest("CICADA_TEST_PLUGIN_DIR/shaped is not built")
+        with open(os.path.join(self.tmp, "tank.shape"), "w") as f:
+            json.dump({"inputs": [{"name": "u"}], "outputs": [{"name": "y", "depends_on": []}], "states": 1,
+                       "parameters": [{"name": "k", "default": 2, "lo": 0, "hi": 5}]}, f)
+        config = self.write_config({
+            "name": "mpi_shaped", "plugin_paths": [plugins],
+            "components": {"s": {"type": "step", "params": {"initial": 1, "t_step": 0}},
+                           "target": {"type": "step", "params": {"initial": 0.5, "final": 0.5, "t_step": 0}},
+                           "plant": {"type": "shaped", "params": {"file": "tank.shape", "group": "tank"}}},
+            "connections": ["s.r -> plant.u"],
+            "simulation": {"t_end": 4, "dt": 0.1, "integrator": "rk4"},
+            "task": {"kind": "tune", "seed": 3, "max_evaluations": 60,
+                     "objective": {"metric": "sae", "reference": "target.r", "output": "plant.y"},
+                     "optimizer": {"type": "cpso", "params": {"swarm_size": 6, "generations": 10}}}})
+        want = self.check_same_as_one_thread(config, [(2, 1)])
+        self.assertEqual(want["config.resolved.json"]["components"]["plant"]["params"]["file"],
+                         os.path.join(self.tmp, "tank.shape"))
+
+
 class TestCompare(MpiCase):
     def test_grouped_bit_identical(self):
         config = os.path.join(SOURCE, "configs", "compare_grouped_cpso_pso_ga.json")
