@@ -626,10 +626,12 @@ std::string OncePerProcessComponent(const Plan& plan, const TaskSpec& t) {
     for (const FlightGraph& g : v.graphs) plans.push_back(g.plan.get());
     for (const BaselineSpec& b : v.baselines) plans.push_back(b.graph.plan.get());
   }
-  for (const Plan* p : plans)
-    for (const PlannedBlock& b : p ? p->blocks : std::vector<PlannedBlock>())
+  for (const Plan* p : plans) {
+    if (!p) continue;  // a method without overrides flies the base graph
+    for (const PlannedBlock& b : p->blocks)
       if (b.descriptor && b.descriptor->one_instance_per_process)
         return "component '" + b.name + "' (" + b.descriptor->name + ")";
+  }
   return "";
 }
 
