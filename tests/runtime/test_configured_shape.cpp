@@ -226,7 +226,7 @@ TEST_CASE("cli: describe FILE prints the configured descriptor of the component 
   SUBCASE("a missing file: exit 2, naming the path tried") {
     const CommandResult m = ShapedCli("describe other.shape", dir);
     CHECK(m.status == 2);
-    CHECK_MESSAGE(Has(m.output, "no file " + dir + "/other.shape"), m.output);
+    CHECK_MESSAGE(Has(m.output, "no file " + dir + "/other.shape (relative to the working directory)"), m.output);
   }
   SUBCASE("a file the plugin refuses: its message, exit 2") {
     WriteFile(dir + "/bad.shape", "not json");

@@ -87,7 +87,8 @@ std::string ResolveOpenedFile(const std::string& value, const std::string& folde
   const fs::path base = folder.empty() ? fs::current_path(ec) : fs::absolute(folder);
   const fs::path p = fs::absolute(fs::path(value), base).lexically_normal();
   if (!fs::is_regular_file(p, ec)) {
-    why = "parameter 'file': no file " + p.string() + (fs::path(value).is_relative() ? " (relative to the config's folder)" : "");
+    const char* base_name = folder.empty() ? " (relative to the working directory)" : " (relative to the config's folder)";
+    why = "parameter 'file': no file " + p.string() + (fs::path(value).is_relative() ? base_name : "");
     return "";
   }
   return p.string();
