@@ -272,5 +272,6 @@ PYBIND11_MODULE(cicada, m) {
         "seed: as --threads, --seed; out: the results folder (--out), None for a temporary one that is\n"
         "removed after reading; quiet=False prints the CLI's progress on stderr; resume: --resume.");
   m.def("plugins", &Plugins, "Every component of every plugin found, as `cicada plugins --json` lists them.");
-  m.def("describe", &Describe, py::arg("name"), "A component's descriptor, as `cicada describe NAME` prints it.");
+  m.def("describe", &Describe, py::arg("name"),
+        "A component's descriptor, as `cicada describe NAME` prints it; NAME may be a file a component opens (tank.fmu).");
 }
