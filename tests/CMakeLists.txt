@@ -68,6 +68,12 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME scripts/stop_signals COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_stop_signals.py)
   set_tests_properties(scripts/stop_signals PROPERTIES ENVIRONMENT
     "CICADA_CLI=$<TARGET_FILE:cicada>;CICADA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  # Provenance in metrics.json, config.resolved.json and comparison.md; tuned.json (issue 25).
+  foreach(_case provenance tuned_config)
+    add_test(NAME scripts/${_case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_${_case}.py)
+    set_tests_properties(scripts/${_case} PROPERTIES ENVIRONMENT
+      "CICADA_CLI=$<TARGET_FILE:cicada>;CICADA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
   # cicada-mpi (docs/mpi.md), label mpi; skipped (77) with a message where MPI was not found.
   if(TARGET cicada-mpi)
     set(_cicada_mpi $<TARGET_FILE:cicada-mpi>)

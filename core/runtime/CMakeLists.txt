@@ -11,6 +11,20 @@ target_link_libraries(cicada_runtime
   PRIVATE Boost::filesystem Boost::headers SUNDIALS::cvode_shared SUNDIALS::arkode_shared
           SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared ${CMAKE_DL_LIBS})
+target_link_libraries(cicada_runtime PRIVATE cicada::digest)  # provenance: plugin libraries' SHA-256
+
+# Provenance (results/provenance.cpp): the version, build commit and compiler, in a header that a
+# target regenerates at every build (only when its text changes), so a commit after configure shows.
+set(_cicada_generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_target(cicada_build_provenance
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${_cicada_generated}/build_provenance.hpp
+          -DVERSION=${PROJECT_VERSION} -DCOMPILER_ID=${CMAKE_CXX_COMPILER_ID}
+          -DCOMPILER_VERSION=${CMAKE_CXX_COMPILER_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/build_provenance.cmake
+  BYPRODUCTS ${_cicada_generated}/build_provenance.hpp
+  VERBATIM)
+add_dependencies(cicada_runtime cicada_build_provenance)
+target_include_directories(cicada_runtime PRIVATE ${_cicada_generated})
+
 # sunlinsol_klu.h includes <klu.h>, which Debian's libsuitesparse-dev puts under suitesparse/.
 find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
 target_include_directories(cicada_runtime PRIVATE ${KLU_INCLUDE_DIR})

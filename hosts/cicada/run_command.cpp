@@ -6,6 +6,7 @@
 #include "cicada/runtime/diagnostics.hpp"
 #include "cicada/runtime/interrupt.hpp"
 #include "cicada/runtime/message_text.hpp"
+#include "cicada/runtime/own_rule_budget.hpp"
 #include "cicada/runtime/whole_number.hpp"
 
 namespace cicada::host {
@@ -17,16 +18,14 @@ namespace {
 constexpr int64_t kMaxThreadsOption = 1 << 20;  // as task.threads
 
 // A tune whose optimizer stopped by its own rule (generations, stall) before task.max_evaluations
-// says so, even with --quiet: the budget the config states was not what ran.
+// says so, even with --quiet: the budget the config states was not what ran. (A compare refuses
+// that case before running: own_rule_budget.hpp.)
 void NoteUnspentBudget(const Experiment& e, const Json& m) {
-  const long ran = m["evaluations"].get<long>();
-  if (e.task.max_evaluations <= 0 || ran >= e.task.max_evaluations) return;
-  const Json& report = m["optimizer_report"];
-  const std::string why = report.is_object() && report.contains("stop_reason") && report["stop_reason"].is_string()
-                              ? " (" + report["stop_reason"].get<std::string>() + ")"
-                              : "";
+  const std::optional<OwnRuleStop> stop =
+      StoppedByOwnRule(m["evaluations"].get<long>(), static_cast<long>(e.task.max_evaluations), m["optimizer_report"]);
+  if (!stop) return;
   std::fprintf(stderr, "note: optimizer '%s' stopped by its own rule%s after %ld of task.max_evaluations %ld\n",
-               m["optimizer"].get<std::string>().c_str(), why.c_str(), ran, (long)e.task.max_evaluations);
+               m["optimizer"].get<std::string>().c_str(), stop->reason_in_brackets().c_str(), stop->ran, stop->budget);
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 
 #include "cicada/fmi/archive_unpack.hpp"
 #include "cicada/fmi/fmu_error.hpp"
-#include "cicada/fmi/sha256.hpp"
+#include "cicada/digest/sha256.hpp"
 #include "fmu_fixtures.hpp"
 
 using namespace fmi_test;
@@ -32,10 +32,10 @@ bool cache_is_empty() {
 }  // namespace
 
 TEST_CASE("sha256 gives the FIPS 180-4 digests") {
-  CHECK(cf::sha256_hex("", 0) == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-  CHECK(cf::sha256_hex("abc", 3) == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  CHECK(cicada::digest::sha256_hex("", 0) == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(cicada::digest::sha256_hex("abc", 3) == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   const std::string two_blocks = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
-  CHECK(cf::sha256_hex(two_blocks.data(), two_blocks.size()) ==
+  CHECK(cicada::digest::sha256_hex(two_blocks.data(), two_blocks.size()) ==
         "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
 }
 
@@ -43,7 +43,7 @@ TEST_CASE("an FMU unpacks into a folder named by its hash, reused by the next op
   const fs::path a = make_zip("cache_a.fmu", {{"modelDescription.xml", minimal_md}, {"resources/data.txt", "42"}});
   const fs::path root = scratch() / "cache_reuse";
   const cf::UnpackedArchive first = cf::unpack_archive(a, root);
-  CHECK(first.folder == root / cf::sha256_of_file(a));
+  CHECK(first.folder == root / cicada::digest::sha256_of_file(a));
   CHECK(read_text(first.folder / "resources" / "data.txt") == "42");
   // A copy under another name shares the folder; nothing else is left in the cache root.
   const fs::path b = scratch() / "cache_b.fmu";
@@ -123,7 +123,7 @@ TEST_CASE("processes unpacking the same archive at once all get the complete fol
   }
   // One folder, no temporary left behind.
   CHECK(std::distance(fs::directory_iterator(root), fs::directory_iterator()) == 1);
-  CHECK(fs::exists(root / cf::sha256_of_file(a) / "modelDescription.xml"));
+  CHECK(fs::exists(root / cicada::digest::sha256_of_file(a) / "modelDescription.xml"));
 }
 
 namespace {

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "cicada/fmi/fmu_error.hpp"
-#include "cicada/fmi/sha256.hpp"
+#include "cicada/digest/sha256.hpp"
 
 namespace fs = std::filesystem;
 
@@ -139,6 +139,15 @@ fs::path make_temporary_folder(const fs::path& root, const std::string& hash, co
   return pattern;
 }
 
+// The cache key: the archive's SHA-256 (core/digest), a failure as the FMU library's own error.
+std::string content_key(const fs::path& archive) {
+  try {
+    return digest::sha256_of_file(archive);
+  } catch (const digest::DigestError& e) {
+    throw FmuError(e.what());
+  }
+}
+
 }  // namespace
 
 fs::path default_cache_root() {
@@ -153,7 +162,7 @@ UnpackedArchive unpack_archive(const fs::path& archive, const fs::path& cache_ro
   const std::string who = archive.string();
   Zip z = open_zip(archive, who);
   check_entries(z.get(), who, limits);
-  UnpackedArchive out{cache_root / sha256_of_file(archive), ""};
+  UnpackedArchive out{cache_root / content_key(archive), ""};
   out.sha256 = out.folder.filename().string();
   std::error_code ec;
   if (fs::exists(out.folder / "modelDescription.xml", ec)) return out;  // complete: renamed in whole

@@ -19,7 +19,9 @@
 #include "tasks/task_support.hpp"
 #include "cicada/runtime/graph_instance.hpp"
 #include "cicada/runtime/optimizer_driver.hpp"
+#include "cicada/runtime/own_rule_budget.hpp"
 #include "cicada/runtime/plots.hpp"
+#include "cicada/runtime/provenance.hpp"
 #include "cicada/runtime/run_folder.hpp"
 #include "cicada/runtime/run_inputs.hpp"
 #include "cicada/runtime/time_series.hpp"
@@ -30,7 +32,8 @@ namespace cicada::runtime {
 namespace {
 
 // Task keys the compare task reads itself; the graph builder sees the config without them.
-const std::vector<std::string> kCompareOnlyKeys = {"baselines", "also_evaluate"};
+const std::vector<std::string> kCompareOnlyKeys = {"baselines", "also_evaluate", "budgets"};
+const std::vector<std::string> kBudgetRules = {"equal", "own_rules"};
 // The largest task.threads and task.max_evaluations taken (docs/experiments.md, "Numbers").
 constexpr int64_t kMaxThreads = 1 << 20;
 constexpr int64_t kMaxEvaluations = 1000000000000;
@@ -579,6 +582,33 @@ void ParseCompareKeys(const JsonDocument& doc, const PluginRegistry& registry, c
   if (!found && !t.methods.empty() && errs.size() == before)
     errs.push_back(doc.At("/task/reference", "unknown reference method '" + t.reference + "'" + NearestHint(t.reference, names)));
   if (task.contains("threshold")) t.threshold = ca.Number("/task", task, "threshold", 0.0);
+  const std::string rule = ca.String("/task", task, "budgets", "equal");
+  if (std::find(kBudgetRules.begin(), kBudgetRules.end(), rule) == kBudgetRules.end())
+    errs.push_back(doc.At("/task/budgets", "task.budgets is \"equal\" (every method runs task.max_evaluations) or "
+                                           "\"own_rules\" (each method may stop by its optimizer's own rule), not '" +
+                                               rule + "'" + NearestHint(rule, kBudgetRules)));
+  t.own_rule_budgets = rule == "own_rules";
+}
+
+// Equal budgets: a method whose optimizer would stop by its own rule (generations) before
+// task.max_evaluations is refused, as a tune notes it after running (own_rule_budget.hpp), unless
+// task.budgets is "own_rules". A stall rule depends on the fitness and stays allowed.
+void CheckEqualBudgets(const JsonDocument& doc, const TaskSpec& t, std::vector<Diagnostic>& errs) {
+  if (t.own_rule_budgets) return;
+  for (size_t i = 0; i < t.methods.size(); ++i) {
+    const MethodSpec& m = t.methods[i];
+    const std::optional<OwnRuleStop> stop =
+        OwnRuleStopBeforeRunning(*m.optimizer, m.params, MakeSearchSpace(*m.graph.plan), static_cast<long>(t.max_evaluations));
+    if (!stop || stop->stall()) continue;
+    const std::string key = "task.methods." + std::to_string(i) + ".optimizer.params";
+    errs.push_back(doc.At("/task/methods/" + std::to_string(i) + "/optimizer",
+                          "method '" + m.name + "' (optimizer '" + m.optimizer->descriptor.name + "') stops by its own rule" +
+                              stop->reason_in_brackets() + " after " + std::to_string(stop->ran) +
+                              " evaluations, but task.max_evaluations is " + std::to_string(stop->budget) +
+                              ": the methods would not get equal budgets. Raise " + key +
+                              " (generations or the swarm or population size) to reach " + std::to_string(stop->budget) +
+                              ", or set task.budgets to \"own_rules\" to compare each method at its own stopping rule"));
+  }
 }
 
 // What tune and compare share about their results: converged_decimals and best_signals.
@@ -653,10 +683,13 @@ TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, PluginRegistry& re
     const bool methods_ok = t.kind == "compare" && task.contains("methods") && task["methods"].is_array() &&
                             t.methods.size() == task["methods"].size();
     if (signals_ok && methods_ok) ParseCompareGraphs(doc, plan, registry, t, errs);
+    if (signals_ok && methods_ok && errs.empty()) CheckEqualBudgets(doc, t, errs);
     if (t.optimizer && t.optimizer->descriptor.sequential_only && t.threads > 1 && !ro.quiet)
       std::fprintf(stderr, "note: optimizer '%s' is sequential: candidates are evaluated one at a time\n",
                    t.optimizer->descriptor.name.c_str());
   }
+  // A simulate with an objective (tuned.json) reports the fitness of its configured parameters.
+  if (t.kind == "simulate" && task.contains("objective")) ParseObjective(doc, plan, task, t, errs);
   if (t.kind != "compare" && t.kind != "tune")
     for (const char* k : {"converged_decimals", "best_signals", "isolate", "evaluation_timeout_s"})
       if (task.contains(k))
@@ -784,11 +817,19 @@ StagedRun StageExperiment(const Experiment& e, const std::string& out_dir, const
     RecordedRun r = Record(e, nullptr);
     m["task"] = "simulate";
     m["outcome"] = OutcomeJson(r.outcome);
+    if (!e.task.objective.metric.empty()) {  // a tuned.json: the fitness the tune gave these parameters
+      GraphInstance g(e.plan);
+      m["objective"] = ObjectiveJson(e.task.objective);
+      m["fitness"] = EvaluateCandidate(e, g, nullptr).fitness;
+    }
     if (!r.linear_solver.empty()) m["linear_solver"] = r.linear_solver;
     WriteRecorded(folder, r, m);
   }
   m["total_wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const Json provenance = RunProvenance(e);  // what produced the run (provenance.hpp)
+  m["provenance"] = provenance;
   Json resolved = e.plan.resolved;
+  resolved["provenance"] = provenance;
   folder.Write("config.resolved.json", resolved.dump(2) + "\n");
   folder.Write("metrics.json", m.dump(2) + "\n");
   return StagedRun(std::move(checkpoint), std::move(staged), std::move(m));

@@ -21,7 +21,8 @@ namespace cicada::runtime {
 namespace {
 
 const std::vector<std::string> kTopKeys = {"name", "description", "plugin_paths", "components",
-                                           "connections", "simulation", "task"};
+                                           "connections", "simulation", "task",
+                                           "provenance"};  // a run folder's record (provenance.hpp): not read
 const std::vector<std::string> kComponentKeys = {"type", "params", "models", "doc"};
 const std::vector<std::string> kModelKeys = {"type", "params", "doc"};
 const std::vector<std::string> kSimulationKeys = {"t0", "t_end", "dt", "integrator", "loop", "rtol",

@@ -69,6 +69,7 @@ Descriptor CheckedDescriptor(const char* json, const char* name) {
 // ConfigError naming the file and the first fault.
 void ReadTables(const cicada_plugin_info& info, const std::string& path, const std::string& canonical,
                 std::vector<BlockFactory>& blocks, std::vector<OptimizerFactory>& optimizers) {
+  const LibraryOrigin origin{info.plugin_name ? info.plugin_name : "", VersionString(info.abi_version)};
   try {
     if (info.n_blocks < 0 || info.n_optimizers < 0)
       throw std::runtime_error("negative component count (" + std::to_string(info.n_blocks) + " blocks, " +
@@ -85,7 +86,7 @@ void ReadTables(const cicada_plugin_info& info, const std::string& path, const s
         throw std::runtime_error(std::string("component '") + api->name + "' speaks ABI " +
                                  VersionString(api->abi_version) + ", the host " +
                                  VersionString(CICADA_ABI_VERSION));
-      blocks.push_back(BlockFactory{api, CheckedDescriptor(api->describe(), api->name), canonical});
+      blocks.push_back(BlockFactory{api, CheckedDescriptor(api->describe(), api->name), canonical, origin});
     }
     for (int i = 0; i < info.n_optimizers; ++i) {
       const cicada_optimizer_api* api = info.optimizers[i];
@@ -94,7 +95,7 @@ void ReadTables(const cicada_plugin_info& info, const std::string& path, const s
         throw std::runtime_error(std::string("component '") + api->name + "' speaks ABI " +
                                  VersionString(api->abi_version) + ", the host " +
                                  VersionString(CICADA_ABI_VERSION));
-      optimizers.push_back(OptimizerFactory{api, CheckedDescriptor(api->describe(), api->name), canonical});
+      optimizers.push_back(OptimizerFactory{api, CheckedDescriptor(api->describe(), api->name), canonical, origin});
     }
     std::set<std::string> names;  // within one library (across libraries: Register's clash)
     for (auto& b : blocks)

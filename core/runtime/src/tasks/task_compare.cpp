@@ -23,7 +23,9 @@
 #include "tasks/checkpoint.hpp"
 #include "tasks/isolated_workers.hpp"
 #include "cicada/runtime/plots.hpp"
+#include "cicada/runtime/provenance.hpp"
 #include "tasks/task_support.hpp"
+#include "tasks/tuned_config.hpp"
 
 namespace cicada::runtime {
 
@@ -103,6 +105,7 @@ struct Row {
   long reached = 0;                    // runs that reached the threshold (main table)
   double mean_evals = NAN;
   std::vector<double> converge;        // per run, evaluations to converge (main table, converged_decimals)
+  std::vector<double> evaluations;     // per run, the evaluations its optimizer used (none for a baseline)
 };
 
 // A fixed-parameter baseline's row: its one flight, compared by a one-sample test.
@@ -164,7 +167,7 @@ void AddHeader(Table& tb, const Columns& c) {
   if (c.converged) tb.csv += ",mean_evaluations_to_converge,std_evaluations_to_converge";
   for (int i = 0; i < n; ++i) tb.csv += ",sae" + std::to_string(i) + "_mean,sae" + std::to_string(i) + "_std";
   if (c.pair) tb.csv += ",ste_mean,ste_std";
-  tb.csv += "\n";
+  tb.csv += ",evaluations_mean,evaluations_min,evaluations_max\n";
   tb.md = "| Method | Mean | Std | Best | Worst |" + std::string(c.threshold ? " Reached | Mean evals to threshold |" : "") +
           " p (Student) | p (Welch) |";
   std::string rule = "|---|---|---|---|---|" + std::string(c.threshold ? "---|---|" : "") + "---|---|";
@@ -172,6 +175,7 @@ void AddHeader(Table& tb, const Columns& c) {
   for (int i = 0; i < n; ++i) tb.md += " SAE[" + std::to_string(i) + "] |", rule += "---|";
   if (c.pair) tb.md += " STE |", rule += "---|";
   if (c.diverged) tb.md += " Diverged |", rule += "---|";
+  tb.md += " Evaluations used |", rule += "---|";
   tb.md += "\n" + rule + "\n";
 }
 
@@ -219,6 +223,20 @@ void ConvergeCells(const Row& row, RowText& x) {
   x.csv += "," + Num(s.mean) + "," + (spread ? Num(s.std) : "");
   x.j["mean_evaluations_to_converge"] = s.mean;
   x.j["std_evaluations_to_converge"] = spread ? Json(s.std) : Json();
+}
+
+// The evaluations each run's optimizer used: mean (min–max) over the runs, so that a method that
+// stopped early (a stall rule, or task.budgets "own_rules") shows it; "-" for a baseline.
+void EvaluationsCells(const Row& row, RowText& x) {
+  if (row.evaluations.empty()) {
+    x.md += " - |";
+    x.csv += ",,,";
+    return;
+  }
+  const numerics::Summary s = numerics::Summarise(row.evaluations);  // best = min, worst = max
+  x.md += " " + Num(s.mean) + " (" + Num(s.best) + "–" + Num(s.worst) + ") |";
+  x.csv += "," + Num(s.mean) + "," + Num(s.best) + "," + Num(s.worst);
+  x.j["evaluations_used"] = {{"mean", s.mean}, {"min", s.best}, {"max", s.worst}};
 }
 
 // Mean ± std of the first tracking pair's SAE per element and STE over the completed flights.
@@ -270,6 +288,7 @@ Table MakeTable(const std::vector<Row>& rows, int ref, Columns c) {
     if (c.converged) ConvergeCells(row, x);
     if (c.pair) TrackingCells(row, *c.pair, x);
     if (c.diverged) x.md += " " + std::to_string(diverged) + "/" + std::to_string(row.flights.size()) + " |";
+    EvaluationsCells(row, x);
     tb.md += x.md + "\n";
     tb.csv += x.csv + "\n";
     tb.rows.push_back(x.j);
@@ -552,6 +571,7 @@ std::vector<Row> MethodRows(const TaskSpec& t, const std::vector<RunRecord>& run
       row.flights.push_back(&rec.best);
       if (rec.evals_to_threshold >= 0) ++row.reached, evals_sum += rec.evals_to_threshold;
       if (t.converged_decimals) row.converge.push_back(static_cast<double>(rec.evals_to_converge));
+      row.evaluations.push_back(static_cast<double>(rec.result.evaluations));
     }
     row.mean_evals = row.reached ? evals_sum / row.reached : NAN;
     rows.push_back(row);
@@ -615,6 +635,7 @@ Json MethodJson(const TaskSpec& t, int k, int ref, const std::vector<RunRecord>&
     mj["std_evaluations_to_converge"] = st["std_evaluations_to_converge"];
   }
   if (k != ref) mj["student"] = st["student"], mj["welch"] = st["welch"];
+  mj["evaluations_used"] = st["evaluations_used"];
   if (st.contains("tracking_summary")) mj["tracking_summary"] = st["tracking_summary"];
   mj["runs"] = per_run;
   return mj;
@@ -670,13 +691,20 @@ Json WriteSwarmFiles(RunFolder& folder, const TaskSpec& t, const std::vector<Run
 // best_signals_<slug>.csv per method: the improvements of its best run (the lowest final best; the
 // first such run on ties), as a tune with that run's seed writes best_signals.csv. Returns, per
 // method, {"file", "run" (0-based), "seed"}.
+// Method k's best run: the lowest final best; the first such run on ties.
+int BestRun(const TaskSpec& t, const std::vector<RunRecord>& runs, size_t k) {
+  const int R = t.runs;
+  int best = 0;
+  for (int r = 1; r < R; ++r)
+    if (runs[k * R + r].result.best_fitness < runs[k * R + best].result.best_fitness) best = r;
+  return best;
+}
+
 Json WriteBestSignals(RunFolder& folder, const TaskSpec& t, const std::vector<RunRecord>& runs) {
   const int R = t.runs;
   Json out = Json::array();
   for (size_t k = 0; k < t.methods.size(); ++k) {
-    int best = 0;
-    for (int r = 1; r < R; ++r)
-      if (runs[k * R + r].result.best_fitness < runs[k * R + best].result.best_fitness) best = r;
+    const int best = BestRun(t, runs, k);
     const RunRecord& rec = runs[k * R + best];
     const std::string file = "best_signals_" + Slug(t.methods[k].name) + ".csv";
     folder.Write(file, BestSignals(*t.methods[k].graph.plan).ToCsv(rec.result.improvements));
@@ -685,10 +713,28 @@ Json WriteBestSignals(RunFolder& folder, const TaskSpec& t, const std::vector<Ru
   return out;
 }
 
+// tuned-<slug>.json per method: its best run's parameters as an experiment to fly on the
+// method's own graph (tuned_config.hpp). Returns the file names, per method.
+std::vector<std::string> WriteTunedConfigs(RunFolder& folder, const Experiment& e, const std::vector<RunRecord>& runs,
+                                           const Json& provenance) {
+  const TaskSpec& t = e.task;
+  std::vector<std::string> files;
+  for (size_t k = 0; k < t.methods.size(); ++k) {
+    const RunRecord& rec = runs[k * t.runs + BestRun(t, runs, k)];
+    const std::string slug = Slug(t.methods[k].name), file = "tuned-" + slug + ".json";
+    const Json config = TunedConfig(e, *t.methods[k].graph.plan, rec.result.best_x,
+                                    e.plan.name + "_" + slug + "_tuned", provenance);
+    folder.Write(file, config.dump(2) + "\n");
+    files.push_back(file);
+  }
+  return files;
+}
+
 // The prose around the tables: what the objective is, which tests, and the stamp (date, host,
 // threads, wall time: the only part of comparison*.md that differs between identical runs).
 struct TableText {
   std::string objective, tests, columns, stamp;
+  std::string foot;  // provenance: the build and the plugin libraries (provenance.hpp)
 };
 
 TableText DescribeTables(const TaskSpec& t, const TrackingPair* pair, int ranks, int threads, double wall) {
@@ -725,15 +771,22 @@ TableText DescribeTables(const TaskSpec& t, const TrackingPair* pair, int ranks,
   return x;
 }
 
+// What the budget was: equal (checked before running), or each method's own rules.
+std::string BudgetText(const TaskSpec& t) {
+  const std::string n = std::to_string(t.max_evaluations);
+  if (!t.own_rule_budgets) return "Budget: " + n + " evaluations per run for every method.";
+  return "Budgets: each method's own rules (task.budgets \"own_rules\"), at most " + n +
+         " evaluations per run: the methods' budgets may differ (see Evaluations used).";
+}
+
 // comparison.md and comparison.csv.
 void WriteMainTable(RunFolder& folder, const std::string& name, const TaskSpec& t, const TableText& x, const Table& main) {
   const int K = static_cast<int>(t.methods.size());
   std::string header = "# " + name + ": " + std::to_string(K) + " methods x " + std::to_string(t.runs) + " runs\n\n" +
-                       "Objective: " + x.objective + " (minimised). Budget: " + std::to_string(t.max_evaluations) +
-                       " evaluations per run for every method. Master seed " + std::to_string(t.seed) +
+                       "Objective: " + x.objective + " (minimised). " + BudgetText(t) + " Master seed " + std::to_string(t.seed) +
                        "; run r uses DeriveSeed(seed, r) for every method. Values: each run's final best fitness. " +
                        x.tests + x.columns + "\n\n" + x.stamp;
-  folder.Write("comparison.md", header + main.md);
+  folder.Write("comparison.md", header + main.md + "\n" + x.foot);
   folder.Write("comparison.csv", main.csv);
 }
 
@@ -773,6 +826,7 @@ Json AlsoEvaluate(RunFolder& folder, const std::string& name, const TaskSpec& t,
       const Flight& f = runs[k * R + r].also[q];
       if (f.flown) row.fitness.push_back(f.fitness);
       row.flights.push_back(&f);
+      row.evaluations.push_back(static_cast<double>(runs[k * R + r].result.evaluations));
     }
     erows.push_back(row);
   }
@@ -789,7 +843,7 @@ Json AlsoEvaluate(RunFolder& folder, const std::string& name, const TaskSpec& t,
                    " x (2 - fraction of the horizon flown)) and is counted. " + x.tests +
                    (pair ? " SAE[i] and STE: mean ± std over the completed flights of the first tracking pair." : "") +
                    "\n\n" + x.stamp;
-  folder.Write(file + ".md", eh + tb.md);
+  folder.Write(file + ".md", eh + tb.md + "\n" + x.foot);
   folder.Write(file + ".csv", tb.csv);
   Json ej = {{"name", ev.name}, {"components", ev.components}, {"table", file + ".md"}};
   ej["methods"] = AlsoMethodsJson(t, q, tb, runs);
@@ -815,6 +869,7 @@ Json CompareJson(const TaskSpec& t, const TableText& text, int ranks, int thread
   out["task"] = "compare";
   out["objective"] = text.objective;
   out["budget"] = t.max_evaluations;
+  if (t.own_rule_budgets) out["budgets"] = "own_rules";
   out["runs"] = t.runs;
   out["reference"] = t.reference;
   if (t.threshold) out["threshold"] = *t.threshold;
@@ -885,7 +940,11 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro, Ch
 
   WriteConvergence(folder, t, runs);
   const Json swarm_files = WriteSwarmFiles(folder, t, runs);
-  const TableText text = DescribeTables(t, pair, ranks, pool.size(), seconds());
+  const Json provenance = RunProvenance(e);
+  const std::vector<std::string> tuned = WriteTunedConfigs(folder, e, runs, provenance);
+  for (int k = 0; k < K; ++k) methods[k]["tuned_config"] = tuned[k];
+  TableText text = DescribeTables(t, pair, ranks, pool.size(), seconds());
+  text.foot = ProvenanceMarkdown(provenance);
   WriteMainTable(folder, name, t, text, main);
   Json also = Json::array();
   for (int q = 0; q < E; ++q) also.push_back(AlsoEvaluate(folder, name, t, q, ref, pair, text, runs));

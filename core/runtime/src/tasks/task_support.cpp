@@ -64,7 +64,9 @@ RecordedRun Record(const Experiment& e, const std::vector<double>* tunables) {
   ObserverList obs;
   obs.Add(r.series.get());
   std::vector<TrackingPair> pairs = e.task.tracking;
-  if (e.task.kind == "tune" && e.task.objective.metric != "signal") {
+  // A tune's (or a tuned.json simulate's) objective pair is reported as well.
+  const bool has_pair = !e.task.objective.metric.empty() && e.task.objective.metric != "signal";
+  if ((e.task.kind == "tune" || e.task.kind == "simulate") && has_pair) {
     bool have = false;
     for (auto& p : pairs) have = have || (p.reference == e.task.objective.pair.reference && p.output == e.task.objective.pair.output);
     if (!have) pairs.push_back(e.task.objective.pair);
@@ -276,6 +278,11 @@ std::shared_ptr<const LoopKernel> AttachLoopKernel(const Plan& plan, const Objec
   if (kernel)
     for (auto& g : graphs) g->UseLoopKernel(kernel);
   return kernel;
+}
+
+Json ObjectiveJson(const ObjectiveSpec& o) {
+  if (o.metric == "signal") return Json{{"signal", o.signal}};
+  return Json{{"metric", o.metric}, {"reference", o.pair.reference}, {"output", o.pair.output}};
 }
 
 CandidateResult EvaluateCandidate(const Experiment& e, GraphInstance& g, const double* x) {

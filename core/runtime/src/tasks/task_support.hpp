@@ -46,6 +46,9 @@ bool WriteSwarmHistories(RunFolder& folder, const std::vector<const Json*>& repo
 Json TunableValues(const Plan& plan, const std::vector<double>& x);
 Json TunableValuesByGroup(const Plan& plan, const std::vector<double>& x);
 
+// metrics.json's "objective": {"signal"} or {"metric", "reference", "output"}.
+Json ObjectiveJson(const ObjectiveSpec& objective);
+
 // The search space of the plan's tunables.
 SearchSpace MakeSearchSpace(const Plan& plan);
 // Simulates one candidate on a graph and returns its (penalised) fitness; throws RunError when a

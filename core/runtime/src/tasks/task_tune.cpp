@@ -6,6 +6,8 @@
 #include "tasks/isolated_workers.hpp"
 #include "cicada/runtime/plots.hpp"
 #include "tasks/task_support.hpp"
+#include "tasks/tuned_config.hpp"
+#include "cicada/runtime/provenance.hpp"
 
 namespace cicada::runtime {
 
@@ -37,10 +39,7 @@ Json TuneMetrics(const Experiment& e, const DriverResult& r, int ranks, int thre
   Json m;
   m["task"] = "tune";
   m["optimizer"] = t.optimizer->descriptor.name;
-  m["objective"] = t.objective.metric == "signal" ? Json{{"signal", t.objective.signal}}
-                                                  : Json{{"metric", t.objective.metric},
-                                                         {"reference", t.objective.pair.reference},
-                                                         {"output", t.objective.pair.output}};
+  m["objective"] = ObjectiveJson(t.objective);
   m["best_fitness"] = r.best_fitness;
   m["best_parameters"] = TunableValuesByGroup(e.plan, r.best_x);
   m["best_parameters_flat"] = TunableValues(e.plan, r.best_x);
@@ -60,6 +59,43 @@ Json TuneMetrics(const Experiment& e, const DriverResult& r, int ranks, int thre
     m["evaluations_to_converge"] = EvaluationsToConverge(r.history, *t.converged_decimals);
   }
   return m;
+}
+
+// The start point: the components' own values of the tunables, flown once when every one lies in
+// its bounds, so the tuned result can be judged against where the search began.
+void RecordStart(const Experiment& e, GraphInstance& g, Json& m) {
+  std::vector<double> x;
+  Json outside = Json::array();
+  for (const Tunable& t : e.plan.tunables) {
+    if (t.initial < t.lo || t.initial > t.hi) outside.push_back(t.name);
+    x.push_back(t.initial);
+  }
+  m["start_parameters"] = TunableValues(e.plan, x);
+  if (!outside.empty()) {
+    m["start_fitness"] = nullptr;
+    m["start_outside_bounds"] = outside;
+    return;
+  }
+  m["start_fitness"] = EvaluateCandidate(e, g, x.data()).fitness;
+}
+
+// Best parameters within 0.1 % of their range from a bound: named in metrics.json and a warning,
+// since the optimum may lie beyond the search space.
+void RecordAtBound(const Experiment& e, const std::vector<double>& best, Json& m) {
+  Json at = Json::array();
+  std::string names;
+  for (size_t i = 0; i < e.plan.tunables.size() && i < best.size(); ++i) {
+    const Tunable& t = e.plan.tunables[i];
+    const double margin = 1e-3 * (t.hi - t.lo);
+    const bool low = best[i] - t.lo <= margin, high = t.hi - best[i] <= margin;
+    if (!low && !high) continue;
+    at.push_back({{"name", t.name}, {"value", best[i]}, {"bound", low ? "lower" : "upper"}, {"limit", low ? t.lo : t.hi}});
+    names += (names.empty() ? "" : ", ") + t.name + (low ? " (lower)" : " (upper)");
+  }
+  m["at_bound"] = at;
+  if (!at.empty())
+    std::fprintf(stderr, "warning: %s: best parameter(s) within 0.1 %% of a bound: %s; the search space may be too small\n",
+                 e.plan.name.c_str(), names.c_str());
 }
 
 // history.csv (best-so-far per batch) and its plot, the swarms of a cooperative optimizer, and
@@ -165,6 +201,12 @@ Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro, Check
     m["loop_kernel"] = "loop_kernel.cpp";
   }
   WriteSearch(folder, e, r, signals, m);
+  // The best candidate as an experiment to fly (tuned_config.hpp).
+  folder.Write("tuned.json", TunedConfig(e, plan, r.best_x, plan.name + "_tuned", RunProvenance(e)).dump(2) + "\n");
+  m["tuned_config"] = "tuned.json";
+
+  RecordStart(e, *workers.graphs.front(), m);
+  RecordAtBound(e, r.best_x, m);
 
   // Fly the best candidate once more and record it.
   RecordedRun best = Record(e, &r.best_x);

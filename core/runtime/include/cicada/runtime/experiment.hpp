@@ -92,6 +92,9 @@ struct TaskSpec {
   int runs = 20;
   std::string reference;            // the method the t-tests compare against
   std::optional<double> threshold;  // report evaluations needed to reach this fitness
+  // task.budgets: "equal" (the default: a method whose optimizer would stop by its own rule
+  // before max_evaluations is refused) or "own_rules" (allowed, and the tables say so).
+  bool own_rule_budgets = false;
   std::vector<BaselineSpec> baselines;
   std::vector<EvaluationSpec> also_evaluate;
 };

@@ -20,16 +20,24 @@ namespace cicada::runtime {
 
 struct LoadedLibrary;  // keeps the shared library mapped
 
+// Where a factory came from, for a run's provenance (provenance.hpp).
+struct LibraryOrigin {
+  std::string plugin;  // the library's plugin_name ("" when it gives none)
+  std::string abi;     // the ABI version it chose, "1.4"
+};
+
 struct BlockFactory {
   const cicada_block_api* api = nullptr;
   Descriptor descriptor;
   std::string library;  // file it came from ("<built-in>" for host-native blocks)
+  LibraryOrigin origin;
 };
 
 struct OptimizerFactory {
   const cicada_optimizer_api* api = nullptr;
   Descriptor descriptor;
   std::string library;
+  LibraryOrigin origin;
 };
 
 class PluginRegistry {
