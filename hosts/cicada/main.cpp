@@ -19,6 +19,7 @@
 #include "cicada/runtime/component_summary.hpp"
 #include "cicada/runtime/experiment.hpp"
 #include "cicada/runtime/interrupt.hpp"
+#include "cicada/runtime/provenance.hpp"
 #include "cicada/runtime/simulate_plant.hpp"
 #include "run_command.hpp"
 #include "scaffold.hpp"
@@ -36,7 +37,10 @@ std::string AbiString(uint32_t v) {
 // The version, and the plugin ABI range this host accepts (what it offers plugins at load).
 std::string VersionText() {
   const cicada_host_info* h = PluginRegistry::HostInfo();
-  return std::string("cicada ") + CICADA_VERSION + "\nplugin ABI " + AbiString(h->abi_version) + " (loads plugins of ABI " +
+  const Json build = BuildProvenance();  // the commit and compiler that built this binary
+  return std::string("cicada ") + CICADA_VERSION + " (build " + build["build_commit"].get<std::string>() + ", " +
+         build["compiler"]["id"].get<std::string>() + " " + build["compiler"]["version"].get<std::string>() + ")" +
+         "\nplugin ABI " + AbiString(h->abi_version) + " (loads plugins of ABI " +
          AbiString(h->abi_min_version) + " to " + AbiString(h->abi_version) + ")";
 }
 

@@ -50,6 +50,7 @@ TEST_CASE("cli: --version prints the version and the ABI range the host loads") 
   CHECK_MESSAGE(r.status == 0, r.output);
   const std::string abi = std::to_string(CICADA_ABI_MAJOR) + "." + std::to_string(CICADA_ABI_MINOR);
   CHECK_MESSAGE(Has(r.output, "cicada 0."), r.output);
+  CHECK_MESSAGE(Has(r.output, " (build "), r.output);  // the commit that built it (provenance.hpp)
   CHECK_MESSAGE(Has(r.output, "plugin ABI " + abi + " (loads plugins of ABI " + std::to_string(CICADA_ABI_MAJOR) +
                                   ".0 to " + abi + ")"),
                 r.output);

@@ -227,7 +227,7 @@ TEST_CASE("compare: per-method graphs, tracking of each best, baselines with one
   CHECK(md.find("| SAE[0] | STE |") != std::string::npos);
   CHECK(md.find(" ± ") != std::string::npos);
   const std::string csv = ReadFile(dir + "/out/comparison.csv");
-  CHECK(csv.find(",p_one_sample,diverged,sae0_mean,sae0_std,ste_mean,ste_std\n") != std::string::npos);
+  CHECK(csv.find(",p_one_sample,diverged,sae0_mean,sae0_std,ste_mean,ste_std,evaluations_mean,evaluations_min,evaluations_max\n") != std::string::npos);
   CHECK(csv.find("\nfixed PI,baseline,1,") != std::string::npos);
 
   // Re-evaluation on the sine reference: each run's best flown there, independently checked.

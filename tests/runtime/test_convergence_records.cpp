@@ -185,7 +185,7 @@ TEST_CASE("compare: evaluations to converge per run and per method, and best_sig
   }
   CHECK(Slurp(d1 + "/out/comparison.md").find("| Evals to 10^-1 |") != std::string::npos);
   const std::string csv = Slurp(d1 + "/out/comparison.csv");
-  CHECK(csv.find(",diverged,mean_evaluations_to_converge,std_evaluations_to_converge\n") != std::string::npos);
+  CHECK(csv.find(",diverged,mean_evaluations_to_converge,std_evaluations_to_converge,evaluations_mean,evaluations_min,evaluations_max\n") != std::string::npos);
   CHECK(csv == Slurp(d2 + "/out/comparison.csv"));
 }
 
