@@ -99,9 +99,10 @@ TEST_CASE("compare: task.budgets \"own_rules\" runs unequal budgets and the tabl
 
 TEST_CASE("compare: the Evaluations used column agrees with each run's evaluations, a stall rule's early stop shown") {
   const std::string dir = TempDir("budgets-column");
-  // A stall rule stops when a generation improves the best by less than 100 % (relative): early,
-  // and after a different count in different runs. Allowed under equal budgets (it depends on the fitness).
-  const std::string stall = "{ \"swarm_size\": 10, \"generations\": 40, \"stall_generations\": 1, \"function_tolerance\": 1.0 }";
+  // A stall rule stops after 3 generations that improve the best by less than 10 % (relative):
+  // early, and after a different count in each run (100, 70, 50 here). Allowed under equal
+  // budgets: it depends on the fitness.
+  const std::string stall = "{ \"swarm_size\": 10, \"generations\": 40, \"stall_generations\": 3, \"function_tolerance\": 0.1 }";
   WriteFile(dir + "/cmp.json", SphereCompare("{ \"swarm_size\": 10, \"generations\": 40 }", stall, 400));
   const CommandResult r = Cli("run '" + dir + "/cmp.json' --out '" + dir + "/out' --quiet");
   REQUIRE_MESSAGE(r.status == 0, r.output);
@@ -125,6 +126,7 @@ TEST_CASE("compare: the Evaluations used column agrees with each run's evaluatio
   }
   CHECK(m["methods"][0]["evaluations_used"]["min"] == 400);
   CHECK(m["methods"][1]["evaluations_used"]["max"].get<double>() < 400);  // the stall rule stopped it early
+  CHECK(m["methods"][1]["evaluations_used"]["min"] < m["methods"][1]["evaluations_used"]["max"]);
   const std::string csv = ReadText(dir + "/out/comparison.csv");
   CHECK(Has(csv.substr(0, csv.find('\n')), ",evaluations_mean,evaluations_min,evaluations_max"));
 }
