@@ -130,3 +130,13 @@ TEST_CASE("compare: the Evaluations used column agrees with each run's evaluatio
   const std::string csv = ReadText(dir + "/out/comparison.csv");
   CHECK(Has(csv.substr(0, csv.find('\n')), ",evaluations_mean,evaluations_min,evaluations_max"));
 }
+
+TEST_CASE("compare: a budget beyond the dry run's reach is not checked, and a note says so") {
+  const std::string dir = TempDir("budgets-beyond");
+  WriteFile(dir + "/cmp.json", SphereCompare(kFull, kShort, 3000000));
+  const CommandResult r = Cli("validate '" + dir + "/cmp.json'");
+  CHECK_MESSAGE(r.status == 0, r.output);
+  CHECK_MESSAGE(Has(r.output, "note: task.max_evaluations 3000000 is above 2000000: the methods' own stopping rules are "
+                              "not checked"),
+                r.output);
+}

@@ -593,8 +593,15 @@ void ParseCompareKeys(const JsonDocument& doc, const PluginRegistry& registry, c
 // Equal budgets: a method whose optimizer would stop by its own rule (generations) before
 // task.max_evaluations is refused, as a tune notes it after running (own_rule_budget.hpp), unless
 // task.budgets is "own_rules". A stall rule depends on the fitness and stays allowed.
-void CheckEqualBudgets(const JsonDocument& doc, const TaskSpec& t, std::vector<Diagnostic>& errs) {
+void CheckEqualBudgets(const JsonDocument& doc, const TaskSpec& t, bool quiet, std::vector<Diagnostic>& errs) {
   if (t.own_rule_budgets) return;
+  if (t.max_evaluations > kOwnRuleDryRunLimit) {
+    if (!quiet)
+      std::fprintf(stderr, "note: task.max_evaluations %lld is above %ld: the methods' own stopping rules are not checked "
+                           "against it (see the Evaluations used column)\n",
+                   static_cast<long long>(t.max_evaluations), kOwnRuleDryRunLimit);
+    return;
+  }
   for (size_t i = 0; i < t.methods.size(); ++i) {
     const MethodSpec& m = t.methods[i];
     const std::optional<OwnRuleStop> stop =
@@ -683,7 +690,7 @@ TaskSpec ParseTask(const JsonDocument& doc, const Plan& plan, PluginRegistry& re
     const bool methods_ok = t.kind == "compare" && task.contains("methods") && task["methods"].is_array() &&
                             t.methods.size() == task["methods"].size();
     if (signals_ok && methods_ok) ParseCompareGraphs(doc, plan, registry, t, errs);
-    if (signals_ok && methods_ok && errs.empty()) CheckEqualBudgets(doc, t, errs);
+    if (signals_ok && methods_ok && errs.empty()) CheckEqualBudgets(doc, t, ro.quiet, errs);
     if (t.optimizer && t.optimizer->descriptor.sequential_only && t.threads > 1 && !ro.quiet)
       std::fprintf(stderr, "note: optimizer '%s' is sequential: candidates are evaluated one at a time\n",
                    t.optimizer->descriptor.name.c_str());

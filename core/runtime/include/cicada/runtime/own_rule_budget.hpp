@@ -25,7 +25,7 @@ std::optional<OwnRuleStop> StoppedByOwnRule(long ran, long budget, const Json& r
 // The same, found before running: the optimizer asked and told on a made-up fitness that improves
 // at every evaluation (so no stall rule fires and nothing is simulated), up to the budget. Budgets
 // above kOwnRuleDryRunLimit are not looked at (nothing is returned): the dry run would cost seconds.
-inline constexpr long kOwnRuleDryRunLimit = 5000000;
+inline constexpr long kOwnRuleDryRunLimit = 2000000;
 std::optional<OwnRuleStop> OwnRuleStopBeforeRunning(const OptimizerFactory& optimizer, const Json& params,
                                                     const SearchSpace& space, long budget);
 
