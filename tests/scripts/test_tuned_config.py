@@ -4,7 +4,7 @@ A tune writes tuned.json: the experiment with the best parameters in the compone
 task with the tuning objective. `cicada run tuned.json`, from another working directory, reports a
 fitness equal to the tune's best fitness exactly (bit for bit: JSON doubles round trip). A file the
 tuned experiment reads (a table_source CSV named relative to where the tune ran) becomes absolute.
-A compare writes tuned-<method>.json from each method's best run.
+A compare writes tuned-<method>.json from each method's best run, on the method's own graph.
 Environment: CICADA_CLI (the cicada binary), CICADA_SOURCE_DIR.
 """
 import json
@@ -113,7 +113,8 @@ class TunedConfig(unittest.TestCase):
             "simulation": {"t_end": 1.0, "dt": 1.0},
             "task": {"kind": "compare", "runs": 3, "max_evaluations": 60, "objective": {"signal": "f.f"},
                      "methods": [{"name": "PSO", "optimizer": {"type": "pso", "params": {"swarm_size": 10, "generations": 6}}},
-                                 {"name": "G A", "optimizer": {"type": "ga", "params": {"population_size": 10, "generations": 10}}}]},
+                                 {"name": "G A", "optimizer": {"type": "ga", "params": {"population_size": 10, "generations": 10}},
+                                  "components": {"f": {"params": {"dim": 4}}}}]},  # its own graph
         }
         path = os.path.join(self.dir, "cmp.json")
         with open(path, "w") as f:
@@ -125,6 +126,8 @@ class TunedConfig(unittest.TestCase):
             self.assertEqual(method["tuned_config"], file)
             again = os.path.join(self.dir, "again-" + file)
             run(["run", os.path.join(out, file), "--out", again, "--quiet"], cwd=self.elsewhere)
+            self.assertEqual(len(load(os.path.join(out, file))["components"]["f"]["params"]["x"]),
+                             4 if file == "tuned-g_a.json" else 3)
             best = min(r["best_fitness"] for r in method["runs"])
             self.assertEqual(load(os.path.join(again, "metrics.json"))["fitness"], best, file)
 
