@@ -206,19 +206,37 @@ TEST_CASE("concurrent runs: staging names are unique per run and stale ones of e
       {"a live process's, numbered", ".out.partial-" + live + "-2", false},
       {"not a staging name", ".out.partial-" + dead + "-x", false},
       {"another target's", ".other.partial-" + dead + "-1", false},
+      {"a dead run's, killed before its marker (empty)", ".out.partial-" + dead + "-5", true},
+      {"a dead run's staging file", ".out.partial-" + dead + "-6", true},
+      {"a folder of the user's with a staging name (no marker)", ".out.partial-" + dead + "-7", false},
+      {"a link with a staging name", ".out.partial-" + dead + "-8", false},
   };
   for (const Case& c : cases) {
-    REQUIRE(mkdir((dir + "/" + c.name).c_str(), 0755) == 0);
-    WriteFile(dir + "/" + c.name + "/x", "x");
+    const std::string p = dir + "/" + c.name;
+    if (c.name.back() == '6') {
+      WriteFile(p, "a csv being written");
+      continue;
+    }
+    if (c.name.back() == '8') {
+      REQUIRE(mkdir((dir + "/linked").c_str(), 0755) == 0);
+      WriteFile(dir + "/linked/" + kRunFolderMarker, "");
+      REQUIRE(symlink((dir + "/linked").c_str(), p.c_str()) == 0);
+      continue;
+    }
+    REQUIRE(mkdir(p.c_str(), 0755) == 0);
+    if (c.name.back() == '5') continue;
+    WriteFile(p + "/" + (c.name.back() == '7' ? "thesis.tex" : kRunFolderMarker), "x");
   }
   const std::string aside = dir + "/.out.partial-" + dead + "-4.old";  // earlier results, moved aside
   REQUIRE(mkdir(aside.c_str(), 0755) == 0);
   WriteFile(aside + "/metrics.json", "earlier");
+  WriteFile(aside + "/" + kRunFolderMarker, "");  // a committed folder's, as every one has
   RemoveStalePartials(target);
   for (const Case& c : cases) {
     CAPTURE(std::string(c.what));
     CHECK(Exists(dir + "/" + c.name) == !c.removed);
   }
+  CHECK(Exists(dir + "/linked/" + kRunFolderMarker));  // what a link points to is not touched
   CHECK(ReadText(target + "/metrics.json") == "earlier");  // back where they were
 }
 

@@ -135,6 +135,7 @@ TEST_CASE("run folder: staging folders of dead processes are removed, live ones 
   for (const std::string& d : {dead, live, other, checkpoint}) {
     REQUIRE(mkdir(d.c_str(), 0755) == 0);
     WriteFile(d + "/x", "x");
+    WriteFile(d + "/" + kRunFolderMarker, "");
   }
   {
     RunFolder f(dir + "/out");
@@ -145,6 +146,32 @@ TEST_CASE("run folder: staging folders of dead processes are removed, live ones 
   CHECK(Exists(other + "/x"));  // another target's
   CHECK(Exists(checkpoint + "/x"));
   CHECK(Exists(dir + "/out/" + kRunFolderMarker));
+}
+
+TEST_CASE("run folder: a run removes what SIGKILLed runs left, with a note, and keeps a live process's") {
+  // As mpirun leaves rank 0's staging folder when it kills it: cicada run, not the in-process
+  // RunFolder, so that the test's own pid is another live process to the run.
+  const std::string dir = TempDir("rf-killed");
+  const std::string cfg = WriteConfig(dir);
+  const std::string dead = ".out.partial-" + std::to_string(DeadPid()) + "-1";
+  const std::string live = ".out.partial-" + std::to_string(getpid()) + "-1";
+  const std::string foreign = ".out.partial-" + std::to_string(DeadPid()) + "-2";  // the user's, by its shape
+  for (const std::string& d : {dead, live, foreign}) REQUIRE(mkdir((dir + "/" + d).c_str(), 0755) == 0);
+  WriteFile(dir + "/" + dead + "/" + kRunFolderMarker, "");
+  WriteFile(dir + "/" + dead + "/timeseries.csv", "t\n0\n");
+  WriteFile(dir + "/" + live + "/" + kRunFolderMarker, "");
+  WriteFile(dir + "/" + foreign + "/notes.txt", "mine");
+  Finished r = RunCli({"run", cfg, "--out", "out", "--quiet"}, dir);
+  REQUIRE(r.status == 0);
+  CHECK_FALSE(Exists(dir + "/" + dead));
+  CHECK(Exists(dir + "/" + live + "/" + kRunFolderMarker));
+  CHECK(ReadText(dir + "/" + foreign + "/notes.txt") == "mine");
+  CHECK(r.output.find("note: removed what killed runs left beside " + dir + "/out: " + dead + "\n") != std::string::npos);
+  CHECK(r.output.find(live) == std::string::npos);
+  // Nothing left to remove: no note.
+  r = RunCli({"run", cfg, "--out", "out", "--quiet"}, dir);
+  REQUIRE(r.status == 0);
+  CHECK(r.output.find("removed") == std::string::npos);
 }
 
 TEST_CASE("run folder: earlier results a dead commit had moved aside come back") {

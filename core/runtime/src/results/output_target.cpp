@@ -87,6 +87,17 @@ bool AllDigits(const std::string& s, size_t most) {
 
 bool ProcessGone(long pid) { return pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH; }
 
+// Is p shaped as something a run stages: a staging file (WriteFileAtomically), or a real folder
+// that is empty (killed between its mkdir and the marker) or holds the marker? A link, or a folder
+// of the user's that merely has such a name, is not ours to remove.
+bool LooksStaged(const fs::path& p) {
+  boost::system::error_code ec;
+  const fs::file_status st = fs::symlink_status(p, ec);
+  if (ec || fs::is_symlink(st)) return false;
+  if (fs::is_regular_file(st)) return true;
+  return fs::is_directory(st) && (IsEmptyFolder(p) || fs::is_regular_file(fs::symlink_status(p / kRunFolderMarker, ec)));
+}
+
 }  // namespace
 
 std::string ResolveTarget(const std::string& path) {
@@ -143,6 +154,7 @@ void CheckOutputFileTarget(const std::string& target, const std::vector<RunInput
   if (t.extension() != ".csv") Refuse(target, "it exists and is not a .csv file; choose another --out");
 }
 
+
 void RemoveStalePartials(const std::string& target) {
   const fs::path t(target), parent = t.parent_path();
   const std::string prefix = "." + t.filename().string() + ".partial-";
@@ -159,15 +171,31 @@ void RemoveStalePartials(const std::string& target) {
     const std::string run = rest.size() > pid_text.size() ? rest.substr(pid_text.size() + 1) : "0";
     if (!AllDigits(pid_text, 9) || !AllDigits(run, 10)) continue;
     const long pid = std::stol(pid_text);
+    // This process's own are stale too (the caller holds the target's lock, so none is in use): a
+    // pid reused after a kill, as in containers, would otherwise collide with the next staging name.
     if (pid != ::getpid() && !ProcessGone(pid)) continue;  // a live run (or not ours to judge)
+    if (!LooksStaged(it->path())) continue;
     stale.push_back(it->path());
   }
   std::sort(stale.begin(), stale.end());  // ".old" after its staging folder
+  std::string removed, restored;
   for (const fs::path& p : stale) {
     boost::system::error_code e2;
-    if (p.extension() == ".old" && !fs::exists(fs::symlink_status(t, e2))) fs::rename(p, t, e2);  // earlier results back
-    else fs::remove_all(p, e2);
+    if (p.extension() == ".old" && !fs::exists(fs::symlink_status(t, e2))) {
+      fs::rename(p, t, e2);  // earlier results back
+      if (!e2) restored = p.filename().string();
+    } else {
+      fs::remove_all(p, e2);
+      if (!e2) removed += (removed.empty() ? "" : ", ") + p.filename().string();
+    }
   }
+  // One line, so that what vanished from beside the target is never a mystery.
+  std::string note;
+  if (!removed.empty()) note = "removed what killed runs left beside " + target + ": " + removed;
+  if (!restored.empty())
+    note += (note.empty() ? "" : "; ") + std::string("moved the earlier results back from ") + restored +
+            " (a replacement that never finished)";
+  if (!note.empty()) std::fprintf(stderr, "note: %s\n", note.c_str());
 }
 
 std::string StagingPath(const std::string& target) {
