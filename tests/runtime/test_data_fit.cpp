@@ -6,6 +6,11 @@
 #include <iterator>
 #include <doctest/doctest.h>
 
+#include <fcntl.h>
+#include <sys/inotify.h>
+#include <unistd.h>
+
+#include "child.hpp"
 #include "support.hpp"
 
 using namespace test;
@@ -156,4 +161,44 @@ TEST_CASE("data_fit: the reduced BSM1 identification config fits its committed d
   REQUIRE(r.outcome.reason == Outcome::Completed);
   CHECK(r.ts->Column("fit.matched").back() == 13.0);
   CHECK(r.ts->Column("fit.J").back() < 1e-8);
+}
+
+namespace {
+
+// How many times the processes of a cicada run open `file` for reading: inotify's IN_OPEN events
+// on it, counted after the run has ended (the kernel queues them; no timing involved).
+int OpensDuringRun(const std::string& file, const std::vector<std::string>& args, const std::string& cwd) {
+  const int fd = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+  REQUIRE(fd >= 0);
+  REQUIRE(inotify_add_watch(fd, file.c_str(), IN_OPEN) >= 0);
+  const Finished r = RunCli(args, cwd);
+  CHECK_MESSAGE(r.status == 0, r.output);
+  int opens = 0;
+  alignas(inotify_event) char buf[4096];
+  for (ssize_t n; (n = read(fd, buf, sizeof buf)) > 0;)
+    for (char* p = buf; p < buf + n; p += sizeof(inotify_event) + reinterpret_cast<inotify_event*>(p)->len)
+      opens += (reinterpret_cast<inotify_event*>(p)->mask & IN_OPEN) != 0;
+  close(fd);
+  return opens;
+}
+
+}  // namespace
+
+TEST_CASE("data_fit: a tune opens its data file as often with 3 workers as with 1, once per run and not per worker") {
+  // Issue 22, class 9: a 200 MB file with 2 threads took 1.2 GB when every worker parsed its own
+  // copy. The workers' instances share one parse (shared_fit_data.hpp), so the file is opened
+  // the same number of times whatever the thread count.
+  const std::string dir = TempDir("fit_once");
+  const std::string data = GenerateData(dir, 0.8);
+  WriteFile(dir + "/cfg.json",
+            LagConfig(0.3, data,
+                      R"({"kind": "tune", "objective": {"signal": "fit.J"}, "tunables": {"bounds": {"plant.a": [0, 0.99]}},
+                          "optimizer": {"type": "pso", "params": {"swarm_size": 6, "generations": 3}}})"));
+  auto opens = [&](const char* threads) {
+    return OpensDuringRun(data, {"run", "cfg.json", "--out", std::string("out") + threads, "--threads", threads, "--quiet"},
+                          dir);
+  };
+  const int one = opens("1"), three = opens("3");
+  CHECK(one >= 1);
+  CHECK(three == one);
 }
