@@ -1,6 +1,7 @@
 // Issue 22, class 9: the time-series log's memory is estimated at validation (steps x columns x
 // bytes per value) and a run that cannot fit is refused before anything runs, naming the numbers,
-// instead of failing hours later with "std::bad_alloc".
+// instead of failing hours later with "std::bad_alloc"; and an allocation that fails anyway, in
+// the runtime or in a plugin, ends the run with cicada's words, not the library's.
 #include <doctest/doctest.h>
 
 #include "cicada/runtime/log_memory.hpp"
@@ -64,4 +65,58 @@ TEST_CASE("log memory: the estimate counts every logged element, and the time co
      "connections": ["s.r -> plant.u"], "simulation": {"t_end": 9, "dt": 1, "log": ["plant.y"]}})");
   CHECK(EstimatedLogBytes(c.plan) == 10 * 2 * 28);
   CHECK(AvailableMemoryBytes() > 0);
+}
+
+namespace {
+
+// No text of the standard library's: what std::bad_alloc and std::length_error say.
+void CheckNoLibraryText(const std::string& output) {
+  for (const char* library : {"std::", "bad_alloc", "bad_array_new_length", "vector::"}) {
+    CAPTURE(library);
+    CHECK(output.find(library) == std::string::npos);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("out of memory: a log that outgrows the address space ends the run with cicada's message, exit 1") {
+#if defined(__SANITIZE_ADDRESS__)
+  // ASan reserves terabytes of shadow address space at start-up: under any RLIMIT_AS the process
+  // cannot even start, so the limit this test needs cannot be set.
+  MESSAGE("skipped under AddressSanitizer: it cannot run under an address-space limit (RLIMIT_AS)");
+  return;
+#endif
+  const std::string dir = TempDir("oom-log");
+  // 1e9 steps x 3 columns, the estimate switched off (max_log_mb = 0): the log grows until an
+  // allocation fails at the 1.5 GB limit of the shell's `ulimit -v`.
+  WriteFile(dir + "/big.json", Config("1000", "1e-6", R"(, "max_log_mb": 0)"));
+  const std::string cmd = "cd '" + dir + "' && ulimit -v 1500000 && CICADA_PLUGIN_PATH=" + CICADA_TEST_PLUGIN_DIR + " '" +
+                          CICADA_CLI + "' run big.json --out out --quiet 2>&1";
+  CommandResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p);
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) r.output.append(buf, n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  INFO(r.output);
+  CHECK(r.status == 1);
+  CHECK(r.output.find("error: out of memory: ") != std::string::npos);
+  CHECK(r.output.find("simulation.max_log_mb") != std::string::npos);  // what to change
+  CheckNoLibraryText(r.output);
+  CHECK_FALSE(Exists(dir + "/out"));
+  CHECK(std::system(("ls -a '" + dir + "' | grep -q partial").c_str()) != 0);  // nothing half-written
+}
+
+TEST_CASE("out of memory: a std::bad_alloc thrown by a plugin names the component, not the library") {
+  const std::string dir = TempDir("oom-plugin");
+  WriteFile(dir + "/c.json", R"({"name": "oom", "components": {"f": {"type": "test_crash", "params": {"mode": "bad_alloc", "at": 0.5, "above": -1}}},
+     "simulation": {"t_end": 1, "dt": 0.5}})");
+  const CommandResult r = Cli("run c.json --out out --quiet", dir);
+  INFO(r.output);
+  CHECK(r.status == 1);
+  CHECK(r.output.find("out of memory: an allocation inside this component failed") != std::string::npos);
+  CHECK(r.output.find("'f'") != std::string::npos);
+  CheckNoLibraryText(r.output);
+  CHECK_FALSE(Exists(dir + "/out"));
 }

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 #include <stdexcept>
+#include <new>
 #include <string>
 
 #include "cicada/abi.h"
@@ -219,6 +220,9 @@ struct Instance {
     } catch (const Discard& e) {
       error = e.what();
       return CICADA_DISCARD;
+    } catch (const std::bad_alloc&) {
+      // Its what() is the library's ("std::bad_alloc"), which tells a user nothing.
+      return Fail(CICADA_ERROR, "out of memory: an allocation inside this component failed");
     } catch (const std::exception& e) {
       return Fail(CICADA_ERROR, e.what());
     } catch (...) {

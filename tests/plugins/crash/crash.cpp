@@ -1,10 +1,12 @@
 // A source y = t + level that crashes the process on purpose: a segfault, an abort or a hang
-// inside an evaluation (when its tunable level is above `above`, from time `at` on), an abort in
+// inside an evaluation (when its tunable level is above `above`, from time `at` on), a
+// std::bad_alloc thrown there (an allocation that failed), an abort in
 // its destructor, or an abort when its library is unloaded after any instance ran. For the
 // isolation mode and the commit order (docs/experiments.md, "Plugins that crash or hang").
 #include <csignal>
 #include <cstdint>
 #include <cstdlib>
+#include <new>
 #include <string>
 
 #include <unistd.h>
@@ -30,7 +32,7 @@ class Crash : public cicada::Trajectory {
   static void Declare(cicada::Spec<Crash>& s) {
     s.Summary("crashes the process on purpose (test block)");
     s.String("mode", &Crash::mode_, "none")
-        .Choices({"none", "segfault", "abort", "hang", "abort_in_destroy", "abort_at_unload"});
+        .Choices({"none", "segfault", "abort", "hang", "bad_alloc", "abort_in_destroy", "abort_at_unload"});
     s.Real("at", &Crash::at_, 0.0).Doc("time from which it misbehaves");
     s.Real("above", &Crash::above_, 0.0).Bounds(-100, 100).Doc("it misbehaves when level > above");
     s.Real("level", &Crash::level_, 0.0).Bounds(-100, 100).Tunable("crash");
@@ -54,6 +56,7 @@ class Crash : public cicada::Trajectory {
       *page = 1;
     }
     if (mode_ == "abort") std::abort();
+    if (mode_ == "bad_alloc") throw std::bad_alloc();
     if (mode_ == "hang")
       for (;;) ::pause();  // forever: only a kill ends it
   }
