@@ -130,3 +130,41 @@ TEST_CASE("one message: a plugin's message is cut to a sane length and its contr
   CHECK(PluginMessage(std::string(kMessageLimit, 'y').c_str()) == std::string(kMessageLimit, 'y'));
   CHECK(TerminalText("a\tb\nc\x1b") == "a\tb\nc\\x1b");
 }
+
+TEST_CASE("one message: a 10 MB plugin message is cut where the run takes it, so the outcome holds 2000 characters") {
+  // The cut applied when printing (TerminalText) left the run holding the whole text: per failed
+  // step in rhs_message_, per candidate in its outcome and the failed-candidate list.
+  const int kBytes = 10'000'000;
+  const std::string pad = ", \"message_bytes\": " + std::to_string(kBytes);
+  struct Case {
+    const char* path;  // where graph_instance takes the message
+    std::string config;
+    Outcome::Reason reason;
+    const char* says;
+    size_t text;  // the plugin's text before the padding
+  };
+  const Case cases[] = {
+      {"an output op's error in the loop",
+       R"({"components": {"f": {"type": "test_faulty", "params": {"mode": "error", "at": 0.5)" + pad +
+           R"(}}}, "simulation": {"t_end": 1, "dt": 0.5}})",
+       Outcome::Failed, "sensor exploded", 15},
+      {"an error inside the integrator's right-hand side",
+       R"({"components": {"f": {"type": "test_faulty", "params": {"mode": "error", "at": 0.5)" + pad +
+           R"(}}, "p": {"type": "test_nan_plant", "params": {"states": 1}}}, "connections": ["f.y -> p.u"],
+           "simulation": {"t_end": 1, "dt": 0.5}})",
+       Outcome::Failed, "sensor exploded", 15},
+      {"a discard at init",
+       R"({"components": {"f": {"type": "test_faulty", "params": {"mode": "reject", "level": 1)" + pad +
+           R"(}}}, "simulation": {"t_end": 1, "dt": 0.5}})",
+       Outcome::Diverged, "level > 0 is not allowed", 24},
+  };
+  for (const Case& c : cases) {
+    INFO(c.path);
+    Ran r = Simulate(c.config);
+    CHECK(r.outcome.reason == c.reason);
+    CHECK(r.outcome.message.find(c.says) != std::string::npos);
+    CHECK(r.outcome.message.size() < kMessageLimit + 200);
+    const std::string more = "[cut: " + std::to_string(c.text + kBytes - kMessageLimit) + " more characters]";
+    CHECK(r.outcome.message.find(more) != std::string::npos);
+  }
+}

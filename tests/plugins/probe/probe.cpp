@@ -59,22 +59,26 @@ class Faulty : public cicada::Trajectory {
     s.String("mode", &Faulty::mode_, "none").Choices({"none", "error", "nan", "range", "reject"});
     s.Real("at", &Faulty::at_, 1.0).Doc("time from which it misbehaves");
     s.Real("level", &Faulty::level_, 0.0).Bounds(-100, 100).Tunable("faulty");
+    s.Integer("message_bytes", &Faulty::message_bytes_, 0).Bounds(0, 100000000)
+        .Doc("that many 'z's appended to its error's text (a plugin that writes megabytes)");
     s.Output("y").SafeRange(-50, 50);
   }
   void DoInit(double, double*) override {
-    if (mode_ == "reject" && level_ > 0) throw cicada::Discard("level > 0 is not allowed");
+    if (mode_ == "reject" && level_ > 0) throw cicada::Discard("level > 0 is not allowed" + Padding());
   }
   void DoOutput(double t, const double*, const double*, double* y) override {
     y[0] = t + level_;
     if (t < at_) return;
-    if (mode_ == "error") throw std::runtime_error("sensor exploded");  // the host says when
+    if (mode_ == "error") throw std::runtime_error("sensor exploded" + Padding());  // the host says when
     if (mode_ == "nan") y[0] = std::nan("");
     if (mode_ == "range") y[0] = 1e3;
   }
 
  private:
+  std::string Padding() const { return std::string(static_cast<size_t>(message_bytes_), 'z'); }
   std::string mode_ = "none";
   double at_ = 1, level_ = 0;
+  int message_bytes_ = 0;
 };
 
 // A plant with two outputs, a = x_1 (or t without states) and b = 2 a, that are never fed through,

@@ -1,5 +1,6 @@
 #include "cicada/runtime/message_text.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace cicada::runtime {
@@ -22,24 +23,33 @@ constexpr size_t kPrintedLineLimit = 2 * kMessageLimit;
 
 bool Control(unsigned char c) { return c < 0x20 || c == 0x7f; }
 
-// line cut to `limit` bytes (not inside a UTF-8 sequence), with how much was left out.
-std::string Cut(const std::string& line, size_t limit = kMessageLimit) {
-  if (line.size() <= limit) return line;
-  size_t end = limit;
-  while (end > 0 && (static_cast<unsigned char>(line[end]) & 0xC0) == 0x80) --end;
-  return line.substr(0, end) + " ... [cut: " + std::to_string(line.size() - end) + " more characters]";
+// line cut to `limit` bytes (not inside a UTF-8 sequence), with how much was left out: of line,
+// and `beyond` characters that followed it and were never copied.
+std::string Cut(const std::string& line, size_t limit = kMessageLimit, size_t beyond = 0) {
+  if (line.size() <= limit && beyond == 0) return line;
+  size_t end = std::min(limit, line.size());
+  while (end > 0 && end < line.size() && (static_cast<unsigned char>(line[end]) & 0xC0) == 0x80) --end;
+  return line.substr(0, end) + " ... [cut: " + std::to_string(line.size() - end + beyond) + " more characters]";
 }
 
 }  // namespace
 
 std::string PluginMessage(const char* text) {
   if (!text) return "";
+  // Escaped only as far as the cut (plus one UTF-8 sequence), the rest merely counted: a message
+  // of megabytes costs one pass over it and kMessageLimit bytes, not a copy of its size.
   std::string out;
-  for (const char* p = text; *p; ++p) {
+  size_t beyond = 0;  // escaped characters past what out holds
+  const char* p = text;
+  for (; *p && out.size() <= kMessageLimit + 4; ++p) {
     if (Control(static_cast<unsigned char>(*p))) Escape(static_cast<unsigned char>(*p), out);
     else out += *p;
   }
-  return Cut(out);
+  for (; *p; ++p) {
+    const unsigned char c = static_cast<unsigned char>(*p);
+    beyond += !Control(c) ? 1 : (c == '\n' || c == '\r' || c == '\t') ? 2 : 4;
+  }
+  return Cut(out, kMessageLimit, beyond);
 }
 
 std::string TerminalText(const std::string& text) {

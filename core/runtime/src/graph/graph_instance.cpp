@@ -7,12 +7,22 @@
 
 #include "cicada/runtime/diagnostics.hpp"
 #include "cicada/runtime/interrupt.hpp"
+#include "cicada/runtime/message_text.hpp"
 #include "simulation/jacobian_pattern.hpp"
 #include "graph/model_service.hpp"
 
 namespace cicada::runtime {
 
 namespace {
+
+// A component's last_error as the runtime keeps it: escaped and cut (message_text.hpp) where it
+// is taken, since a failure's message is stored (the outcome, the failed candidates) and a plugin
+// that wrote megabytes per step must not make the run hold them.
+template <class Live>
+std::string LastError(const Live& l) {
+  return PluginMessage(l.api->last_error(l.handle));
+}
+
 enum { kNoObserver, kFusedObserver, kVirtualObserver };
 
 // Signals are stored padded with zeros to a multiple of 4 and at least kSumWidth, so that the
@@ -85,7 +95,7 @@ void GraphInstance::CreateBlocks() {
       std::string params = b.params.dump();
       if (l.api->configure(l.handle, params.c_str()) < 0)
         throw RunError("component '" + b.name + "' (" + l.api->name + "): configure failed: " +
-                       l.api->last_error(l.handle));
+                       LastError(l));
       if (!b.models.empty()) BindModels(static_cast<int>(i));
     }
   } catch (...) {
@@ -154,7 +164,7 @@ void GraphInstance::BindModels(int block) {
   if (!CICADA_HAS_FIELD(l.api, cicada_block_api, bind_models) || !l.api->bind_models)
     throw RunError("component '" + b.name + "' (" + l.api->name + ") declares model slots but has no bind_models");
   if (l.api->bind_models(l.handle, static_cast<int32_t>(refs.size()), refs.data()) < 0)
-    throw RunError("component '" + b.name + "' (" + l.api->name + ") refuses its models: " + l.api->last_error(l.handle));
+    throw RunError("component '" + b.name + "' (" + l.api->name + ") refuses its models: " + LastError(l));
 }
 
 // CVODE's linear solver (plan.linear_solver): sparse when every stateful block gives its
@@ -406,7 +416,7 @@ int GraphInstance::Rhs(double t, const double* x, double* xdot) {
     cicada_status s = l.api->output(l.handle, t, x + b.x_offset, b.nx, inputs_.data() + u_offset_[i], b.nu,
                                     signals_.data() + b.y_offset, b.ny);
     if (s < 0) {
-      rhs_block_ = i, rhs_status_ = s, rhs_message_ = l.api->last_error(l.handle), rhs_t_ = t;
+      rhs_block_ = i, rhs_status_ = s, rhs_message_ = LastError(l), rhs_t_ = t;
       return s == CICADA_DISCARD ? 1 : -1;
     }
   }
@@ -418,7 +428,7 @@ int GraphInstance::Rhs(double t, const double* x, double* xdot) {
     cicada_status s = l.api->derivatives(l.handle, t, x + b.x_offset, b.nx, inputs_.data() + u_offset_[i],
                                          b.nu, xdot + b.x_offset);
     if (s < 0) {
-      rhs_block_ = i, rhs_status_ = s, rhs_message_ = l.api->last_error(l.handle), rhs_t_ = t;
+      rhs_block_ = i, rhs_status_ = s, rhs_message_ = LastError(l), rhs_t_ = t;
       return s == CICADA_DISCARD ? 1 : -1;
     }
   }
@@ -503,7 +513,7 @@ Outcome GraphInstance::Run(StepObserver* observer, InputProvider* external) {
   for (int i = 0; i < nblocks; ++i) {
     Live& l = live_[i];
     if (running_ && l.api->reset(l.handle) < 0)
-      return Fail(Outcome::Failed, t0, i, std::string("reset failed: ") + l.api->last_error(l.handle));
+      return Fail(Outcome::Failed, t0, i, std::string("reset failed: ") + LastError(l));
     for (auto& m : l.models)
       if (running_ && m->Reset() < 0) return Fail(Outcome::Failed, t0, i, "model '" + m->name() + "' reset failed: " + m->message());
   }
@@ -511,7 +521,7 @@ Outcome GraphInstance::Run(StepObserver* observer, InputProvider* external) {
   for (auto& tb : tunable_batches_) {
     Live& l = live_[tb.block];
     if (l.api->set_parameters(l.handle, (int32_t)tb.index.size(), tb.index.data(), tb.values.data()) < 0)
-      return Fail(Outcome::Failed, t0, tb.block, std::string("set_parameters failed: ") + l.api->last_error(l.handle));
+      return Fail(Outcome::Failed, t0, tb.block, std::string("set_parameters failed: ") + LastError(l));
   }
   // Models first: a block may predict in its own init.
   for (int i = 0; i < nblocks; ++i)
@@ -525,8 +535,8 @@ Outcome GraphInstance::Run(StepObserver* observer, InputProvider* external) {
     const PlannedBlock& b = *l.plan;
     cicada_status s = l.api->init(l.handle, t0, states_.data() + b.x_offset, b.nx);
     if (s == CICADA_DISCARD)  // the component rejects these parameters: a result, not an error
-      return Fail(Outcome::Diverged, t0, i, std::string("init rejected the parameters: ") + l.api->last_error(l.handle));
-    if (s < 0) return Fail(Outcome::Failed, t0, i, std::string("init failed: ") + l.api->last_error(l.handle));
+      return Fail(Outcome::Diverged, t0, i, std::string("init rejected the parameters: ") + LastError(l));
+    if (s < 0) return Fail(Outcome::Failed, t0, i, std::string("init failed: ") + LastError(l));
   }
   for (int i = 0; i < plan_.n_states; ++i)
     if (!std::isfinite(states_[i])) return Fail(Outcome::Diverged, t0, StateOwner(i), "non-finite initial " + StateName(i));
@@ -590,7 +600,7 @@ Outcome GraphInstance::RunKernel(bool sums, const StepObserver::ScalarTracking& 
   if (rc == 2) {
     const double t = a.k < 0 ? plan_.t0 : plan_.t0 + a.k * plan_.dt;
     const Live& l = live_[a.block];
-    return Fail(a.status == CICADA_DISCARD ? Outcome::Diverged : Outcome::Failed, t, a.block, l.api->last_error(l.handle));
+    return Fail(a.status == CICADA_DISCARD ? Outcome::Diverged : Outcome::Failed, t, a.block, LastError(l));
   }
   Outcome done;
   done.t_reached = plan_.t0 + plan_.steps * plan_.dt;
@@ -615,7 +625,7 @@ Outcome GraphInstance::Loop(StepObserver* observer, InputProvider* external,
     const cicada_status st = o.output(o.handle, t0, o.x, o.nx, o.u, o.nu, o.y, o.ny);
     if (st < 0) {
       const Live& l = live_[o.block];
-      return Fail(st == CICADA_DISCARD ? Outcome::Diverged : Outcome::Failed, t0, o.block, l.api->last_error(l.handle));
+      return Fail(st == CICADA_DISCARD ? Outcome::Diverged : Outcome::Failed, t0, o.block, LastError(l));
     }
   }
   const double* const sig = signals_.data();
@@ -742,7 +752,7 @@ Outcome GraphInstance::Loop(StepObserver* observer, InputProvider* external,
   if (failed) {
     const Live& l = live_[failed->block];
     return Fail(failed_status == CICADA_DISCARD ? Outcome::Diverged : Outcome::Failed, t, failed->block,
-                l.api->last_error(l.handle));
+                LastError(l));
   }
   if (result.reason != Outcome::Completed) return result;
   Outcome done;
