@@ -221,3 +221,56 @@ TEST_CASE("cli: a plugin that aborts after the results were staged leaves no com
     CHECK_FALSE(Exists(dir + "/out"));
   }
 }
+
+TEST_CASE("isolation: --resume keeps the failed candidates of the batches before the kill (tune and compare)") {
+  // CICADA_TEST_KILL_AFTER=n: SIGKILL right after the n-th checkpoint entry (test_resume.cpp's
+  // pattern). The failed count came back from the driver's state, the list did not.
+  const std::string compare =
+      "{\"components\": {\"f\": {\"type\": \"test_crash\", \"params\": {\"mode\": \"segfault\", \"above\": 0.3}}},"
+      " \"simulation\": {\"t_end\": 1, \"dt\": 0.5},"
+      " \"task\": {\"kind\": \"compare\", \"objective\": {\"signal\": \"f.y\"}, \"seed\": 3, \"runs\": 3,"
+      "  \"max_evaluations\": 24,"
+      "  \"methods\": [{\"name\": \"A\", \"optimizer\": {\"type\": \"pso\", \"params\": {\"swarm_size\": 8, \"generations\": 3}}}],"
+      "  \"tunables\": {\"bounds\": {\"f.level\": [-1, 1]}}}}";
+  struct Case {
+    const char* task;
+    std::string config;
+    int kill_after;
+  };
+  for (const Case& c : {Case{"tune", CrashTune("segfault", 0.3), 2}, Case{"compare", compare, 2}}) {
+    CAPTURE(c.task);
+    const std::string dir = TempDir(std::string("iso-resume-") + c.task);
+    WriteFile(dir + "/cfg.json", c.config);
+    const std::vector<std::string> run = {"run", "cfg.json", "--isolate", "--threads", "2", "--quiet", "--out"};
+    auto with = [&](std::vector<std::string> a, std::vector<std::string> more) {
+      a.insert(a.end(), more.begin(), more.end());
+      return a;
+    };
+    Finished f = RunCli(with(run, {"full"}), dir);
+    REQUIRE_MESSAGE(f.status == 0, f.output);
+    f = RunCli(with(run, {"cut"}), dir, {"CICADA_TEST_KILL_AFTER=" + std::to_string(c.kill_after)});
+    CHECK(f.status == -1);  // killed
+    REQUIRE(Exists(dir + "/.cut.checkpoint/manifest.json"));
+    f = RunCli(with(run, {"cut", "--resume"}), dir);
+    REQUIRE_MESSAGE(f.status == 0, f.output);
+    const Json full = Json::parse(ReadText(dir + "/full/metrics.json")), cut = Json::parse(ReadText(dir + "/cut/metrics.json"));
+    if (std::string(c.task) == "tune") {
+      REQUIRE(full.contains("failed_candidates"));
+      CHECK(full["failed"].get<long>() > 0);
+      CHECK(cut["failed"] == full["failed"]);
+      CHECK(cut["failed_candidates"] == full["failed_candidates"]);
+    } else {
+      long failed = 0;
+      for (size_t r = 0; r < full["methods"][0]["runs"].size(); ++r) {
+        const Json& a = full["methods"][0]["runs"][r];
+        const Json& b = cut["methods"][0]["runs"][r];
+        CAPTURE(r);
+        CHECK(b["failed"] == a["failed"]);
+        CHECK(b.contains("failed_candidates") == a.contains("failed_candidates"));
+        if (a.contains("failed_candidates")) CHECK(b["failed_candidates"] == a["failed_candidates"]);
+        failed += a["failed"].get<long>();
+      }
+      CHECK(failed > 0);
+    }
+  }
+}

@@ -178,6 +178,7 @@ void ReadScores(MessageReader& m, CandidateBatch& b, int first, int last) {
     b.st[i] = m.Get<int32_t>();
     m.GetDoubles(values);
     if (!values.empty() && b.capture) b.captured[i].swap(values);
+    b.failure[i] = m.GetText();  // an isolated worker's reason, for rank 0's record
   }
 }
 
@@ -345,6 +346,7 @@ std::string ScoreSlice(MessageReader& m, CandidateBatch& b, BatchScorer& scorer)
     // Only the captures the driver keeps (as LocalScorer takes them), so stale rows never travel.
     const bool kept = b.capture && b.st[i] != CICADA_EVAL_FAILED && b.f[i] < b.best_before;
     w.PutDoubles(kept ? b.captured[i].data() : nullptr, kept ? b.captured[i].size() : 0);
+    w.PutText(b.failure[i]);
   }
   return w.bytes();
 }

@@ -16,7 +16,7 @@ enum class MessageKind : char {
   Hello = 'H',    // rank -> 0: host, load error, fingerprints
   Verdict = 'V',  // 0 -> rank: "" = go, else the refusal
   Batch = 'B',    // 0 -> rank: a slice of candidate rows
-  Scores = 'S',   // rank -> 0: fitness, status, captures of the slice
+  Scores = 'S',   // rank -> 0: fitness, status, captures and failure reasons (isolated) of the slice
   Jobs = 'J',     // 0 -> rank: compare (method, run) indices
   Records = 'R',  // rank -> 0: their records (JSON)
   Error = 'E',    // rank -> 0: what failed

@@ -340,8 +340,15 @@ std::optional<TuneState> LoadTuneState(const Checkpoint& c, const TaskSpec& t) {
   }
 }
 
-void SaveTuneState(Checkpoint& c, const TaskSpec& t, const TuneState& s) {
-  c.Save("tune", TuneStandsFor(t), DriverResultJson(s.progress), s.optimizer_state);
+void SaveTuneState(Checkpoint& c, const TaskSpec& t, const TuneState& s, const Json& failures) {
+  Json meta = DriverResultJson(s.progress);
+  if (!failures.empty()) meta["failed_candidates"] = failures;  // without it, a resume forgot them
+  c.Save("tune", TuneStandsFor(t), meta, s.optimizer_state);
+}
+
+Json LoadTuneFailures(const Checkpoint& c, const TaskSpec& t) {
+  const Checkpoint::Entry* e = c.Find("tune", TuneStandsFor(t));
+  return e && e->meta.contains("failed_candidates") ? e->meta["failed_candidates"] : Json::array();
 }
 
 }  // namespace cicada::runtime

@@ -96,8 +96,11 @@ std::unique_ptr<Checkpoint> OpenCheckpoint(const Experiment& e, const std::strin
 Json TuneStandsFor(const TaskSpec& t);
 Json CompareRunStandsFor(const TaskSpec& t, int k, int r);
 
-// The tune task's checkpoint entry: the driver's bookkeeping and the optimizer's state.
+// The tune task's checkpoint entry: the driver's bookkeeping and the optimizer's state, and (an
+// isolated tune) the candidates that failed so far, as FailuresCheckpointJson writes them.
 std::optional<TuneState> LoadTuneState(const Checkpoint& c, const TaskSpec& t);
-void SaveTuneState(Checkpoint& c, const TaskSpec& t, const TuneState& s);
+void SaveTuneState(Checkpoint& c, const TaskSpec& t, const TuneState& s, const Json& failures = Json::array());
+// The failed candidates the loaded tune entry holds (an empty array when none, or none saved).
+Json LoadTuneFailures(const Checkpoint& c, const TaskSpec& t);
 
 }  // namespace cicada::runtime

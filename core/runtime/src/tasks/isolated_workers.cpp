@@ -17,6 +17,7 @@
 
 #include "cicada/runtime/diagnostics.hpp"
 #include "cicada/runtime/interrupt.hpp"
+#include "tasks/checkpoint.hpp"
 #include "tasks/task_support.hpp"
 
 namespace cicada::runtime {
@@ -236,24 +237,35 @@ void IsolatedScorer::Score(CandidateBatch& b, int begin, int end) {
     const int i = begin + j;
     std::string why;
     std::vector<double> none;
+    // The row's own length, not b.dim: a batch that came from rank 0 has none (it was 0, and the
+    // children of cicada-mpi's other ranks scored every row at parameters they never received).
+    const int dim = static_cast<int>(b.x[i].size());
     const CandidateResult c = lanes_[static_cast<size_t>(worker)]->Evaluate(
-        graph_, b.x[i].data(), b.dim, b.capture, b.best_before, b.capture ? b.captured[i] : none, why);
+        graph_, b.x[i].data(), dim, b.capture, b.best_before, b.capture ? b.captured[i] : none, why);
     b.f[i] = c.fitness;
     b.st[i] = c.status;
-    if (why.empty()) return;
-    if (!quiet_)
+    if (!why.empty() && !quiet_)
       std::fprintf(stderr, "warning: [%s] candidate %lld failed: %s; a new worker takes its place\n", label_.c_str(),
                    static_cast<long long>(b.ids[i]), why.c_str());
-    std::lock_guard<std::mutex> lock(mutex_);
-    failures_.push_back({b.ids[i], b.x[i], why});
+    b.failure[i] = std::move(why);
   });
 }
 
-std::vector<CandidateFailure> IsolatedScorer::Failures() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+void FailureRecord::Score(CandidateBatch& b, int begin, int end) {
+  for (int i = begin; i < end; ++i) b.failure[i].clear();  // a scorer that sets none leaves none
+  scorer_.Score(b, begin, end);
+  for (int i = begin; i < end; ++i)
+    if (!b.failure[i].empty()) failures_.push_back({b.ids[i], b.x[i], b.failure[i]});
+}
+
+std::vector<CandidateFailure> FailureRecord::Failures() const {
   std::vector<CandidateFailure> v = failures_;
   std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& c) { return a.candidate < c.candidate; });
   return v;
+}
+
+void FailureRecord::Restore(std::vector<CandidateFailure> earlier) {
+  failures_.insert(failures_.begin(), earlier.begin(), earlier.end());
 }
 
 std::vector<std::unique_ptr<IsolatedWorker>> StartIsolatedWorkers(int n, const ChildEvaluation& evaluate,
@@ -267,6 +279,20 @@ Json FailuresJson(const std::vector<CandidateFailure>& failures, const Plan& pla
   Json all = Json::array();
   for (const CandidateFailure& f : failures)
     all.push_back({{"candidate", f.candidate}, {"parameters", TunableValues(plan, f.x)}, {"reason", f.reason}});
+  return all;
+}
+
+Json FailuresCheckpointJson(const std::vector<CandidateFailure>& failures) {
+  Json all = Json::array();
+  for (const CandidateFailure& f : failures)
+    all.push_back({{"candidate", f.candidate}, {"x", HexDoubles(f.x)}, {"reason", f.reason}});
+  return all;
+}
+
+std::vector<CandidateFailure> FailuresFromCheckpointJson(const Json& j) {
+  std::vector<CandidateFailure> all;
+  for (const Json& f : j)
+    all.push_back({f.at("candidate").get<int64_t>(), FromHexDoubles(f.at("x")), f.at("reason").get<std::string>()});
   return all;
 }
 

@@ -69,10 +69,9 @@ class IsolatedScorer : public BatchScorer {
  public:
   IsolatedScorer(WorkerPool& pool, std::vector<IsolatedWorker*> lanes, int graph, std::string label, bool quiet)
       : pool_(pool), lanes_(std::move(lanes)), graph_(graph), label_(std::move(label)), quiet_(quiet) {}
+  // Sets b.failure for each row: why it failed, or "".
   void Score(CandidateBatch& b, int begin, int end) override;
   int lanes() const override { return pool_.size(); }
-  // The failures so far, by candidate id (so their order does not depend on timing).
-  std::vector<CandidateFailure> Failures() const;
 
  private:
   WorkerPool& pool_;
@@ -80,8 +79,23 @@ class IsolatedScorer : public BatchScorer {
   int graph_;
   std::string label_;
   bool quiet_;
-  mutable std::mutex mutex_;
-  std::vector<CandidateFailure> failures_;
+};
+
+// The failed candidates of a run, taken from the batches' failure reasons after the scorer it
+// wraps (isolated workers, or a distributed scorer over them on every rank) has scored them.
+class FailureRecord : public BatchScorer {
+ public:
+  explicit FailureRecord(BatchScorer& scorer) : scorer_(scorer) {}
+  void Score(CandidateBatch& b, int begin, int end) override;
+  int lanes() const override { return scorer_.lanes(); }
+  // The failures so far, by candidate id (so their order does not depend on timing).
+  std::vector<CandidateFailure> Failures() const;
+  // A resumed run's failures from before the kill (its checkpoint), counted as this run's.
+  void Restore(std::vector<CandidateFailure> earlier);
+
+ private:
+  BatchScorer& scorer_;
+  std::vector<CandidateFailure> failures_;  // only the driver's thread scores through it
 };
 
 // One worker per pool thread, each running `evaluate` in its child.
@@ -91,5 +105,9 @@ std::vector<std::unique_ptr<IsolatedWorker>> StartIsolatedWorkers(int n, const C
 struct Plan;
 // metrics.json's "failed_candidates": each one's id, parameters by name and reason.
 Json FailuresJson(const std::vector<CandidateFailure>& failures, const Plan& plan);
+// The same in a checkpoint entry, the parameters as exact doubles (hex floats), and back; the
+// reader throws std::exception on a damaged entry.
+Json FailuresCheckpointJson(const std::vector<CandidateFailure>& failures);
+std::vector<CandidateFailure> FailuresFromCheckpointJson(const Json& j);
 
 }  // namespace cicada::runtime

@@ -185,6 +185,7 @@ void CandidateBatch::EnsureRows(size_t n) {
     ids.push_back(0);
     f.push_back(0);
     st.push_back(0);
+    failure.emplace_back();
   }
 }
 

@@ -308,8 +308,10 @@ Flight FlightFromJson(const Json& j) {
 Json RecordJson(const RunRecord& r) {
   Json also = Json::array();
   for (const Flight& f : r.also) also.push_back(FlightJson(f));
-  return {{"seed", r.seed}, {"result", DriverResultJson(r.result)}, {"evals_to_threshold", r.evals_to_threshold},
-          {"best", FlightJson(r.best)}, {"also", also}};
+  Json j = {{"seed", r.seed}, {"result", DriverResultJson(r.result)}, {"evals_to_threshold", r.evals_to_threshold},
+            {"best", FlightJson(r.best)}, {"also", also}};
+  if (!r.failures.empty()) j["failures"] = FailuresCheckpointJson(r.failures);  // a resume lost them without it
+  return j;
 }
 
 RunRecord RecordFromJson(const Json& j) {
@@ -319,6 +321,7 @@ RunRecord RecordFromJson(const Json& j) {
   r.evals_to_threshold = j.at("evals_to_threshold").get<long>();
   r.best = FlightFromJson(j.at("best"));
   for (const auto& f : j.at("also")) r.also.push_back(FlightFromJson(f));
+  if (j.contains("failures")) r.failures = FailuresFromCheckpointJson(j.at("failures"));
   return r;
 }
 
@@ -430,8 +433,9 @@ RunRecord RunOne(const TaskSpec& t, const SearchSpace& space, int k, int r, Comp
   if (iso) {
     IsolatedScorer scorer(sequential, {iso->workers[static_cast<size_t>(worker)].get()}, k,
                           iso->name + ": " + m.name + " run " + std::to_string(r + 1), iso->quiet);
-    rec.result = RunOptimizer(*m.optimizer, m.params, space, scorer, d);
-    rec.failures = scorer.Failures();
+    FailureRecord recorded(scorer);
+    rec.result = RunOptimizer(*m.optimizer, m.params, space, recorded, d);
+    rec.failures = recorded.Failures();
   } else {
     rec.result = RunOptimizer(*m.optimizer, m.params, space, sequential, evaluate, d);
   }

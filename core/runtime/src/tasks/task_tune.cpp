@@ -14,7 +14,7 @@ namespace {
 // Checkpointing through the optimizer's saved state, when it can save one; one that cannot
 // (nlopt) is never checkpointed, and a resumed run says that it starts again.
 std::optional<TuneState> SetUpCheckpoint(const TaskSpec& t, Checkpoint& checkpoint, const RunOptions& ro,
-                                         DriverOptions& dopt) {
+                                         DriverOptions& dopt, FailureRecord* isolated) {
   const cicada_optimizer_api* api = t.optimizer->api;
   if (!OptimizerSavesState(api)) {
     if (ro.resume && !ro.quiet)
@@ -22,9 +22,20 @@ std::optional<TuneState> SetUpCheckpoint(const TaskSpec& t, Checkpoint& checkpoi
                    api->name);
     return std::nullopt;
   }
-  dopt.save = [&checkpoint, &t](const TuneState& s) { SaveTuneState(checkpoint, t, s); };
+  // Saved between batches, so the failures are those of the batches the state has seen.
+  dopt.save = [&checkpoint, &t, isolated](const TuneState& s) {
+    SaveTuneState(checkpoint, t, s, isolated ? FailuresCheckpointJson(isolated->Failures()) : Json::array());
+  };
   dopt.save_every_batch = Checkpoint::TestHookActive();
   std::optional<TuneState> saved = LoadTuneState(checkpoint, t);
+  if (saved && isolated) {
+    try {
+      isolated->Restore(FailuresFromCheckpointJson(LoadTuneFailures(checkpoint, t)));
+    } catch (const std::exception&) {
+      throw ConfigError({Diagnostic{checkpoint.folder(), 0, 0, "cannot resume: the tune checkpoint's failed candidates "
+                                                               "are damaged; run without --resume to start again"}});
+    }
+  }
   if (saved && !ro.quiet)
     std::fprintf(stderr, "note: resuming the tune after %ld evaluations (%ld batches) from %s\n",
                  saved->progress.evaluations, saved->progress.batches, checkpoint.folder().c_str());
@@ -140,24 +151,29 @@ Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro, Check
   TuneWorkers workers(e, ro.quiet);
   const std::shared_ptr<const LoopKernel>& kernel = workers.kernel;
 
+  std::optional<DistributedScorer> spread;
+  if (ro.distribution) spread.emplace(*ro.distribution, workers.Scorer());
+  BatchScorer& scored = spread ? static_cast<BatchScorer&>(*spread) : workers.Scorer();
+  // Isolated: the failures of every row, whichever rank scored it (their reasons travel).
+  std::optional<FailureRecord> recorded;
+  if (workers.isolated_scorer) recorded.emplace(scored);
+  BatchScorer& scorer = recorded ? static_cast<BatchScorer&>(*recorded) : scored;
+
   DriverOptions dopt;
   dopt.seed = t.seed;
   dopt.max_evaluations = t.max_evaluations;
   dopt.progress = !ro.quiet;
   dopt.label = plan.name;
-  const std::optional<TuneState> saved = SetUpCheckpoint(t, checkpoint, ro, dopt);
+  const std::optional<TuneState> saved = SetUpCheckpoint(t, checkpoint, ro, dopt, recorded ? &*recorded : nullptr);
   dopt.resume_from = saved ? &*saved : nullptr;
   dopt.capture = workers.Capture(e);  // the scorer's (on every rank); the driver keeps what it took
-  std::optional<DistributedScorer> spread;
-  if (ro.distribution) spread.emplace(*ro.distribution, workers.Scorer());
-  BatchScorer& scorer = spread ? static_cast<BatchScorer&>(*spread) : workers.Scorer();
   DriverResult r = RunOptimizer(*t.optimizer, t.optimizer_params, space, scorer, dopt);
   const BestSignals& signals = workers.signals;
   const int threads = workers.pool.size();
 
   Json m = TuneMetrics(e, r, ro.distribution ? ro.distribution->size() : 1, threads, kernel != nullptr);
-  if (workers.isolated_scorer) {  // only when one failed: a run where none did has in-process metrics
-    const std::vector<CandidateFailure> failures = workers.isolated_scorer->Failures();
+  if (recorded) {  // only when one failed: a run where none did has in-process metrics
+    const std::vector<CandidateFailure> failures = recorded->Failures();
     if (!failures.empty()) m["failed_candidates"] = FailuresJson(failures, plan);
   }
   if (kernel) {  // what ran, in the open: the generated loop's source

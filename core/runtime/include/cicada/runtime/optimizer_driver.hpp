@@ -38,6 +38,9 @@ struct CandidateBatch {
   std::vector<double> f;
   std::vector<int32_t> st;
   std::vector<std::vector<double>> captured;  // DriverOptions::capture's, per row (kept for reuse)
+  // Isolated scoring (task.isolate): why row i's worker could not score it, "" when it did. Set
+  // by the scorer of every row, so that the reasons of rows scored on other ranks travel too.
+  std::vector<std::string> failure;
   // Capture only candidates that beat this (the best of the batches before), and only when set.
   bool capture = false;
   double best_before = 0;
