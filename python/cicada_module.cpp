@@ -160,7 +160,7 @@ std::string NumberText(const py::object& v, const char* name) {
 }
 
 py::dict Run(const py::object& config, const py::object& set, const py::object& threads, const py::object& seed,
-             const py::object& out, bool quiet, bool resume) {
+             const py::object& out, bool quiet, bool resume, bool isolate) {
   RunOptions ro;
   ro.overrides = Overrides(set);
   if (!threads.is_none()) {
@@ -179,6 +179,7 @@ py::dict Run(const py::object& config, const py::object& set, const py::object& 
   }
   ro.quiet = quiet;
   ro.resume = resume;
+  ro.isolate = isolate;
   const std::string config_path = PathText(config);
   std::optional<std::string> out_dir;
   if (!out.is_none()) out_dir = PathText(out);
@@ -266,11 +267,14 @@ PYBIND11_MODULE(cicada, m) {
 
   m.def("run", &Run, py::arg("config"), py::kw_only(), py::arg("set") = py::none(), py::arg("threads") = py::none(),
         py::arg("seed") = py::none(), py::arg("out") = py::none(), py::arg("quiet") = true, py::arg("resume") = false,
+        py::arg("isolate") = false,
         "Run an experiment as `cicada run` does and return metrics.json as a dict, with the time series\n"
         "(timeseries.csv) and the tuning history (history.csv) as {signal: numpy array} under 'timeseries'\n"
         "and 'history' (None when the task writes none), and the time series' units under 'units'. set: {config path: value} (--set); threads,\n"
         "seed: as --threads, --seed; out: the results folder (--out), None for a temporary one that is\n"
-        "removed after reading; quiet=False prints the CLI's progress on stderr; resume: --resume.");
+        "removed after reading; quiet=False prints the CLI's progress on stderr; resume: --resume;\n"
+        "isolate: --isolate (tune and compare: candidates evaluated in child processes, so that a plugin\n"
+        "that crashes or hangs costs a candidate, not the run).");
   m.def("plugins", &Plugins, "Every component of every plugin found, as `cicada plugins --json` lists them.");
   m.def("describe", &Describe, py::arg("name"), "A component's descriptor, as `cicada describe NAME` prints it.");
 }

@@ -282,6 +282,43 @@ class Plugins(unittest.TestCase):
         self.assertIn("warning: skipping " + broken, p.stderr)
         self.assertIn("the block list is NULL", p.stderr)
 
+    def test_isolate_turns_a_crashing_plugin_into_failed_candidates(self):
+        # Issue 22, class 5, from Python: isolate=True is --isolate. In a child interpreter, since
+        # without isolation the segfault ends the process that runs it.
+        config = {"components": {"f": {"type": "test_crash", "params": {"mode": "segfault", "above": 0.3}}},
+                  "simulation": {"t_end": 1, "dt": 0.5},
+                  "task": {"kind": "tune", "objective": {"signal": "f.y"}, "seed": 3,
+                           "optimizer": {"type": "pso", "params": {"swarm_size": 8, "generations": 3}},
+                           "tunables": {"bounds": {"f.level": [-1, 1]}}}}
+        tmp = tempfile.TemporaryDirectory()
+        self.addCleanup(tmp.cleanup)
+        path = os.path.join(tmp.name, "crash_tune.json")
+        with open(path, "w") as f:
+            json.dump(config, f)
+        env = dict(os.environ, CICADA_PLUGIN_PATH=os.environ["CICADA_TEST_PLUGIN_DIR"])
+        code = ("import cicada, json, sys; m = cicada.run(sys.argv[1], threads=2, isolate=%s); "
+                "print(json.dumps({k: m.get(k) for k in ('evaluations', 'failed', 'failed_candidates', 'best_parameters_flat')}))")
+        p = subprocess.run([sys.executable, "-c", code % "True", path], capture_output=True, text=True, env=env)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        m = json.loads(p.stdout)
+        self.assertEqual(m["evaluations"], 24)
+        self.assertGreater(m["failed"], 0)
+        self.assertEqual(len(m["failed_candidates"]), m["failed"])
+        for c in m["failed_candidates"]:
+            self.assertEqual(c["reason"], "the worker was killed by signal 11 (SIGSEGV)")
+            self.assertGreater(c["parameters"]["f.level"], 0.3)
+        self.assertLessEqual(m["best_parameters_flat"]["f.level"], 0.3)
+        # The CLI's --isolate gives the same record.
+        out = os.path.join(tmp.name, "crash_cli")
+        c = subprocess.run([CLI, "run", path, "--isolate", "--threads", "2", "--quiet", "--out", out],
+                           capture_output=True, text=True, env=env)
+        self.assertEqual(c.returncode, 0, c.stderr)
+        with open(os.path.join(out, "metrics.json")) as f:
+            self.assertEqual(json.load(f)["failed_candidates"], m["failed_candidates"])
+        # Without it, the crash takes the interpreter with it.
+        p = subprocess.run([sys.executable, "-c", code % "False", path], capture_output=True, text=True, env=env)
+        self.assertEqual(p.returncode, -11, p.stderr)
+
     def test_describe(self):
         d = cicada.describe("pid")
         p = cli("describe", "pid")

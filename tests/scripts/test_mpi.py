@@ -175,6 +175,76 @@ class TestFaults(MpiCase):
                 self.assert_no_results(out)
 
 
+class TestStaging(MpiCase):
+    """Issue 22, class 10: a SIGKILLed rank leaves no staging folder on rank 0; and where rank 0
+    itself is SIGKILLed (nothing can clean up then), the next run into the folder removes what it
+    left, saying so."""
+
+    def staging(self):
+        return [n for n in os.listdir(self.tmp) if ".partial-" in n]
+
+    def test_a_killed_rank_leaves_no_staging_folder(self):
+        config, out = self.write_config(SPHERE), os.path.join(self.tmp, "out")
+        r = mpirun(2, ["run", config, "--out", out, "--quiet"], {"CICADA_TEST_KILL_RANK": "1"})
+        self.assertNotEqual(r.returncode, 0, r.stderr)
+        self.assertFalse(os.path.exists(out))
+        self.assertEqual(self.staging(), [], r.stderr)
+
+    def test_what_a_killed_rank_0_left_is_removed_by_the_next_run(self):
+        long_tune = json.loads(json.dumps(SPHERE))
+        long_tune["task"]["optimizer"]["params"]["generations"] = 10**7
+        long_tune["task"]["max_evaluations"] = 10**9
+        config, out = self.write_config(long_tune), os.path.join(self.tmp, "out")
+        p = subprocess.Popen([MPIEXEC] + MPI_FLAGS + ["-n", "2", MPI_HOST, "run", config, "--out", out, "--quiet"],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        deadline = time.monotonic() + TIMEOUT
+        while p.poll() is None and not self.staging() and time.monotonic() < deadline:
+            time.sleep(0.01)
+        left = self.staging()
+        self.assertEqual(len(left), 1, left)
+        rank0 = int(left[0].split(".partial-")[1].split("-")[0])  # .out.partial-<pid>-<n>: rank 0's pid
+        os.kill(rank0, 9)
+        p.communicate(timeout=TIMEOUT)
+        self.assertEqual(self.staging(), left, "rank 0 was killed outright: its staging folder stays")
+        self.assertFalse(os.path.exists(out))
+        r = mpirun(2, ["run", self.write_config(SPHERE), "--out", out, "--quiet"])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn(f"note: removed what killed runs left beside {out}: {left[0]}\n", r.stderr)
+        self.assertEqual(self.staging(), [])
+        self.assertTrue(os.path.exists(os.path.join(out, "metrics.json")))
+
+
+class TestIsolation(MpiCase):
+    """task.isolate (--isolate) under cicada-mpi: a plugin that crashes costs a candidate on
+    whichever rank scored it, not the run, and every failed candidate is named in metrics.json."""
+
+    def test_a_crashing_candidate_is_a_failed_candidate_on_every_rank(self):
+        config = self.write_config({
+            "name": "mpi_crash",
+            "components": {"f": {"type": "test_crash", "params": {"mode": "segfault", "above": 0.3}}},
+            "simulation": {"t_end": 1, "dt": 0.5},
+            "task": {"kind": "tune", "objective": {"signal": "f.y"}, "seed": 3,
+                     "optimizer": {"type": "pso", "params": {"swarm_size": 8, "generations": 3}},
+                     "tunables": {"bounds": {"f.level": [-1, 1]}}}})
+        env = {"CICADA_PLUGIN_PATH": os.environ.get("CICADA_TEST_PLUGIN_DIR", "")}
+        reference = os.path.join(self.tmp, "one")
+        r = run([CLI, "run", config, "--isolate", "--threads", "1", "--quiet", "--out", reference], env)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(reference, "metrics.json")) as f:
+            want = json.load(f)
+        self.assertGreater(want["failed"], 0)
+        for mode in ("static", "dynamic"):
+            with self.subTest(mode=mode):
+                out = os.path.join(self.tmp, "mpi_" + mode)
+                r = mpirun(2, ["run", config, "--isolate", "--threads", "1", "--quiet", "--out", out],
+                           dict(env, CICADA_MPI_HAND_OUT=mode))
+                self.assertEqual(r.returncode, 0, r.stderr)
+                with open(os.path.join(out, "metrics.json")) as f:
+                    got = json.load(f)
+                for key in ("evaluations", "failed", "failed_candidates", "best_fitness", "best_parameters_flat"):
+                    self.assertEqual(got.get(key), want.get(key), key)
+
+
 class TestStopsAndCommands(MpiCase):
     """Issue 22, class 10: a stop from outside exits 128 + signal without blaming a rank, and
     cicada's other commands are named as cicada's."""
