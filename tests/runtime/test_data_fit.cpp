@@ -166,11 +166,13 @@ TEST_CASE("data_fit: the reduced BSM1 identification config fits its committed d
 namespace {
 
 // How many times the processes of a cicada run open `file` for reading: inotify's IN_OPEN events
-// on it, counted after the run has ended (the kernel queues them; no timing involved).
+// on it, counted after the run has ended (the kernel queues them; no timing involved). The closes
+// are watched too: the kernel merges an event into an identical one still unread, so opens alone
+// would count as one however many there were.
 int OpensDuringRun(const std::string& file, const std::vector<std::string>& args, const std::string& cwd) {
   const int fd = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
   REQUIRE(fd >= 0);
-  REQUIRE(inotify_add_watch(fd, file.c_str(), IN_OPEN) >= 0);
+  REQUIRE(inotify_add_watch(fd, file.c_str(), IN_OPEN | IN_CLOSE_NOWRITE) >= 0);
   const Finished r = RunCli(args, cwd);
   CHECK_MESSAGE(r.status == 0, r.output);
   int opens = 0;
@@ -184,10 +186,12 @@ int OpensDuringRun(const std::string& file, const std::vector<std::string>& args
 
 }  // namespace
 
-TEST_CASE("data_fit: a tune opens its data file as often with 3 workers as with 1, once per run and not per worker") {
+TEST_CASE("data_fit: a tune opens its data file as often with 2 workers as with 1, once per run and not per worker") {
   // Issue 22, class 9: a 200 MB file with 2 threads took 1.2 GB when every worker parsed its own
   // copy. The workers' instances share one parse (shared_fit_data.hpp), so the file is opened
-  // the same number of times whatever the thread count.
+  // the same number of times whatever the thread count: twice, the validation's configure check
+  // (its instance is gone before the run's) and the run's shared parse. Parsing per instance,
+  // 1 thread gives 3 opens and 2 threads 4.
   const std::string dir = TempDir("fit_once");
   const std::string data = GenerateData(dir, 0.8);
   WriteFile(dir + "/cfg.json",
@@ -198,7 +202,7 @@ TEST_CASE("data_fit: a tune opens its data file as often with 3 workers as with 
     return OpensDuringRun(data, {"run", "cfg.json", "--out", std::string("out") + threads, "--threads", threads, "--quiet"},
                           dir);
   };
-  const int one = opens("1"), three = opens("3");
+  const int one = opens("1"), two = opens("2");
   CHECK(one >= 1);
-  CHECK(three == one);
+  CHECK(two == one);
 }
