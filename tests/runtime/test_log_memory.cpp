@@ -79,7 +79,7 @@ void CheckNoLibraryText(const std::string& output) {
 
 }  // namespace
 
-TEST_CASE("out of memory: a log that outgrows the address space ends the run with cicada's message, exit 1") {
+TEST_CASE("out of memory: a log that cannot fit the address space ends the run with cicada's message, exit 1") {
 #if defined(__SANITIZE_ADDRESS__)
   // ASan reserves terabytes of shadow address space at start-up: under any RLIMIT_AS the process
   // cannot even start, so the limit this test needs cannot be set.
@@ -87,8 +87,8 @@ TEST_CASE("out of memory: a log that outgrows the address space ends the run wit
   return;
 #endif
   const std::string dir = TempDir("oom-log");
-  // 1e9 steps x 3 columns, the estimate switched off (max_log_mb = 0): the log grows until an
-  // allocation fails at the 1.5 GB limit of the shell's `ulimit -v`.
+  // 1e9 steps x 3 columns, the estimate switched off (max_log_mb = 0): the log's up-front
+  // reservation (16 GB) fails under the shell's `ulimit -v` of 1.5 GB, inside the run.
   WriteFile(dir + "/big.json", Config("1000", "1e-6", R"(, "max_log_mb": 0)"));
   const std::string cmd = "cd '" + dir + "' && ulimit -v 1500000 && CICADA_PLUGIN_PATH=" + CICADA_TEST_PLUGIN_DIR + " '" +
                           CICADA_CLI + "' run big.json --out out --quiet 2>&1";
