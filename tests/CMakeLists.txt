@@ -100,7 +100,7 @@ if(CICADA_TSAN)
   add_executable(thread_tests doctest_main.cpp runtime/test_worker_pool.cpp runtime/test_tune.cpp
                               runtime/test_compare.cpp runtime/test_loop_kernel.cpp
                               runtime/test_optimizer_driver.cpp runtime/test_convergence_records.cpp
-                              runtime/test_distribution.cpp runtime/test_concurrent_runs.cpp)
+                              runtime/test_distribution.cpp runtime/test_concurrent_runs.cpp runtime/test_isolation.cpp)
   cicada_runtime_test_target(thread_tests)
   doctest_discover_tests(thread_tests TEST_PREFIX "threads/")
 endif()
