@@ -195,37 +195,39 @@ TEST_CASE("concurrent runs: staging names are unique per run and stale ones of e
   for (const std::string& s : {a, b}) CHECK(s.rfind(dir + "/" + mine, 0) == 0);
 
   const std::string dead = std::to_string(DeadPid()), live = std::to_string(::getppid());
+  // What each entry is on disk: a folder with the marker, an empty folder, a staging file, a
+  // folder of someone else's (no marker), a link to a folder with the marker.
+  enum class Made { kStaged, kEmpty, kFile, kForeign, kLink };
   struct Case {
     const char* what;
     std::string name;
+    Made made;
     bool removed;
   };
   const std::vector<Case> cases = {
-      {"a dead run's, numbered", ".out.partial-" + dead + "-3", true},
-      {"a dead run's, of an older cicada", ".out.partial-" + dead, true},
-      {"a live process's, numbered", ".out.partial-" + live + "-2", false},
-      {"not a staging name", ".out.partial-" + dead + "-x", false},
-      {"another target's", ".other.partial-" + dead + "-1", false},
-      {"a dead run's, killed before its marker (empty)", ".out.partial-" + dead + "-5", true},
-      {"a dead run's staging file", ".out.partial-" + dead + "-6", true},
-      {"a folder of the user's with a staging name (no marker)", ".out.partial-" + dead + "-7", false},
-      {"a link with a staging name", ".out.partial-" + dead + "-8", false},
+      {"a dead run's, numbered", ".out.partial-" + dead + "-3", Made::kStaged, true},
+      {"a dead run's, of an older cicada", ".out.partial-" + dead, Made::kStaged, true},
+      {"a live process's, numbered", ".out.partial-" + live + "-2", Made::kStaged, false},
+      {"not a staging name", ".out.partial-" + dead + "-x", Made::kStaged, false},
+      {"another target's", ".other.partial-" + dead + "-1", Made::kStaged, false},
+      {"a dead run's, killed before its marker (empty)", ".out.partial-" + dead + "-5", Made::kEmpty, true},
+      {"a dead run's staging file", ".out.partial-" + dead + "-6", Made::kFile, true},
+      {"a folder of the user's with a staging name (no marker)", ".out.partial-" + dead + "-7", Made::kForeign, false},
+      {"a link with a staging name", ".out.partial-" + dead + "-8", Made::kLink, false},
   };
   for (const Case& c : cases) {
     const std::string p = dir + "/" + c.name;
-    if (c.name.back() == '6') {
+    if (c.made == Made::kFile) {
       WriteFile(p, "a csv being written");
-      continue;
-    }
-    if (c.name.back() == '8') {
+    } else if (c.made == Made::kLink) {
       REQUIRE(mkdir((dir + "/linked").c_str(), 0755) == 0);
       WriteFile(dir + "/linked/" + kRunFolderMarker, "");
       REQUIRE(symlink((dir + "/linked").c_str(), p.c_str()) == 0);
-      continue;
+    } else {
+      REQUIRE(mkdir(p.c_str(), 0755) == 0);
+      if (c.made == Made::kStaged) WriteFile(p + "/" + kRunFolderMarker, "x");
+      if (c.made == Made::kForeign) WriteFile(p + "/thesis.tex", "x");
     }
-    REQUIRE(mkdir(p.c_str(), 0755) == 0);
-    if (c.name.back() == '5') continue;
-    WriteFile(p + "/" + (c.name.back() == '7' ? "thesis.tex" : kRunFolderMarker), "x");
   }
   const std::string aside = dir + "/.out.partial-" + dead + "-4.old";  // earlier results, moved aside
   REQUIRE(mkdir(aside.c_str(), 0755) == 0);
