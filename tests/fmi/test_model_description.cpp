@@ -1,6 +1,8 @@
 // modelDescription.xml: what is read from the Reference FMUs and the test FMU, and what is refused.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+
 #include "cicada/fmi/fmu_error.hpp"
 #include "cicada/fmi/model_description.hpp"
 #include "fmu_fixtures.hpp"
@@ -117,4 +119,60 @@ TEST_CASE("descriptions without an interface, a token, or with a bad variable ar
   CHECK(refusal(head + "<Float64 name=\"a\" valueReference=\"1\" min=\"low\"/></ModelVariables></fmiModelDescription>").find("variable 'a': min \"low\" is not a number") != std::string::npos);
   CHECK(refusal(head + "<Float64 name=\"a\" valueReference=\"1\" causality=\"sideways\"/></ModelVariables></fmiModelDescription>").find("variable 'a': unknown causality \"sideways\"") != std::string::npos);
   CHECK(refusal(head + "<Quaternion name=\"q\" valueReference=\"1\"/></ModelVariables></fmiModelDescription>").find("variable 'q': unknown type <Quaternion>") != std::string::npos);
+}
+
+namespace {
+// The names of an output's dependencies, "(all)" when the attribute is absent.
+std::string dependency_names(const cf::ModelDescription& md, const cf::OutputStructure& o) {
+  if (!o.dependencies) return "(all)";
+  std::string s;
+  for (std::size_t i : *o.dependencies) s += (s.empty() ? "" : " ") + md.variables[i].name;
+  return s;
+}
+}  // namespace
+
+TEST_CASE("<ModelStructure> outputs: FMI 2 by 1-based index, absent dependencies mean every input") {
+  const cf::Fmu fmu = cf::Fmu::open(test_fmu("first_order"), options());
+  const cf::ModelDescription& md = fmu.description();
+  REQUIRE(md.outputs.size() == 2);
+  CHECK(md.variables[md.outputs[0].variable].name == "y");
+  CHECK(md.variables[md.outputs[1].variable].name == "resets");
+  CHECK(dependency_names(md, md.outputs[0]) == "(all)");
+
+  const std::string head = "<fmiModelDescription fmiVersion=\"2.0\" guid=\"g\"><CoSimulation modelIdentifier=\"m\"/><ModelVariables>"
+                           "<ScalarVariable name=\"u\" valueReference=\"0\" causality=\"input\"><Real start=\"0\"/></ScalarVariable>"
+                           "<ScalarVariable name=\"y\" valueReference=\"1\" causality=\"output\"><Real/></ScalarVariable>"
+                           "</ModelVariables><ModelStructure><Outputs>";
+  const cf::ModelDescription none = cf::parse_model_description(
+      head + "<Unknown index=\"2\" dependencies=\"\"/></Outputs></ModelStructure></fmiModelDescription>", "t");
+  CHECK(dependency_names(none, none.outputs.at(0)) == "");  // present and empty: no direct feedthrough
+  const cf::ModelDescription one = cf::parse_model_description(
+      head + "<Unknown index=\"2\" dependencies=\"1\"/></Outputs></ModelStructure></fmiModelDescription>", "t");
+  CHECK(dependency_names(one, one.outputs.at(0)) == "u");
+  CHECK(refusal(head + "<Unknown index=\"3\"/></Outputs></ModelStructure></fmiModelDescription>")
+            .find("bad.fmu: modelDescription.xml: <ModelStructure> output index \"3\" names no variable") != std::string::npos);
+  CHECK(refusal(head + "<Unknown index=\"2\" dependencies=\"1 9\"/></Outputs></ModelStructure></fmiModelDescription>")
+            .find("dependency of 'y' \"9\" names no variable") != std::string::npos);
+}
+
+TEST_CASE("<ModelStructure> outputs: FMI 3 by value reference (Feedthrough and BouncingBall)") {
+  const fs::path ftp = reference_fmu(3, "Feedthrough");
+  if (ftp.empty()) { MESSAGE("skipped: ../shared/fmus is absent"); return; }
+  const cf::Fmu ft = cf::Fmu::open(ftp, options());
+  const cf::ModelDescription& md = ft.description();
+  REQUIRE(md.outputs.size() == 16);
+  CHECK(md.variables[md.outputs[2].variable].name == "Float64_continuous_output");
+  CHECK(dependency_names(md, md.outputs[2]) == "Float64_continuous_input");
+  const cf::Fmu bb = cf::Fmu::open(reference_fmu(3, "BouncingBall"), options());
+  const cf::ModelDescription& b = bb.description();
+  REQUIRE(b.outputs.size() == 2);
+  CHECK(b.variables[b.outputs[0].variable].name == "h");
+  const fs::path ft2 = reference_fmu(2, "Feedthrough");
+  const cf::Fmu f2 = cf::Fmu::open(ft2, options());
+  const cf::ModelDescription& m2 = f2.description();
+  const auto real_out = std::find_if(m2.outputs.begin(), m2.outputs.end(), [&](const cf::OutputStructure& o) {
+    return m2.variables[o.variable].name == "Float64_continuous_output";
+  });
+  REQUIRE(real_out != m2.outputs.end());
+  CHECK(dependency_names(m2, *real_out) == "Float64_continuous_input");
 }

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <map>
+#include <sstream>
 
 #include "cicada/fmi/fmu_error.hpp"
 
@@ -191,6 +192,43 @@ std::size_t count_children(const pugi::xml_node& n, const char* name) {
   return k;
 }
 
+// FMI 2 names variables by their 1-based position in <ModelVariables>, FMI 3 by value reference.
+std::size_t variable_at(const std::string& text, const std::vector<Variable>& vars, const std::string& what,
+                        const Context& c) {
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long n = std::strtoull(text.c_str(), &end, 10);
+  const bool number = !text.empty() && *end == '\0' && errno != ERANGE;
+  if (number && c.version == FmiVersion::fmi2 && n >= 1 && n <= vars.size()) return static_cast<std::size_t>(n - 1);
+  if (number && c.version == FmiVersion::fmi3)
+    for (std::size_t i = 0; i < vars.size(); ++i)
+      if (vars[i].value_reference == n) return i;
+  throw FmuError(c.where + ": <ModelStructure> " + what + " \"" + text + "\" names no variable" +
+                 (c.version == FmiVersion::fmi2 ? " (FMI 2: a 1-based index into <ModelVariables>)"
+                                                : " (FMI 3: a value reference)"));
+}
+
+std::vector<OutputStructure> read_outputs(const pugi::xml_node& structure, const std::vector<Variable>& vars,
+                                          const Context& c) {
+  const bool v2 = c.version == FmiVersion::fmi2;
+  const pugi::xml_node list = v2 ? structure.child("Outputs") : structure;
+  const char* element = v2 ? "Unknown" : "Output";
+  const char* key = v2 ? "index" : "valueReference";
+  std::vector<OutputStructure> out;
+  for (const pugi::xml_node& n : list.children(element)) {
+    OutputStructure o;
+    o.variable = variable_at(n.attribute(key).value(), vars, std::string("output ") + key, c);
+    if (const pugi::xml_attribute d = n.attribute("dependencies")) {
+      o.dependencies.emplace();
+      std::istringstream words(d.value());
+      for (std::string w; words >> w;)
+        o.dependencies->push_back(variable_at(w, vars, "dependency of '" + vars[o.variable].name + "'", c));
+    }
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
 FmiVersion version_of(const std::string& text, const std::string& where) {
   if (text == "2.0") return FmiVersion::fmi2;
   if (text.size() >= 2 && text.compare(0, 2, "3.") == 0) return FmiVersion::fmi3;
@@ -231,6 +269,7 @@ ModelDescription parse_model_description(std::string_view xml, const std::string
     md.number_of_continuous_states = count_children(structure, "ContinuousStateDerivative");
     md.number_of_event_indicators = count_children(structure, "EventIndicator");
   }
+  md.outputs = read_outputs(structure, md.variables, c);
   return md;
 }
 

@@ -43,6 +43,15 @@ struct InterfaceInfo {
   bool needs_execution_tool = false;
 };
 
+// One output of <ModelStructure> (FMI 2 <Outputs><Unknown index dependencies>, FMI 3 <Output
+// valueReference dependencies>), as indices into ModelDescription::variables.
+struct OutputStructure {
+  std::size_t variable = 0;
+  // The variables it depends on directly; nullopt when the attribute is absent, which the
+  // standard reads as "depends on every variable it may depend on" (every input, for an importer).
+  std::optional<std::vector<std::size_t>> dependencies;
+};
+
 struct DefaultExperiment {
   std::optional<double> start_time, stop_time, tolerance, step_size;
 };
@@ -59,14 +68,16 @@ struct ModelDescription {
   std::size_t number_of_event_indicators = 0;
   std::size_t number_of_continuous_states = 0;
   std::vector<Variable> variables;
-  std::vector<std::string> unit_names;  // <UnitDefinitions>
+  std::vector<OutputStructure> outputs;  // <ModelStructure>'s outputs, in its order
+  std::vector<std::string> unit_names;   // <UnitDefinitions>
 
   const Variable* find(std::string_view name) const;
 };
 
 // `where` names the file in messages, e.g. "tank.fmu: modelDescription.xml". Throws FmuError:
 // malformed XML (with line:col), an fmiVersion other than 2.0 or 3.x, no interface, a variable
-// without name, value reference or type.
+// without name, value reference or type, a <ModelStructure> output or dependency that names no
+// variable.
 ModelDescription parse_model_description(std::string_view xml, const std::string& where);
 
 // The numeric value of a start text (true/false as 1/0); nullopt for none or a string.
