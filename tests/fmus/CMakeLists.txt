@@ -1,6 +1,7 @@
 # The project's own test FMUs, compiled and zipped at build time into ${CMAKE_CURRENT_BINARY_DIR}:
 #   first_order.fmu             FMI 2.0, ME and CS: x' = -k x + u, y = x, a reset state event
 #   first_order_no_do_step.fmu  the same without fmi2DoStep (the "missing function" test)
+#   cstr.fmu                    FMI 2.0, ME and CS: the CSTR of plugins/plants/cstr (CS: RK4 inside)
 function(cicada_test_fmu fmu_name source model_description)
   set(stage ${CMAKE_CURRENT_BINARY_DIR}/${fmu_name})
   add_library(${fmu_name} SHARED ${source})
@@ -25,3 +26,4 @@ set(_first_order ${CMAKE_CURRENT_SOURCE_DIR}/first_order)
 cicada_test_fmu(first_order ${_first_order}/first_order.c ${_first_order}/modelDescription.xml)
 cicada_test_fmu(first_order_no_do_step ${_first_order}/first_order.c ${_first_order}/modelDescription.xml)
 target_compile_definitions(first_order_no_do_step PRIVATE FIRST_ORDER_WITHOUT_DO_STEP)
+cicada_test_fmu(cstr ${CMAKE_CURRENT_SOURCE_DIR}/cstr/cstr.c ${CMAKE_CURRENT_SOURCE_DIR}/cstr/modelDescription.xml)
