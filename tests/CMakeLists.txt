@@ -119,4 +119,21 @@ if(TARGET cicada_fmi)
     CICADA_FMI_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/fmi_scratch")
   add_dependencies(fmi_tests cicada_test_fmus)
   doctest_discover_tests(fmi_tests TEST_PREFIX "fmi/")
+  # The fmu plant plugin through its C table (tests/fmu_plugin), against the native cstr plugin.
+  if(TARGET cicada_plugin_fmu)
+    file(GLOB fmu_plugin_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fmu_plugin/*.cpp)
+    cicada_refuse_semicolon_names(${fmu_plugin_test_sources})
+    add_executable(fmu_plugin_tests doctest_main.cpp ${fmu_plugin_test_sources})
+    target_link_libraries(fmu_plugin_tests PRIVATE cicada::fmi doctest::doctest PkgConfig::LIBZIP
+      nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+    target_compile_definitions(fmu_plugin_tests PRIVATE
+      CICADA_PLUGIN_DIR="${CICADA_PLUGIN_OUTPUT_DIR}"
+      CICADA_TEST_FMU_DIR="${CMAKE_CURRENT_BINARY_DIR}/fmus"
+      CICADA_REFERENCE_FMU_DIR="${PROJECT_SOURCE_DIR}/../shared/fmus"
+      CICADA_FMI_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/fmu_plugin_scratch")
+    add_dependencies(fmu_plugin_tests cicada_test_fmus cicada_plugin_fmu cicada_plugin_cstr)
+    # The plugin unpacks into $XDG_CACHE_HOME/cicada/fmu: the build tree's, never the user's.
+    doctest_discover_tests(fmu_plugin_tests TEST_PREFIX "fmu_plugin/"
+      PROPERTIES ENVIRONMENT "XDG_CACHE_HOME=${CMAKE_CURRENT_BINARY_DIR}/fmu_plugin_scratch/xdg")
+  endif()
 endif()
