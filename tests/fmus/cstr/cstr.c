@@ -129,8 +129,12 @@ EXPORT fmi2Status fmi2Reset(fmi2Component c) { set_defaults((Model*)c); return f
 
 EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[]) {
   Model* m = (Model*)c;
-  double dx[2];
-  rhs(m, m->x, m->r[VR_TJ], dx);
+  double dx[2] = {0.0, 0.0};
+  for (size_t i = 0; i < n; ++i)  /* the right-hand side only when a derivative is asked for */
+    if (vr[i] == VR_DER_CA || vr[i] == VR_DER_T) {
+      rhs(m, m->x, m->r[VR_TJ], dx);
+      break;
+    }
   for (size_t i = 0; i < n; ++i) {
     switch (vr[i]) {
       case VR_TIME: v[i] = m->time; break;
