@@ -72,3 +72,12 @@ add_executable(bench_model_service bench_model_service.cpp)
 target_link_libraries(bench_model_service PRIVATE cicada::runtime)
 target_compile_definitions(bench_model_service PRIVATE CICADA_PLUGIN_DIR="${CICADA_PLUGIN_OUTPUT_DIR}")
 add_dependencies(bench_model_service cicada_plugin_rbf_model)
+
+# An FMU against the native plugin with the same equations (docs/fmi.md, the measurements).
+if(TARGET cicada_plugin_fmu)
+  add_executable(bench_fmu bench_fmu.cpp)
+  target_link_libraries(bench_fmu PRIVATE cicada::fmi ${CMAKE_DL_LIBS})
+  target_compile_definitions(bench_fmu PRIVATE CICADA_PLUGIN_DIR="${CICADA_PLUGIN_OUTPUT_DIR}"
+    CICADA_TEST_FMU_DIR="${PROJECT_BINARY_DIR}/tests/fmus")
+  add_dependencies(bench_fmu cicada_plugin_fmu cicada_plugin_cstr cstr_fmu)
+endif()
