@@ -132,3 +132,36 @@ TEST_CASE("FMU names with dots, brackets and parentheses are kept as port names"
   REQUIRE(b.output(0.01, x, {2.0}, y) == CICADA_OK);
   CHECK(y[0] == doctest::Approx(2.0 + (1.0 - 2.0) * std::exp(-0.01)).epsilon(1e-12));
 }
+
+namespace {
+// An archive like `src` whose modelDescription.xml has `from` replaced by `to` (once).
+path edited_fmu(const path& src, const std::string& name, const std::string& from, const std::string& to) {
+  std::string xml;
+  for (const auto& e : fmi_test::entries_of(src))
+    if (e.name == "modelDescription.xml") xml = e.content;
+  REQUIRE(xml.find(from) != std::string::npos);
+  xml.replace(xml.find(from), from.size(), to);
+  return fmi_test::make_zip(name, fmi_test::entries_of(src, {{"modelDescription.xml", xml}}));
+}
+}  // namespace
+
+TEST_CASE("canBeInstantiatedOnlyOncePerProcess of the chosen interface is one_instance_per_process") {
+  const path once = edited_fmu(fmi_test::test_fmu("first_order"), "once.fmu", "<CoSimulation modelIdentifier=\"first_order\"",
+                               "<CoSimulation modelIdentifier=\"first_order\" canBeInstantiatedOnlyOncePerProcess=\"true\"");
+  Block cs(fmu_api());
+  cs.configure_ok({{"file", once.string()}, {"interface", "co_simulation"}});
+  CHECK(cs.descriptor().at("one_instance_per_process") == true);
+  Block b(fmu_api());
+  b.configure_ok({{"file", test_fmu("first_order")}, {"interface", "co_simulation"}});
+  CHECK(b.descriptor().at("one_instance_per_process") == false);
+}
+
+TEST_CASE("an FMI 3 clock is refused by name") {
+  const std::string ft = reference(3, "Feedthrough");
+  if (ft.empty()) { MESSAGE("skipped: ../shared/fmus is absent"); return; }
+  const path clocked = edited_fmu(ft, "clocked.fmu", "<ModelVariables>",
+                                  "<ModelVariables><Clock name=\"tick\" valueReference=\"900\" causality=\"input\"/>");
+  Block b(fmu_api());
+  CHECK(b.configure({{"file", clocked.string()}, {"interface", "co_simulation"}, {"step", 0.1}}) == CICADA_ERROR);
+  CHECK(b.error() == "clocked.fmu declares the clock 'tick'; FMI 3 clocks and scheduled execution are not supported");
+}
