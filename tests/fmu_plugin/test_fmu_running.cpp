@@ -167,3 +167,25 @@ TEST_CASE("the FMU's Discard is DISCARD (a diverged run) with its message, and t
   CHECK(contains(cs.error(), "fmi2DoStep at t = 0 returned Discard"));
   CHECK(contains(cs.error(), "jacket temperature Tj is not positive: -1"));
 }
+
+TEST_CASE("co-simulation output sends the inputs an output reads directly first (Feedthrough, FMI 2 and 3)") {
+  for (int version : {2, 3}) {
+    CAPTURE(version);
+    const std::string file = reference(version, "Feedthrough");
+    if (file.empty()) { MESSAGE("skipped: ../shared/fmus is absent"); return; }
+    Block b(fmu_api());
+    b.configure_ok({{"file", file}, {"interface", "co_simulation"}, {"step", 0.1}});
+    const json d = b.descriptor();
+    std::size_t in = 0, out = 0;
+    for (std::size_t k = 0; k < d["inputs"].size(); ++k) if (d["inputs"][k]["name"] == "Float64_continuous_input") in = k;
+    for (std::size_t k = 0; k < d["outputs"].size(); ++k) if (d["outputs"][k]["name"] == "Float64_continuous_output") out = k;
+    std::vector<double> x, y, u(static_cast<std::size_t>(b.nu), 1.0);  // 1: a legal Enumeration_input
+    REQUIRE(b.init(0.0, x) == CICADA_OK);
+    u[in] = 1.25;
+    REQUIRE_MESSAGE(b.output(0.0, x, u, y) == CICADA_OK, b.error());
+    CHECK(y[out] == 1.25);  // before any step: the output reads the input directly
+    u[in] = -3.0;
+    REQUIRE_MESSAGE(b.output(0.0, x, u, y) == CICADA_OK, b.error());
+    CHECK(y[out] == -3.0);
+  }
+}
