@@ -56,6 +56,7 @@ TEST_CASE("the CSTR FMU in model exchange: two states, no feedthrough, units of 
   const json& steady = d.at("parameters").at(static_cast<std::size_t>(slot_of(d, "steady_start")));
   CHECK(steady.at("type") == "boolean");
   CHECK(steady.at("default") == true);
+  CHECK(steady.at("mutability") == "fixed");  // a switch: configure's, not the optimizer's
   CHECK_FALSE(steady.contains("group"));  // "": the host's default group
 }
 

@@ -90,6 +90,8 @@ TEST_CASE("set_parameters refuses the structural slots and slots out of range") 
   CHECK(b.error() == "parameter 'file' is structural, not tunable: only configure sets it");
   CHECK(b.set(99, 1.0) == CICADA_ERROR);
   CHECK(b.error() == "parameter slot 99 out of range");
+  CHECK(b.set(slot_of(b.descriptor(), "steady_start"), 0.0) == CICADA_ERROR);
+  CHECK(b.error() == "parameter 'steady_start' is fixed, not tunable: only configure sets it");
   std::vector<double> x0;
   CHECK(b.init(0.0, x0) == CICADA_OK);  // a refused set_parameters leaves it configured
 }

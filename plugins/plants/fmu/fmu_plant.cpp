@@ -71,6 +71,8 @@ void FmuPlant::set_parameter(int32_t slot, double value) {
                                 "' is structural, not tunable: only configure sets it");
   if (slot < 0 || slot - n_static >= static_cast<int32_t>(values_.size()))
     throw std::invalid_argument("parameter slot " + std::to_string(slot) + " out of range");
+  const cf::Variable& v = fmu_->description().variables[shape_.parameters[static_cast<std::size_t>(slot - n_static)]];
+  if (!is_tunable(v)) throw std::invalid_argument("parameter '" + v.name + "' is fixed, not tunable: only configure sets it");
   values_[static_cast<std::size_t>(slot - n_static)] = value;
 }
 

@@ -10,6 +10,9 @@ bool is_numeric(cf::VariableType t) {
   return t != cf::VariableType::string && t != cf::VariableType::binary && t != cf::VariableType::clock;
 }
 
+// A boolean is a switch, not an interval an optimizer searches: it is set by configure only.
+bool is_tunable(const cf::Variable& v) { return v.type != cf::VariableType::boolean; }
+
 namespace {
 
 cf::Interface choose_interface(const cf::Fmu& fmu, const std::string& wanted) {
@@ -117,8 +120,8 @@ json parameter_json(const cf::Variable& v, const FmuSettings& settings) {
   const double start = *cf::numeric_start(v);
   const std::string type = parameter_type(v.type);
   json def = type == "real" ? json(start) : type == "boolean" ? json(start != 0.0) : json(std::llround(start));
-  json p = {{"name", v.name}, {"type", type}, {"default", def}, {"unit", v.unit}, {"mutability", "tunable"},
-            {"doc", v.description}};
+  json p = {{"name", v.name}, {"type", type}, {"default", def}, {"unit", v.unit},
+            {"mutability", is_tunable(v) ? "tunable" : "fixed"}, {"doc", v.description}};
   if (type != "boolean") p["min"] = bound(v.min), p["max"] = bound(v.max);
   if (!settings.group.empty()) p["group"] = settings.group;
   return p;

@@ -37,5 +37,7 @@ nlohmann::json descriptor_of(const cf::Fmu& fmu, const FmuShape& shape, const Fm
 
 // A numeric variable is a real signal (floats, integers, booleans, enumerations).
 bool is_numeric(cf::VariableType t);
+// Whether an FMU parameter is cicada-tunable (set between runs by slot) or fixed (by configure).
+bool is_tunable(const cf::Variable& v);
 
 }  // namespace cicada::fmu_plant
