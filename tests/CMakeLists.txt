@@ -133,6 +133,7 @@ if(TARGET cicada_fmi)
       CICADA_REFERENCE_FMU_DIR="${PROJECT_SOURCE_DIR}/../shared/fmus"
       CICADA_FMI_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/fmu_plugin_scratch")
     add_dependencies(fmu_plugin_tests cicada_test_fmus cicada_plugin_fmu cicada_plugin_cstr)
+    add_dependencies(runtime_tests cicada_test_fmus)  # test_fmu_component.cpp runs cstr.fmu
     # The plugin unpacks into $XDG_CACHE_HOME/cicada/fmu: the build tree's, never the user's.
     doctest_discover_tests(fmu_plugin_tests TEST_PREFIX "fmu_plugin/"
       PROPERTIES ENVIRONMENT "XDG_CACHE_HOME=${CMAKE_CURRENT_BINARY_DIR}/fmu_plugin_scratch/xdg")

@@ -2,6 +2,8 @@
 #   first_order.fmu             FMI 2.0, ME and CS: x' = -k x + u, y = x, a reset state event
 #   first_order_no_do_step.fmu  the same without fmi2DoStep (the "missing function" test)
 #   cstr.fmu                    FMI 2.0, ME and CS: the CSTR of plugins/plants/cstr (CS: RK4 inside)
+#   first_order_dotted.fmu      first_order with u named inlet.u[1] and y named tank.der(h): names
+#                               the runtime must reach whole (tests/runtime/test_fmu_component.cpp)
 function(cicada_test_fmu fmu_name source model_description)
   set(stage ${CMAKE_CURRENT_BINARY_DIR}/${fmu_name})
   add_library(${fmu_name} SHARED ${source})
@@ -27,3 +29,8 @@ cicada_test_fmu(first_order ${_first_order}/first_order.c ${_first_order}/modelD
 cicada_test_fmu(first_order_no_do_step ${_first_order}/first_order.c ${_first_order}/modelDescription.xml)
 target_compile_definitions(first_order_no_do_step PRIVATE FIRST_ORDER_WITHOUT_DO_STEP)
 cicada_test_fmu(cstr ${CMAKE_CURRENT_SOURCE_DIR}/cstr/cstr.c ${CMAKE_CURRENT_SOURCE_DIR}/cstr/modelDescription.xml)
+file(READ ${_first_order}/modelDescription.xml _xml)
+string(REPLACE "name=\"u\"" "name=\"inlet.u[1]\"" _xml "${_xml}")
+string(REPLACE "name=\"y\"" "name=\"tank.der(h)\"" _xml "${_xml}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/first_order_dotted.xml "${_xml}")
+cicada_test_fmu(first_order_dotted ${_first_order}/first_order.c ${CMAKE_CURRENT_BINARY_DIR}/first_order_dotted.xml)

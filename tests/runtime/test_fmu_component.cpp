@@ -1,0 +1,149 @@
+// The fmu component end to end (host side of wt-shape, plugin of wt-fmuplug): the CSTR FMU in
+// model exchange under CVODE follows a recorded jacket-temperature sequence as the native cstr
+// plugin does, to 1e-8 relative; a port named with dots and brackets is wired by name.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <doctest/doctest.h>
+
+#include "cicada/runtime/simulate_plant.hpp"
+#include "support.hpp"
+
+using namespace test;
+
+namespace {
+
+bool Has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::vector<double>> CsvRows(const std::string& csv, std::string* header = nullptr) {
+  std::vector<std::vector<double>> rows;
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  if (header) *header = line;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The test FMUs sit beside the test plugins in the build tree (tests/fmus).
+std::string TestFmu(const std::string& name) { return std::string(CICADA_TEST_PLUGIN_DIR) + "/../fmus/" + name + ".fmu"; }
+
+// The FMU cache of this test process, not the user's.
+void PrivateCache() {
+  static const std::string dir = TempDir("fmu-cache");
+  setenv("XDG_CACHE_HOME", dir.c_str(), 1);
+}
+
+}  // namespace
+
+TEST_CASE("fmu component: the CSTR FMU under CVODE follows a recorded Tj sequence as the native cstr does, to 1e-8") {
+  if (!Registry().FindBlock("fmu")) { MESSAGE("skipped: the fmu plugin is not built (no cicada_fmi)"); return; }
+  PrivateCache();
+  const std::string dir = TempDir("fmu-cstr");
+  // A recorded jacket temperature: steps and ramps around the ignited steady state (Tj = 218.778 K).
+  std::ostringstream table;
+  table << "t,Tj\n";
+  for (int k = 0; k <= 200; ++k) {
+    const double t = 0.5 * k;
+    const double Tj = 218.778 + (k / 20 % 2 ? 6.0 : -4.0) + 0.05 * (k % 20);
+    table << t << "," << Tj << "\n";
+  }
+  WriteFile(dir + "/tj.csv", table.str());
+  auto run = [&](const std::string& plant, const Json& params, const std::string& out) {
+    SimulatePlantOptions o;
+    o.plant = plant;
+    o.input_csv = dir + "/tj.csv";
+    o.output_csv = dir + "/" + out;
+    o.params = params;
+    o.dt = 0.5;
+    o.integrator = "cvode";
+    o.rtol = 1e-12, o.atol = 1e-12;
+    REQUIRE(SimulatePlant(Registry(), o) == "completed");
+    std::string header;
+    const auto rows = CsvRows(ReadAll(o.output_csv), &header);
+    return std::make_pair(header, rows);
+  };
+  const auto [fh, fmu] = run("fmu", Json{{"file", TestFmu("cstr")}}, "fmu.csv");
+  const auto [nh, native] = run("cstr", Json::object(), "native.csv");
+  CAPTURE(fh);
+  CAPTURE(nh);
+  CHECK(fh == "t [s],plant.cA [mol/l],plant.T [K]");  // the FMU's ports, named and united as it names them
+  REQUIRE(fmu.size() == native.size());
+  REQUIRE(fmu.size() > 100);
+  // Columns: t, then the outputs in declaration order: FMU cA, T; native cA, T, y[0], y[1].
+  double worst = 0;
+  for (size_t r = 0; r < fmu.size(); ++r) {
+    CHECK(fmu[r][0] == native[r][0]);
+    for (int c = 1; c <= 2; ++c)
+      worst = std::max(worst, std::fabs(fmu[r][c] - native[r][c]) / std::fabs(native[r][c]));
+  }
+  double swing = 0;  // the recorded Tj moves the reactor: the comparison is not of two constants
+  for (const auto& row : native) swing = std::max(swing, std::fabs(row[2] - native[0][2]));
+  CHECK(swing > 1.0);
+  MESSAGE("largest relative difference: " << worst << ", largest T swing " << swing << " K");
+  CHECK(worst < 1e-8);
+}
+
+namespace {
+// A config read as if from dir/config.json: a unit step into first_order_dotted.fmu's
+// inlet.u[1], in co-simulation.
+Compiled CompileDotted(const std::string& dir) {
+  const std::string text = R"({"name": "dotted",
+    "components": {
+      "source": {"type": "step", "params": {"initial": 1, "final": 1, "t_step": 0}},
+      "plant": {"type": "fmu", "params": {"file": "first_order_dotted.fmu", "interface": "co_simulation"}}},
+    "connections": ["source.r -> plant.inlet.u[1]"],
+    "simulation": {"t_end": 1, "dt": 0.01},
+    "task": {"kind": "simulate"}})";
+  Compiled c;
+  c.doc = std::make_unique<JsonDocument>(JsonDocument::Parse(text, dir + "/config.json"));
+  c.plan = GraphBuilder(*c.doc, Registry()).Build();
+  return c;
+}
+}  // namespace
+
+TEST_CASE("fmu component: ports named with dots, brackets and parentheses are wired and recorded by name") {
+  if (!Registry().FindBlock("fmu")) { MESSAGE("skipped: the fmu plugin is not built (no cicada_fmi)"); return; }
+  PrivateCache();
+  const std::string dir = TempDir("fmu-dotted");
+  std::filesystem::copy_file(TestFmu("first_order_dotted"), dir + "/first_order_dotted.fmu");
+  Compiled c = CompileDotted(dir);
+  GraphInstance g(c.plan);
+  TimeSeries ts(c.plan, c.plan.signal_names);
+  REQUIRE(g.Run(&ts).reason == Outcome::Completed);
+  const auto& y = ts.Column("plant.tank.der(h)");  // x' = -x + 1 from x0 = 1: stays at 1
+  CHECK(y.back() == doctest::Approx(1.0).epsilon(1e-12));
+  const CommandResult r = Cli("describe first_order_dotted.fmu", dir);
+  REQUIRE_MESSAGE(r.status == 2, r.output);  // auto picks model exchange, which has an event indicator
+  CHECK_MESSAGE(Has(r.output, "first_order_dotted.fmu has 1 event indicator"), r.output);
+}
+
+TEST_CASE("cli: describe cstr.fmu prints the FMU's ports, parameters, interface and FMI version") {
+  if (!Registry().FindBlock("fmu")) { MESSAGE("skipped: the fmu plugin is not built (no cicada_fmi)"); return; }
+  PrivateCache();
+  const std::string dir = TempDir("fmu-describe");
+  std::filesystem::copy_file(TestFmu("cstr"), dir + "/cstr.fmu");
+  const CommandResult r = Cli("describe cstr.fmu", dir);
+  REQUIRE_MESSAGE(r.status == 0, r.output);
+  const Json d = Json::parse(r.output);
+  CHECK(d["inputs"][0]["name"] == "Tj");
+  CHECK(d["inputs"][0]["unit"] == "K");
+  CHECK(d["states"] == 2);
+  CHECK(d["fmu"]["fmi_version"] == "2.0");
+  CHECK(d["fmu"]["interface"] == "model_exchange");
+}
