@@ -76,7 +76,7 @@ add_dependencies(bench_model_service cicada_plugin_rbf_model)
 # An FMU against the native plugin with the same equations (docs/fmi.md, the measurements).
 if(TARGET cicada_plugin_fmu)
   add_executable(bench_fmu bench_fmu.cpp)
-  target_link_libraries(bench_fmu PRIVATE cicada::fmi ${CMAKE_DL_LIBS})
+  target_link_libraries(bench_fmu PRIVATE cicada::fmi cicada::runtime ${CMAKE_DL_LIBS})
   target_compile_definitions(bench_fmu PRIVATE CICADA_PLUGIN_DIR="${CICADA_PLUGIN_OUTPUT_DIR}"
     CICADA_TEST_FMU_DIR="${PROJECT_BINARY_DIR}/tests/fmus")
   add_dependencies(bench_fmu cicada_plugin_fmu cicada_plugin_cstr cstr_fmu)

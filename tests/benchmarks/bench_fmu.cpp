@@ -5,7 +5,9 @@
 //      native plugin's derivatives driven by the same RK4 here;
 //   3. starting an evaluation: fmi2Reset then set-up and initialisation, against a new instance
 //      (fmi2FreeInstance + fmi2Instantiate + the same), through core/fmi; and the plugin's
-//      reset + init; against one 100 s CSTR run (RK4 at 0.01 s through the plugin, model exchange).
+//      reset + init; against one 100 s CSTR run (RK4 at 0.01 s through the plugin, model exchange);
+//   4. a whole 100 s simulate-plant run under the runtime's CVODE (a recorded Tj table, dt 0.5 s),
+//      the FMU in model exchange against the native plant: the per-step cost the issue bounds.
 // Alternating A/B rounds, medians of 9. Run: build/bin/bench_fmu (from the build's folder).
 #include <dlfcn.h>
 
@@ -20,6 +22,9 @@
 
 #include "cicada/block.h"
 #include "cicada/fmi/instance.hpp"
+#include "cicada/runtime/plugin_registry.hpp"
+#include "cicada/runtime/simulate_plant.hpp"
+#include <fstream>
 
 using Clock = std::chrono::steady_clock;
 namespace cf = cicada::fmi;
@@ -153,5 +158,24 @@ int main() {
        [&] { for (int i = 0; i < 1000; ++i) { double x0[2]; fmu->reset(me.b); fmu->init(me.b, 0.0, x0, 2); } },
        [&] { double x[2] = {0.1, 367.449}; Rk4(me, 0.01, 10000, x, Tj); sink += x[0]; });
   std::printf("(the last line: 1000 reset + init against one 100 s run of 10,000 RK4 steps; ratio / 1000 per start)\n");
+
+  cicada::runtime::PluginRegistry registry;
+  registry.LoadFolder(CICADA_PLUGIN_DIR);
+  const std::string table = "/tmp/bench_fmu_tj.csv";
+  {
+    std::ofstream out(table);
+    out << "t,Tj\n";
+    for (int k = 0; k <= 200; ++k) out << 0.5 * k << "," << 218.778 + (k / 20 % 2 ? 6.0 : -4.0) + 0.05 * (k % 20) << "\n";
+  }
+  auto simulate = [&](const std::string& plant, const cicada::runtime::Json& params) {
+    return [&registry, &table, plant, params] {
+      cicada::runtime::SimulatePlantOptions o;
+      o.plant = plant, o.params = params, o.input_csv = table, o.output_csv = "/tmp/bench_fmu_" + plant + ".csv";
+      o.dt = 0.5, o.integrator = "cvode", o.rtol = 1e-8, o.atol = 1e-10;
+      cicada::runtime::SimulatePlant(registry, o);
+    };
+  };
+  Pair("4. simulate-plant 100 s under CVODE (whole run, per run)", 1, simulate("fmu", {{"file", fmu_file}}),
+       simulate("cstr", cicada::runtime::Json::object()));
   return sink == 12345.678 ? 1 : 0;
 }
