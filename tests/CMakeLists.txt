@@ -101,7 +101,7 @@ if(CICADA_TSAN)
                               runtime/test_compare.cpp runtime/test_loop_kernel.cpp
                               runtime/test_optimizer_driver.cpp runtime/test_convergence_records.cpp
                               runtime/test_distribution.cpp runtime/test_concurrent_runs.cpp
-                              runtime/test_configured_shape_threads.cpp)
+                              runtime/test_configured_shape_threads.cpp runtime/test_fmu_component_threads.cpp)
   cicada_runtime_test_target(thread_tests)
   doctest_discover_tests(thread_tests TEST_PREFIX "threads/")
 endif()
@@ -133,7 +133,10 @@ if(TARGET cicada_fmi)
       CICADA_REFERENCE_FMU_DIR="${PROJECT_SOURCE_DIR}/../shared/fmus"
       CICADA_FMI_TEST_SCRATCH="${CMAKE_CURRENT_BINARY_DIR}/fmu_plugin_scratch")
     add_dependencies(fmu_plugin_tests cicada_test_fmus cicada_plugin_fmu cicada_plugin_cstr)
-    add_dependencies(runtime_tests cicada_test_fmus)  # test_fmu_component.cpp runs cstr.fmu
+    add_dependencies(runtime_tests cicada_test_fmus)  # test_fmu_component*.cpp run cstr.fmu and first_order.fmu
+    if(TARGET thread_tests)
+      add_dependencies(thread_tests cicada_test_fmus)
+    endif()
     # The plugin unpacks into $XDG_CACHE_HOME/cicada/fmu: the build tree's, never the user's.
     doctest_discover_tests(fmu_plugin_tests TEST_PREFIX "fmu_plugin/"
       PROPERTIES ENVIRONMENT "XDG_CACHE_HOME=${CMAKE_CURRENT_BINARY_DIR}/fmu_plugin_scratch/xdg")
