@@ -81,7 +81,7 @@ if(Python3_Interpreter_FOUND)
   else()
     set(_cicada_mpi "")
   endif()
-  foreach(_case TestTune TestTuneClosedLoop TestShaped TestCompare TestFaults TestStaging TestIsolation TestStopsAndCommands TestStartUpCheck)
+  foreach(_case TestTune TestTuneClosedLoop TestShaped TestFmu TestCompare TestFaults TestStaging TestIsolation TestStopsAndCommands TestStartUpCheck)
     add_test(NAME mpi/${_case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_mpi.py ${_case})
     set_tests_properties(mpi/${_case} PROPERTIES LABELS mpi SKIP_RETURN_CODE 77 ENVIRONMENT
       "CICADA_CLI=$<TARGET_FILE:cicada>;CICADA_MPI=${_cicada_mpi};MPIEXEC=${MPIEXEC_EXECUTABLE};CICADA_SOURCE_DIR=${PROJECT_SOURCE_DIR};CICADA_TEST_PLUGIN_DIR=${CMAKE_CURRENT_BINARY_DIR}/plugins")

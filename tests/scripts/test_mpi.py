@@ -162,6 +162,21 @@ class TestShaped(MpiCase):
                          os.path.join(self.tmp, "tank.shape"))
 
 
+class TestFmu(MpiCase):
+    def test_pid_on_fmu_plant_bit_identical(self):
+        """The committed worked example (a PID tuned by CPSO on the CSTR as an FMI 2.0 FMU in model
+        exchange under CVODE): 2 ranks, static and dynamic hand-out, give one thread's files."""
+        fmu = os.path.join(os.path.dirname(os.environ.get("CICADA_TEST_PLUGIN_DIR", "")), "fmus", "cstr.fmu")
+        if not os.path.isfile(fmu):
+            self.skipTest("the test FMUs are not built (no libzip or pugixml)")
+        config = os.path.join(SOURCE, "configs", "fmu_cstr_pid_cpso.json")
+        extra = ["--set", "components.plant.params.file=" + fmu, "--set", "task.max_evaluations=120",
+                 "--set", "task.optimizer.params.generations=6"]
+        want = self.check_same_as_one_thread(config, [(2, 1, "static"), (2, 1, "dynamic")], extra)
+        self.assertEqual(want["config.resolved.json"]["components"]["plant"]["params"]["file"], fmu)
+        self.assertEqual(want["metrics.json"]["evaluations"], 120)
+
+
 class TestCompare(MpiCase):
     def test_grouped_bit_identical(self):
         config = os.path.join(SOURCE, "configs", "compare_grouped_cpso_pso_ga.json")
