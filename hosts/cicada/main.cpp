@@ -3,6 +3,7 @@
 //   cicada run CONFIG.json [--out DIR] [--set path=value]... [--threads N] [--seed S] [--quiet] [--resume]
 //   cicada validate CONFIG.json [--set path=value]...
 //   cicada plugins [--json]
+//   cicada runs [DIR] [--json]   (DIR: default runs/)
 //   cicada describe NAME | FILE   (FILE: one a component opens, e.g. tank.fmu)
 //   cicada simulate-plant NAME --input u.csv --out y.csv [--params JSON] [--dt S] [--t-end S]
 //                         [--integrator I] [--rtol R] [--atol A]
@@ -22,6 +23,7 @@
 #include "cicada/runtime/provenance.hpp"
 #include "cicada/runtime/simulate_plant.hpp"
 #include "run_command.hpp"
+#include "run_list.hpp"
 #include "scaffold.hpp"
 
 using namespace cicada::runtime;
@@ -114,6 +116,11 @@ int main(int argc, char** argv) {
   auto* plugins = app.add_subcommand("plugins", "list the components of every plugin found");
   plugins->add_flag("--json", as_json, "machine-readable output");
 
+  std::string runs_dir = "runs";
+  auto* runs = app.add_subcommand("runs", "list the run folders under DIR: complete, resumable, stale partial");
+  runs->add_option("dir", runs_dir, "folder of runs (default runs/)");
+  runs->add_flag("--json", as_json, "machine-readable output");
+
   std::string name;
   auto* describe = app.add_subcommand("describe", "print a component's descriptor");
   describe->add_option("name", name, "component name, or a file a component opens (e.g. tank.fmu)")->required();
@@ -184,6 +191,11 @@ int main(int argc, char** argv) {
       for (const BaselineSpec& b : e.task.baselines) std::printf("  baseline %s: %s\n", b.name.c_str(), b.config.c_str());
       for (const EvaluationSpec& v : e.task.also_evaluate)
         std::printf("  also evaluated on %s (%zu baseline(s))\n", v.name.c_str(), v.baselines.size());
+      return 0;
+    }
+    if (*runs) {
+      const Json rows = cicada::host::ListRuns(runs_dir);  // reads folders only: no plugin is loaded
+      std::cout << (as_json ? rows.dump(2) + "\n" : cicada::host::RunTable(rows));
       return 0;
     }
     registry.LoadDefault();
