@@ -12,6 +12,7 @@
 
 #include "cicada/runtime/diagnostics.hpp"
 #include "cicada/runtime/interrupt.hpp"
+#include "cicada/runtime/time_left.hpp"
 
 namespace cicada::runtime {
 
@@ -220,6 +221,7 @@ DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, c
   r.best_fitness = std::numeric_limits<double>::infinity();
   if (opt.resume_from) Resume(o, *opt.resume_from, r);
   const double wall_before = r.wall_seconds;  // the saved run's
+  const long evaluations_before = r.evaluations;  // the estimate of the time left counts this session's only
   auto elapsed = [&] { return wall_before + std::chrono::duration<double>(Clock::now() - start).count(); };
   StateSaver saver(o, opt);
   auto last_print = start;
@@ -240,9 +242,12 @@ DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, c
     auto now = Clock::now();
     if (opt.progress && now - last_print > std::chrono::seconds(2)) {
       last_print = now;
-      std::fprintf(stderr, "[%s] %ld evaluations%s, best %.6g, %.1f s\n", opt.label.c_str(), r.evaluations,
+      const double t = elapsed();
+      const std::string left = TimeLeftText(double(r.evaluations - evaluations_before),
+                                            double(opt.max_evaluations - evaluations_before), t - wall_before);
+      std::fprintf(stderr, "[%s] %ld evaluations%s, best %.6g, %.1f s%s\n", opt.label.c_str(), r.evaluations,
                    opt.max_evaluations > 0 ? (" of " + std::to_string(opt.max_evaluations)).c_str() : "",
-                   r.best_fitness, elapsed());
+                   r.best_fitness, t, opt.max_evaluations > 0 ? left.c_str() : "");
     }
   }
   r.report = Report(o);

@@ -24,6 +24,7 @@
 #include "tasks/isolated_workers.hpp"
 #include "cicada/runtime/plots.hpp"
 #include "cicada/runtime/provenance.hpp"
+#include "cicada/runtime/time_left.hpp"
 #include "tasks/task_support.hpp"
 #include "tasks/tuned_config.hpp"
 
@@ -479,7 +480,7 @@ RunRecord RunOne(const TaskSpec& t, const SearchSpace& space, int k, int r, Comp
 class RunProgress {
  public:
   RunProgress(std::string name, int total, int finished, bool quiet)
-      : name_(std::move(name)), total_(total), finished_(finished), quiet_(quiet),
+      : name_(std::move(name)), total_(total), finished_(finished), resumed_(finished), quiet_(quiet),
         start_(std::chrono::steady_clock::now()), last_(start_) {}
   void Tick() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -487,13 +488,14 @@ class RunProgress {
     const auto now = std::chrono::steady_clock::now();
     if (quiet_ || (now - last_ <= std::chrono::seconds(2) && finished_ != total_)) return;
     last_ = now;
-    std::fprintf(stderr, "[%s] %d of %d runs done, %.1f s\n", name_.c_str(), finished_, total_,
-                 std::chrono::duration<double>(now - start_).count());
+    const double t = std::chrono::duration<double>(now - start_).count();
+    std::fprintf(stderr, "[%s] %d of %d runs done, %.1f s%s\n", name_.c_str(), finished_, total_, t,
+                 TimeLeftText(finished_ - resumed_, total_ - resumed_, t).c_str());
   }
 
  private:
   std::string name_;
-  int total_, finished_;
+  int total_, finished_, resumed_;  // resumed_: those the checkpoint held, not timed here
   bool quiet_;
   std::chrono::steady_clock::time_point start_, last_;
   std::mutex mutex_;
