@@ -42,6 +42,20 @@ py::object FromJson(const Json& j) { return py::module_::import("json").attr("lo
 
 std::string PathText(const py::object& p) { return py::module_::import("os").attr("fspath")(p).cast<std::string>(); }
 
+// A Python value as JSON text: numpy scalars and arrays (a budget from np.arange, a vector
+// parameter) by their tolist(); anything else without a JSON form is a TypeError naming `what`.
+// indent > 0 (a whole config): one member a line, so that a message's line:col points somewhere.
+std::string JsonText(const py::handle& v, const std::string& what, int indent = 0) {
+  py::object dumps = py::module_::import("json").attr("dumps");
+  py::cpp_function plain([what](py::object x) -> py::object {
+    if (py::hasattr(x, "tolist")) return x.attr("tolist")();
+    throw py::type_error(what + ": a value of type " + py::str(py::type::of(x).attr("__name__")).cast<std::string>() +
+                         " has no JSON form");
+  });
+  py::object ind = indent > 0 ? py::object(py::int_(indent)) : py::object(py::none());
+  return dumps(v, py::arg("default") = plain, py::arg("allow_nan") = false, py::arg("indent") = ind).cast<std::string>();
+}
+
 // set={"task.max_evaluations": 60} as --set task.max_evaluations=60: each value is written as
 // JSON, so a Python str stays a string and a number stays a number. A list of "path=value"
 // strings is passed on as the CLI's --set arguments are.
@@ -49,17 +63,9 @@ std::vector<std::string> Overrides(const py::object& set) {
   std::vector<std::string> out;
   if (set.is_none()) return out;
   if (py::isinstance<py::dict>(set)) {
-    py::object dumps = py::module_::import("json").attr("dumps");
-    // numpy scalars and arrays (a budget from np.arange, a vector parameter) by their tolist().
-    py::cpp_function plain([](py::object v) -> py::object {
-      if (py::hasattr(v, "tolist")) return v.attr("tolist")();
-      throw py::type_error("set: a value of type " + py::str(py::type::of(v).attr("__name__")).cast<std::string>() +
-                           " has no JSON form");
-    });
     for (auto item : set.cast<py::dict>()) {
       if (!py::isinstance<py::str>(item.first)) throw py::type_error("set: keys must be str (a config path, e.g. 'task.seed')");
-      out.push_back(item.first.cast<std::string>() + "=" +
-                    dumps(item.second, py::arg("default") = plain, py::arg("allow_nan") = false).cast<std::string>());
+      out.push_back(item.first.cast<std::string>() + "=" + JsonText(item.second, "set"));
     }
     return out;
   }
@@ -130,10 +136,13 @@ struct RunResult {
 };
 
 // What `cicada run` does, without the summary line; runs without the GIL.
-RunResult RunInFolder(const std::string& config, const RunOptions& ro, const std::optional<std::string>& out) {
+// config: a file's path, or (config_text set) the text of a dict, named config in messages.
+RunResult RunInFolder(const std::string& config, const std::optional<std::string>& config_text, const RunOptions& ro,
+                      const std::optional<std::string>& out) {
   PluginRegistry registry;
   registry.SetBuiltinFolder(PluginFolder());
-  Experiment e = LoadExperiment(config, ro, registry);
+  Experiment e = config_text ? LoadExperiment(JsonDocument::Parse(*config_text, config), ro, registry)
+                             : LoadExperiment(config, ro, registry);
   std::optional<TemporaryFolder> tmp;  // out=None: removed when the results have been read
   if (!out) tmp.emplace();
   const std::string dir = out ? *out : tmp->Child(e.plan.name.empty() ? "run" : e.plan.name);
@@ -180,14 +189,18 @@ py::dict Run(const py::object& config, const py::object& set, const py::object& 
   ro.quiet = quiet;
   ro.resume = resume;
   ro.isolate = isolate;
-  const std::string config_path = PathText(config);
+  // A dict is the config itself: its text, named "<dict>" (no folder, so relative paths in it are
+  // read against the working directory, as the components read theirs).
+  std::optional<std::string> config_text;
+  if (py::isinstance<py::dict>(config)) config_text = JsonText(config, "config", 2);
+  const std::string config_path = config_text ? std::string("<dict>") : PathText(config);
   std::optional<std::string> out_dir;
   if (!out.is_none()) out_dir = PathText(out);
   if (resume && !out_dir) throw py::value_error("resume: needs out, the folder of the run to continue");
   RunResult r;
   {
     py::gil_scoped_release nogil;  // worker threads and plugins never call into Python
-    r = RunInFolder(config_path, ro, out_dir);
+    r = RunInFolder(config_path, config_text, ro, out_dir);
   }
   py::dict result = FromJson(r.metrics);
   AddColumns(result, "timeseries", "units", r.timeseries);

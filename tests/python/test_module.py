@@ -373,5 +373,51 @@ class ShapedComponent(unittest.TestCase):
         self.assertAlmostEqual(y[-1], 1 - np.exp(-2.0), places=5)
 
 
+class ConfigDict(unittest.TestCase):
+    """cicada.run(dict): the dict is the config; relative paths in it are read from the working directory."""
+
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.cwd = os.getcwd()
+
+    def tearDown(self):
+        os.chdir(self.cwd)
+        self.tmp.cleanup()
+
+    def test_a_dict_runs_as_its_file_does(self):
+        with open(QUICKSTART) as f:
+            config = json.load(f)
+        by_path = cicada.run(QUICKSTART, set=BUDGET)
+        by_dict = cicada.run(config, set=BUDGET)
+        self.assertEqual(by_dict["best_fitness"], by_path["best_fitness"])
+        self.assertEqual(by_dict["best_parameters"], by_path["best_parameters"])
+        self.assertEqual(config["task"]["max_evaluations"], 1800)  # the caller's dict is not changed
+
+    def test_relative_paths_are_read_from_the_working_directory(self):
+        data = os.path.join(self.tmp.name, "data.csv")
+        x = np.linspace(0, 1, 200)
+        np.savetxt(data, np.column_stack([x, np.sin(3 * x)]), delimiter=",", header="x1,y", comments="")
+        config = {"name": "fit_dict", "task": {"kind": "fit", "data": "data.csv", "inputs": ["x1"],
+                                               "outputs": ["y"], "s_range": [4, 8]}}
+        os.chdir(self.tmp.name)
+        self.assertEqual(cicada.run(config)["samples"], 200)
+        os.mkdir("elsewhere")
+        os.chdir("elsewhere")
+        with self.assertRaises(cicada.ConfigError) as caught:
+            cicada.run(config)
+        self.assertIn("data.csv", str(caught.exception))
+
+    def test_a_bad_dict_is_a_config_error_naming_it(self):
+        with open(QUICKSTART) as f:
+            config = json.load(f)
+        config["components"]["controller"]["type"] = "pdi"
+        with self.assertRaises(cicada.ConfigError) as caught:
+            cicada.run(config)
+        self.assertRegex(str(caught.exception), r"^<dict>:\d+:\d+: .*unknown component type 'pdi' \(did you mean 'pid'\?\)")
+        with self.assertRaises(TypeError) as caught:
+            cicada.run({"name": object()})
+        self.assertIn("config: a value of type object has no JSON form", str(caught.exception))
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)

@@ -785,7 +785,12 @@ void LoadInto(Experiment& e, const std::string& path, const RunOptions& ro, Plug
 }  // namespace
 
 Experiment LoadExperiment(const std::string& path, const RunOptions& ro, PluginRegistry& registry) {
-  Experiment e{JsonDocument::Load(path), Plan{}, TaskSpec{}, FitSpec{}};
+  return LoadExperiment(JsonDocument::Load(path), ro, registry);
+}
+
+Experiment LoadExperiment(JsonDocument doc, const RunOptions& ro, PluginRegistry& registry) {
+  const std::string path = doc.file();
+  Experiment e{std::move(doc), Plan{}, TaskSpec{}, FitSpec{}};
   try {
     LoadInto(e, path, ro, registry);
   } catch (const nlohmann::json::exception&) {

@@ -138,6 +138,9 @@ const std::vector<std::string>& TaskKinds();
 // Loads plugins, compiles and checks everything; throws ConfigError listing every problem.
 // The registry must outlive the returned Experiment.
 Experiment LoadExperiment(const std::string& config_path, const RunOptions& options, PluginRegistry& registry);
+// The same for a config already parsed (the Python module's dict): relative paths in it are read
+// against the folder of doc.file(), the working directory when that name has none.
+Experiment LoadExperiment(JsonDocument doc, const RunOptions& options, PluginRegistry& registry);
 
 // Runs the task into out_dir (created or replaced only when everything succeeded) and returns
 // metrics.json's content. A tune or compare task checkpoints its progress beside out_dir and
