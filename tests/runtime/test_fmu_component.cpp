@@ -1,6 +1,7 @@
 // The fmu component end to end (host side of wt-shape, plugin of wt-fmuplug): the CSTR FMU in
 // model exchange under CVODE follows a recorded jacket-temperature sequence as the native cstr
 // plugin does, to 1e-8 relative; a port named with dots and brackets is wired by name.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -128,9 +129,48 @@ TEST_CASE("fmu component: ports named with dots, brackets and parentheses are wi
   REQUIRE(g.Run(&ts).reason == Outcome::Completed);
   const auto& y = ts.Column("plant.tank.der(h)");  // x' = -x + 1 from x0 = 1: stays at 1
   CHECK(y.back() == doctest::Approx(1.0).epsilon(1e-12));
+  // auto falls back on co-simulation for an FMU with events; model exchange asked for is refused
   const CommandResult r = Cli("describe first_order_dotted.fmu", dir);
-  REQUIRE_MESSAGE(r.status == 2, r.output);  // auto picks model exchange, which has an event indicator
-  CHECK_MESSAGE(Has(r.output, "first_order_dotted.fmu has 1 event indicator"), r.output);
+  REQUIRE_MESSAGE(r.status == 0, r.output);
+  CHECK(Json::parse(r.output)["fmu"]["interface"] == "co_simulation");
+}
+
+TEST_CASE("fmu component: an FMU's parameters are searched only when task.tunables names them (opt_in)") {
+  if (!Registry().FindBlock("fmu")) { MESSAGE("skipped: the fmu plugin is not built (no cicada_fmi)"); return; }
+  PrivateCache();
+  const std::string dir = TempDir("fmu-opt-in");
+  std::filesystem::copy_file(TestFmu("cstr"), dir + "/cstr.fmu");
+  struct Case { const char* tunables; std::vector<std::string> want; };
+  const std::vector<Case> cases = {
+      {R"({})", {"controller.kp", "controller.ki", "controller.kd", "controller.n"}},
+      {R"({"bounds": {"plant.UA": [1e4, 1e5]}})", {"controller.kp", "controller.ki", "controller.kd", "controller.n", "plant.UA"}},
+      {R"({"groups": {"plant.E": "physics"}})", {"controller.kp", "controller.ki", "controller.kd", "controller.n", "plant.E"}},
+      {R"({"only": ["plant.UA", "controller.kp"]})", {"controller.kp", "plant.UA"}},
+      {R"({"exclude": ["controller.n"]})", {"controller.kp", "controller.ki", "controller.kd"}},
+  };
+  for (const Case& k : cases) {
+    CAPTURE(k.tunables);
+    std::ofstream(dir + "/tune.json") << R"({"name": "opt_in",
+      "components": {"reference": {"type": "step", "params": {"initial": 367.449, "final": 370, "t_step": 1}},
+        "controller": {"type": "pid", "params": {"dt": 0.1, "u0": 218.778, "u_min": 140, "u_max": 330}},
+        "plant": {"type": "fmu", "params": {"file": "cstr.fmu"}}},
+      "connections": ["reference.r -> controller.r", "plant.T -> controller.y", "controller.u -> plant.Tj"],
+      "simulation": {"t_end": 2, "dt": 0.1},
+      "task": {"kind": "tune", "max_evaluations": 10, "objective": {"metric": "sae", "reference": "reference.r", "output": "plant.T"},
+        "optimizer": {"type": "pso", "params": {"swarm_size": 5, "generations": 2}},
+        "tunables": )" << k.tunables << "}}";
+    const CommandResult r = Cli("run tune.json --out out --quiet", dir);
+    REQUIRE_MESSAGE(r.status == 0, r.output);
+    const Json m = Json::parse(ReadAll(dir + "/out/metrics.json"));
+    std::vector<std::string> got;
+    for (auto g = m["best_parameters"].begin(); g != m["best_parameters"].end(); ++g)
+      for (auto p = g.value().begin(); p != g.value().end(); ++p) got.push_back(p.key());
+    std::sort(got.begin(), got.end());
+    std::vector<std::string> want = k.want;
+    std::sort(want.begin(), want.end());
+    CHECK(got == want);
+    std::filesystem::remove_all(dir + "/out");
+  }
 }
 
 TEST_CASE("cli: describe cstr.fmu prints the FMU's ports, parameters, interface and FMI version") {

@@ -17,7 +17,7 @@ nlohmann::json static_parameters_json() {
                 {"mutability", "structural"}, {"doc", doc}};
   };
   json iface = text("interface", "auto",
-                    "auto: model exchange when the FMU has it, else co-simulation; or model_exchange, co_simulation");
+                    "auto: model exchange when the FMU has it (co-simulation when it has events and both), else co-simulation; or model_exchange, co_simulation");
   iface["choices"] = {"auto", "model_exchange", "co_simulation"};
   json step = {{"name", "step"}, {"type", "real"}, {"default", 0.0}, {"unit", "s"}, {"mutability", "structural"},
                {"min", 0.0}, {"max", nullptr},

@@ -15,8 +15,15 @@ bool is_tunable(const cf::Variable& v) { return v.type != cf::VariableType::bool
 
 namespace {
 
+// auto: model exchange when the FMU has it, unless it has event indicators (not supported in
+// model exchange yet) and co-simulation to fall back on.
+bool auto_picks_model_exchange(const cf::Fmu& fmu) {
+  if (!fmu.has(cf::Interface::model_exchange)) return false;
+  return fmu.description().number_of_event_indicators == 0 || !fmu.has(cf::Interface::co_simulation);
+}
+
 cf::Interface choose_interface(const cf::Fmu& fmu, const std::string& wanted) {
-  if (wanted == "model_exchange" || (wanted == "auto" && fmu.has(cf::Interface::model_exchange))) {
+  if (wanted == "model_exchange" || (wanted == "auto" && auto_picks_model_exchange(fmu))) {
     if (!fmu.has(cf::Interface::model_exchange))
       throw std::invalid_argument(fmu.name() + " has no model exchange interface (it has co-simulation): use "
                                   "\"interface\": \"co_simulation\"");
@@ -121,7 +128,8 @@ json parameter_json(const cf::Variable& v, const FmuSettings& settings) {
   const std::string type = parameter_type(v.type);
   json def = type == "real" ? json(start) : type == "boolean" ? json(start != 0.0) : json(std::llround(start));
   json p = {{"name", v.name}, {"type", type}, {"default", def}, {"unit", v.unit},
-            {"mutability", is_tunable(v) ? "tunable" : "fixed"}, {"doc", v.description}};
+            {"mutability", is_tunable(v) ? "tunable" : "fixed"}, {"doc", v.description},
+            {"opt_in", true}};  // the plant's physics: tuned only when task.tunables names it
   if (type != "boolean") p["min"] = bound(v.min), p["max"] = bound(v.max);
   if (!settings.group.empty()) p["group"] = settings.group;
   return p;

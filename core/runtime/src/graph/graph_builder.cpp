@@ -895,6 +895,7 @@ void GraphBuilder::CollectTunables(PlannedBlock& b, int bi, TunableCandidates& c
         t.group_name = element_groups[ps[pi].name][e].get<std::string>();
       const Json& v = b.params[ps[pi].name];
       t.initial = ps[pi].is_vector ? v[e].get<double>() : v.get<double>();
+      t.opt_in = ps[pi].opt_in;
       c.all.push_back(t);
       c.names.push_back(t.name);
     }
@@ -915,6 +916,12 @@ int GraphBuilder::TunableIndex(const Plan& plan, const TunableCandidates& c, con
 }
 
 // task.tunables.only and .exclude: which tunables stay (all, without "only").
+namespace {
+bool NamedIn(const Json& spec, const char* key, const std::string& name) {
+  return spec.contains(key) && spec[key].is_object() && spec[key].contains(name);
+}
+}  // namespace
+
 std::vector<bool> GraphBuilder::SelectTunables(const Plan& plan, const TunableCandidates& c, const Json& spec) {
   const std::string tptr = "/task/tunables";
   ConfigAccess ca(doc_, errors_);
@@ -930,6 +937,9 @@ std::vector<bool> GraphBuilder::SelectTunables(const Plan& plan, const TunableCa
     return ks;
   };
   std::vector<bool> keep(c.all.size(), !spec.contains("only"));
+  // Without "only", an opt-in tunable is searched when bounds or groups name it.
+  for (size_t k = 0; k < keep.size(); ++k)
+    if (keep[k] && c.all[k].opt_in) keep[k] = NamedIn(spec, "bounds", c.all[k].name) || NamedIn(spec, "groups", c.all[k].name);
   for (int k : listed("only"))
     if (k >= 0) keep[k] = true;
   for (int k : listed("exclude"))

@@ -63,6 +63,7 @@ Descriptor Descriptor::FromJson(const std::string& text) {
     q.unit = p.value("unit", "");
     q.group = p.value("group", "");
     q.doc = p.value("doc", "");
+    q.opt_in = p.value("opt_in", false);
     if (p.contains("choices")) q.choices = p["choices"].get<std::vector<std::string>>();
     if (p.contains("size")) {
       q.is_vector = true;

@@ -31,6 +31,9 @@ struct ParamInfo {
   double hi = std::numeric_limits<double>::infinity();
   std::string unit, group, doc;
   std::vector<std::string> choices;
+  // A tunable searched only when the config names it (task.tunables only, bounds or groups):
+  // a file-shaped component's parameters (an FMU's physics) are not the controller's to tune.
+  bool opt_in = false;
   bool is_vector = false;  // a real vector: `size` elements (or the size parameter's value)
   int size = 1;
   std::string size_param;

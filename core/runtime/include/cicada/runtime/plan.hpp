@@ -72,6 +72,7 @@ struct Tunable {
   int group = 0;
   std::string group_name;
   double initial = 0;  // the value in the config (or the default)
+  bool opt_in = false; // searched only when task.tunables names it (ParamInfo::opt_in)
 };
 
 struct Plan {
