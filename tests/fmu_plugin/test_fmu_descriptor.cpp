@@ -92,7 +92,12 @@ TEST_CASE("refused at configure, by name: a bad interface, no step, model exchan
   CHECK(b.error() == "parameter 'interface' = \"sideways\" is not one of auto, model_exchange, co_simulation");
   CHECK(b.configure({{"interface", "auto"}}) == CICADA_ERROR);
   CHECK(contains(b.error(), "parameter 'file' is required"));
-  CHECK(b.configure({{"file", test_fmu("first_order")}}) == CICADA_ERROR);  // auto picks model exchange
+  {  // auto picks co-simulation for an FMU with events and both interfaces
+    Block a(fmu_api());
+    REQUIRE(a.configure({{"file", test_fmu("first_order")}}) == CICADA_OK);
+    CHECK(a.descriptor()["fmu"]["interface"] == "co_simulation");
+  }
+  CHECK(b.configure({{"file", test_fmu("first_order")}, {"interface", "model_exchange"}}) == CICADA_ERROR);
   CHECK(b.error() == "first_order.fmu has 1 event indicator; model exchange with events is not supported yet: use "
                      "\"interface\": \"co_simulation\"");
   CHECK(b.configure({{"file", test_fmu("cstr")}, {"Fj", 2.0}}) == CICADA_ERROR);
