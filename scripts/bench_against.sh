@@ -10,6 +10,8 @@
 #
 # Environment: BUILD_DIR (this tree's build, default build/), JOBS (default 2),
 # BENCH_ONLY (space-separated benchmark names to run, default all that REV has),
+# BENCH_CONFIGS (committed configs run whole by `cicada run`, timed alternately as the benchmarks
+# are and their CSV outputs compared old against new; default below; "none" to skip),
 # OLD_BUILD (an existing build folder of REV to use instead of building one), SKIP_NEW_BUILD=1
 # (this tree's build is up to date: do not build it).
 # The build uses ccache when it is installed (CCACHE_DIR, CCACHE_BASEDIR as set by the caller).
@@ -85,6 +87,35 @@ for entry in "${benches[@]}"; do
     else run new "$name" "$args" "$r"; run old "$name" "$args" "$r"; fi
   done
 done
+
+# Whole runs: the user's view (process start, plugin loading, files) and the check that outputs
+# stay bit-identical. A config that REV does not have is skipped with a note.
+configs=(${BENCH_CONFIGS:-quickstart_narx_pid_pso compare_grouped_cpso_pso_ga bsm1_open_loop_dry nmpc_cstr_true nmpc_narx_asfm ieee123_vdm_unity_pf})
+[ "${configs[*]}" = none ] && configs=()
+old_src=$(cd "$old_build/.." && pwd)
+run_config() {  # which config repeat: appends "seconds" to $tmp/out/run.<config>.<which>
+  local which=$1 config=$2 r=$3 dir src start end
+  if [ "$which" = old ]; then dir=$old_build/bin; src=$old_src; else dir=$new_build/bin; src=$root; fi
+  rm -rf "$tmp/runs/$config.$which"
+  start=$(date +%s.%N)
+  (cd "$src" && "$dir/cicada" run "configs/$config.json" --out "$tmp/runs/$config.$which" --threads 1 --quiet \
+     >"$tmp/runs/$config.$which.log" 2>&1) || echo "($config exited $? with $which)" >>"$tmp/out/run-failures"
+  end=$(date +%s.%N)
+  awk "BEGIN { print $end - $start }" >>"$tmp/out/run.$config.$which"
+  if [ "$r" = 1 ]; then rm -rf "$tmp/runs/$config.$which.first"; cp -r "$tmp/runs/$config.$which" "$tmp/runs/$config.$which.first"; fi
+}
+mkdir -p "$tmp/runs"
+for config in "${configs[@]}"; do
+  if [ ! -f "$old_src/configs/$config.json" ] || [ ! -f "$root/configs/$config.json" ]; then
+    echo "$config: not a committed config at $old_hash or here, skipped" >&2
+    continue
+  fi
+  echo "== cicada run configs/$config.json ($repeats alternating pairs)" >&2
+  for ((r = 1; r <= repeats; r++)); do
+    if ((r % 2)); then run_config old "$config" "$r"; run_config new "$config" "$r"
+    else run_config new "$config" "$r"; run_config old "$config" "$r"; fi
+  done
+done
 echo "== load after: $(uptime)" >&2
 
 python3 - "$tmp/out" "$repeats" "$old_hash" <<'PY'
@@ -145,6 +176,45 @@ for name, rule in rules.items():
         print(f"  {key:45s} {statistics.median(ratios):6.3f} ({min(ratios):.3f}-{max(ratios):.3f})"
               f"   old median {statistics.median(olds):.6g}, new median {statistics.median(news):.6g}")
 PY
-for f in "$tmp"/out/*; do
+python3 - "$tmp" "$old_hash" "${configs[@]}" <<'PY'
+import filecmp, os, statistics, sys
+tmp, rev, configs = sys.argv[1], sys.argv[2], sys.argv[3:]
+shown = False
+for config in configs:
+    times = {}
+    for which in ("old", "new"):
+        path = os.path.join(tmp, "out", f"run.{config}.{which}")
+        if os.path.exists(path):
+            times[which] = [float(x) for x in open(path).read().split()]
+    if len(times) < 2:
+        continue
+    if not shown:
+        print(f"whole runs, `cicada run CONFIG --threads 1`, new / old ({rev}): median (min-max) of the per-pair ratios")
+        shown = True
+    ratios = [n / o for o, n in zip(times["old"], times["new"]) if o > 0]
+    # The CSV files both runs wrote, compared byte for byte, then without their header line
+    # (headers may change by design, the numbers may not).
+    old_dir, new_dir = (os.path.join(tmp, "runs", f"{config}.{w}.first") for w in ("old", "new"))
+    csvs = sorted(set(f for f in os.listdir(old_dir) if f.endswith(".csv")) &
+                  set(f for f in os.listdir(new_dir) if f.endswith(".csv")))
+    same, body_only, differ = [], [], []
+    for f in csvs:
+        a, b = os.path.join(old_dir, f), os.path.join(new_dir, f)
+        if filecmp.cmp(a, b, shallow=False):
+            same.append(f)
+        elif open(a).read().split("\n", 1)[1:] == open(b).read().split("\n", 1)[1:]:
+            body_only.append(f)
+        else:
+            differ.append(f)
+    verdict = "bit-identical" if not differ and not body_only else (
+        "numbers bit-identical, header differs: " + " ".join(body_only) if not differ else
+        "OUTPUTS DIFFER: " + " ".join(differ))
+    print(f"  {config:45s} {statistics.median(ratios):6.3f} ({min(ratios):.3f}-{max(ratios):.3f})"
+          f"   old median {statistics.median(times['old']):.3f} s, new median {statistics.median(times['new']):.3f} s;"
+          f" {len(csvs)} CSV files {verdict}")
+PY
+[ -f "$tmp/out/run-failures" ] && sed 's/^/warning: /' "$tmp/out/run-failures" >&2
+for f in "$tmp"/out/bench_*; do
+  [ -e "$f" ] || continue
   if grep -q 'MISMATCH\|bit-identical: NO\|exited [1-9]' "$f"; then echo "warning: $(basename "$f"): $(grep -m1 'MISMATCH\|NO\|exited' "$f")" >&2; fi
 done
