@@ -13,7 +13,8 @@
 # BENCH_CONFIGS (committed configs run whole by `cicada run`, timed alternately as the benchmarks
 # are and their CSV outputs compared old against new; default below; "none" to skip),
 # OLD_BUILD (an existing build folder of REV to use instead of building one), SKIP_NEW_BUILD=1
-# (this tree's build is up to date: do not build it).
+# (this tree's build is up to date: do not build it), KEEP_OUTPUT=1 (keep every raw output, to
+# quote figures the summary does not show).
 # The build uses ccache when it is installed (CCACHE_DIR, CCACHE_BASEDIR as set by the caller).
 # REV's build folder sits inside its worktree (src/build), as build/ sits in this tree, so that
 # with a CCACHE_BASEDIR above both (and TMPDIR below it) the compiler's relative paths are the
@@ -41,7 +42,7 @@ benches=(
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/cicada-bench-against-$old_hash.XXXXXX")
 cleanup() {
   git -C "$root" worktree remove --force "$tmp/src" >/dev/null 2>&1 || true
-  rm -rf "$tmp"
+  if [ -n "${KEEP_OUTPUT:-}" ]; then echo "== raw outputs kept in $tmp/out" >&2; else rm -rf "$tmp"; fi
 }
 trap cleanup EXIT
 
