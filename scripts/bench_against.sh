@@ -136,6 +136,7 @@ rules = {
     "bench_tune_threads": [
         ("1 thread evaluations/s", r"threads 1: \d+ evaluations in [0-9.]+ s \(" + num + r" evaluations/s\)"),
         ("2 threads evaluations/s", r"threads 2: \d+ evaluations in [0-9.]+ s \(" + num + r" evaluations/s\)"),
+        ("speed-up 2/1 threads (median per repeat)", r"speed-up 2 threads / 1 thread: [0-9.]+ of the medians, " + num),
     ],
     "bench_mpc_pid_flight": [
         ("MPC-PID flight ms", r"MPC-PID     :\s+" + num + r" ms"),
@@ -167,6 +168,9 @@ for name, rule in rules.items():
     if not pairs:
         continue
     print(name)
+    for key in sorted(set(pairs[0][1]) - set(pairs[0][0])):
+        news = [n[key] for o, n in pairs if key in n]
+        print(f"  {key:45s} new only: median {statistics.median(news):.6g} ({min(news):.6g}-{max(news):.6g})")
     for key in pairs[0][0]:
         ratios = [n[key] / o[key] for o, n in pairs if key in n and key in o and o[key] > 0]
         olds = [o[key] for o, n in pairs if key in o]
