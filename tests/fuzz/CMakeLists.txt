@@ -13,3 +13,12 @@ foreach(target config csv rbf_model)
   target_link_libraries(fuzz_${target} PRIVATE cicada_fuzz_readers)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# The FMU model-description reader: its one source and pugixml (when libpugixml-dev is absent,
+# cicada_fmi is not built either).
+find_package(pugixml QUIET)
+if(TARGET pugixml::pugixml)
+  add_executable(fuzz_model_description fuzz_model_description.cpp ${PROJECT_SOURCE_DIR}/core/fmi/src/model_description.cpp)
+  target_include_directories(fuzz_model_description PRIVATE ${PROJECT_SOURCE_DIR}/core/fmi/include)
+  target_link_libraries(fuzz_model_description PRIVATE pugixml::pugixml)
+  target_link_options(fuzz_model_description PRIVATE -fsanitize=fuzzer)
+endif()
