@@ -2,7 +2,13 @@
 #include <doctest/doctest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <vector>
+
 #include "cicada/fmi/archive_unpack.hpp"
+#include "cicada/fmi/cache_eviction.hpp"
 #include "cicada/fmi/fmu_error.hpp"
 #include "cicada/digest/sha256.hpp"
 #include "fmu_fixtures.hpp"
@@ -151,4 +157,73 @@ TEST_CASE("an archive that lies about its sizes is still bounded while unpacking
   const std::string e = refusal(p, limits);
   CHECK(e.find("lying.fmu: unpacks to more than 1048576 bytes") != std::string::npos);
   CHECK(cache_is_empty());
+}
+
+namespace {
+
+void make_old(const fs::path& p, std::chrono::hours age) {
+  fs::last_write_time(p, fs::file_time_type::clock::now() - age);
+}
+
+bool removed(const std::vector<fs::path>& list, const fs::path& p) {
+  return std::find(list.begin(), list.end(), p) != list.end();
+}
+
+}  // namespace
+
+TEST_CASE("eviction removes dead extractions and entries unused for 30 days, and nothing else") {
+  const fs::path root = scratch() / "evict_policy";
+  fs::remove_all(root);
+  const fs::path a = make_zip("evict_a.fmu", {{"modelDescription.xml", minimal_md}});
+  const fs::path entry = cf::unpack_archive(a, root).folder;  // the lease ends with the temporary
+  fs::create_directories(root / ".tmp-0123456789abcdef-dead01");
+  fs::create_directories(root / ".tmp-0123456789abcdef-alive1");
+  fs::create_directories(root / "mine");
+  std::ofstream(root / "notes.txt") << "a user's file\n";
+  make_old(root / ".tmp-0123456789abcdef-dead01", std::chrono::hours(2));
+  make_old(root / "mine", std::chrono::hours(24 * 365));
+  make_old(root / "notes.txt", std::chrono::hours(24 * 365));
+  make_old(entry, std::chrono::hours(24 * 31));
+
+  const std::vector<fs::path> gone = cf::evict_stale(root);
+  CHECK(gone.size() == 2);
+  CHECK(removed(gone, entry));
+  CHECK(removed(gone, root / ".tmp-0123456789abcdef-dead01"));
+  CHECK_FALSE(fs::exists(entry));
+  CHECK_FALSE(fs::exists(root / ".tmp-0123456789abcdef-dead01"));
+  CHECK(fs::exists(root / ".tmp-0123456789abcdef-alive1"));  // an extraction that may be running
+  CHECK(fs::exists(root / "mine"));                          // not cicada's: never touched
+  CHECK(fs::exists(root / "notes.txt"));
+  // Nothing half-removed is left behind (the entry was moved aside, then deleted).
+  for (const auto& e : fs::directory_iterator(root)) CHECK(e.path().filename().string().rfind(".evict-", 0) != 0);
+}
+
+TEST_CASE("an FMU in use is never evicted, whatever its age; opening one makes it young again") {
+  const fs::path root = scratch() / "evict_in_use";
+  fs::remove_all(root);
+  const fs::path a = make_zip("evict_in_use.fmu", {{"modelDescription.xml", minimal_md}, {"resources/d.txt", "7"}});
+  cf::UnpackedArchive open_one = cf::unpack_archive(a, root);
+  REQUIRE(open_one.lease);
+  CHECK(open_one.lease->held());
+  make_old(open_one.folder, std::chrono::hours(24 * 400));
+  CHECK(cf::evict_stale(root).empty());  // held by this process's lease
+  CHECK(fs::exists(open_one.folder / "resources" / "d.txt"));
+
+  open_one.lease.reset();  // closed: now it is an old, unused entry
+  make_old(open_one.folder, std::chrono::hours(24 * 400));
+  CHECK(cf::unpack_archive(a, root).folder == open_one.folder);  // a use, closed at once: its time is now
+  CHECK(cf::evict_stale(root).empty());
+  CHECK(fs::exists(open_one.folder / "resources" / "d.txt"));
+}
+
+TEST_CASE("an evicted FMU is unpacked again by the next open") {
+  const fs::path root = scratch() / "evict_then_open";
+  fs::remove_all(root);
+  const fs::path a = make_zip("evict_reopen.fmu", {{"modelDescription.xml", minimal_md}, {"resources/d.txt", "9"}});
+  const fs::path entry = cf::unpack_archive(a, root).folder;
+  make_old(entry, std::chrono::hours(24 * 31));
+  REQUIRE(cf::evict_stale(root).size() == 1);
+  const cf::UnpackedArchive again = cf::unpack_archive(a, root);
+  CHECK(again.folder == entry);
+  CHECK(read_text(entry / "resources" / "d.txt") == "9");
 }

@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <mutex>
+#include <set>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -157,20 +159,18 @@ fs::path default_cache_root() {
   return fs::temp_directory_path(ec) / ("cicada-fmu-" + std::to_string(getuid()));
 }
 
-UnpackedArchive unpack_archive(const fs::path& archive, const fs::path& cache_root,
-                               const UnpackLimits& limits) {
-  const std::string who = archive.string();
-  Zip z = open_zip(archive, who);
-  check_entries(z.get(), who, limits);
-  UnpackedArchive out{cache_root / content_key(archive), ""};
-  out.sha256 = out.folder.filename().string();
+namespace {
+
+// The entry, unpacked if it is not complete yet (first rename wins), not yet leased.
+void ensure_unpacked(zip_t* z, const fs::path& cache_root, const UnpackedArchive& out, const std::string& who,
+                     const UnpackLimits& limits) {
   std::error_code ec;
-  if (fs::exists(out.folder / "modelDescription.xml", ec)) return out;  // complete: renamed in whole
+  if (fs::exists(out.folder / "modelDescription.xml", ec)) return;  // complete: renamed in whole
   fs::create_directories(cache_root, ec);
   if (ec) throw FmuError(who + ": cannot create the FMU cache " + cache_root.string());
   const fs::path tmp = make_temporary_folder(cache_root, out.sha256, who);
   try {
-    extract_all(z.get(), tmp, who, limits);
+    extract_all(z, tmp, who, limits);
   } catch (...) {
     fs::remove_all(tmp, ec);
     throw;
@@ -181,6 +181,35 @@ UnpackedArchive unpack_archive(const fs::path& archive, const fs::path& cache_ro
     if (!fs::exists(out.folder / "modelDescription.xml", ec))
       throw FmuError(who + ": cannot move the unpacked FMU into the cache " + out.folder.string());
   }
+}
+
+// Once per cache root in a process: what is stale there goes (an FMU in use stays).
+void evict_once(const fs::path& cache_root) {
+  static std::mutex mutex;
+  static std::set<fs::path> done;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (done.insert(cache_root).second) evict_stale(cache_root);
+}
+
+}  // namespace
+
+UnpackedArchive unpack_archive(const fs::path& archive, const fs::path& cache_root,
+                               const UnpackLimits& limits) {
+  const std::string who = archive.string();
+  Zip z = open_zip(archive, who);
+  check_entries(z.get(), who, limits);
+  UnpackedArchive out{cache_root / content_key(archive), "", nullptr};
+  out.sha256 = out.folder.filename().string();
+  // Another process may evict the entry between its unpacking and our lease: then unpack again.
+  // A lease that cannot be taken on an entry that is there (a read-only cache) is done without.
+  for (int attempt = 0; attempt < 3 && !out.lease; ++attempt) {
+    ensure_unpacked(z.get(), cache_root, out, who, limits);
+    auto lease = std::make_shared<CacheLease>(lease_entry(out.folder));
+    std::error_code ec;
+    if (lease->held() || fs::exists(out.folder / "modelDescription.xml", ec)) out.lease = std::move(lease);
+  }
+  if (!out.lease) throw FmuError(who + ": the FMU cache entry " + out.folder.string() + " keeps disappearing");
+  evict_once(cache_root);
   return out;
 }
 

@@ -13,6 +13,7 @@ namespace cicada::fmi {
 struct Fmu::State {
   std::string name;
   fs::path folder;
+  std::shared_ptr<CacheLease> lease;  // the cache keeps the folder while this FMU is open
   ModelDescription description;
   mutable std::mutex mutex;  // guards the libraries, opened on first use
   mutable std::shared_ptr<FmuLibrary> libraries[2];
@@ -29,6 +30,7 @@ Fmu Fmu::open(const fs::path& archive, const OpenOptions& options) {
   auto state = std::make_shared<State>();
   state->name = archive.filename().string();
   state->folder = unpacked.folder;
+  state->lease = unpacked.lease;
   state->description = parse_model_description(text.str(), archive.string() + ": modelDescription.xml");
   Fmu fmu;
   fmu.state_ = std::move(state);

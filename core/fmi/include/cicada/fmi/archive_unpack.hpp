@@ -4,7 +4,10 @@
 // complete, so concurrent processes never see half an archive and the first rename wins.
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
+
+#include "cicada/fmi/cache_eviction.hpp"
 
 namespace cicada::fmi {
 
@@ -16,11 +19,13 @@ struct UnpackLimits {
 struct UnpackedArchive {
   std::filesystem::path folder;  // holds modelDescription.xml, binaries/, resources/ ...
   std::string sha256;
+  std::shared_ptr<CacheLease> lease;  // keep it while the folder is used: eviction skips it
 };
 
 // $XDG_CACHE_HOME/cicada/fmu, else $HOME/.cache/cicada/fmu, else <temp>/cicada-fmu-<uid>.
 std::filesystem::path default_cache_root();
 
+// The first unpack into a root in a process also evicts what is stale there (cache_eviction.hpp).
 // Throws FmuError naming the archive: not a zip, an entry that would land outside the folder
 // (`..`, an absolute path, a symbolic link), more than the limits allow, no modelDescription.xml.
 UnpackedArchive unpack_archive(const std::filesystem::path& archive,
