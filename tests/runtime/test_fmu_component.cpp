@@ -187,3 +187,39 @@ TEST_CASE("cli: describe cstr.fmu prints the FMU's ports, parameters, interface 
   CHECK(d["fmu"]["fmi_version"] == "2.0");
   CHECK(d["fmu"]["interface"] == "model_exchange");
 }
+
+TEST_CASE("fmu component: a CPSO tune on the FMU plant killed mid-way resumes to the same files, bit for bit") {
+  if (!Registry().FindBlock("fmu")) { MESSAGE("skipped: the fmu plugin is not built (no cicada_fmi)"); return; }
+  PrivateCache();
+  // Both interfaces: in co-simulation the FMU holds the state, so each evaluation must reset it
+  // for a resumed process (fresh instances, another order) to give the same numbers.
+  for (const std::string interface : {"model_exchange", "co_simulation"}) {
+    INFO(interface);
+    const std::string dir = TempDir("fmu-resume-" + interface);
+    const std::string run = "run '" + std::string(CICADA_SOURCE_DIR) + "/configs/fmu_cstr_pid_cpso.json'" +
+                            " --set components.plant.params.file='" + TestFmu("cstr") + "' --set task.max_evaluations=120" +
+                            " --set components.plant.params.interface=" + interface;
+    REQUIRE(Cli(run + " --quiet --out '" + dir + "/full'").status == 0);
+    // CICADA_TEST_KILL_AFTER=n: SIGKILL right after the n-th checkpoint entry (test_resume.cpp).
+    setenv("CICADA_TEST_KILL_AFTER", "3", 1);
+    const CommandResult killed = Cli(run + " --quiet --out '" + dir + "/cut'");
+    unsetenv("CICADA_TEST_KILL_AFTER");
+    CHECK((killed.status == -1 || killed.status == 137));
+    CHECK_FALSE(std::filesystem::exists(dir + "/cut"));
+    REQUIRE(std::filesystem::exists(dir + "/.cut.checkpoint/tune.entry"));
+    const CommandResult resumed = Cli(run + " --out '" + dir + "/cut' --resume --threads 2");
+    INFO(resumed.output);
+    REQUIRE(resumed.status == 0);
+    CHECK(resumed.output.find("resuming the tune after") != std::string::npos);
+    for (const char* file : {"history.csv", "timeseries.csv", "best_signals.csv"}) {
+      INFO(file);
+      if (!std::filesystem::exists(dir + "/full/" + file)) continue;
+      CHECK(ReadAll(dir + "/cut/" + file) == ReadAll(dir + "/full/" + file));
+    }
+    CHECK(ReadAll(dir + "/full/history.csv").size() > 200);
+    const Json a = Json::parse(ReadAll(dir + "/full/metrics.json")), b = Json::parse(ReadAll(dir + "/cut/metrics.json"));
+    CHECK(a["best_fitness"].get<double>() == b["best_fitness"].get<double>());
+    CHECK(a["best_parameters_flat"] == b["best_parameters_flat"]);
+    CHECK(a["evaluations"] == b["evaluations"]);
+  }
+}
