@@ -18,3 +18,4 @@ add_library(cicada::fmi ALIAS cicada_fmi)
 target_include_directories(cicada_fmi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cicada_fmi PUBLIC cicada::sdk cicada::digest PRIVATE PkgConfig::LIBZIP pugixml::pugixml ${CMAKE_DL_LIBS})  # digest: the SHA-256 cache key
 set_target_properties(cicada_fmi PROPERTIES CXX_VISIBILITY_PRESET hidden)
+add_subdirectory(export)  # the binary of `cicada export-fmu`
