@@ -19,4 +19,11 @@ target_include_directories(cicada PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(cicada PRIVATE CICADA_VERSION="${PROJECT_VERSION}"
                                           CICADA_INSTALL_CMAKEDIR="${CMAKE_INSTALL_LIBDIR}/cmake/cicada")
 target_link_libraries(cicada PRIVATE cicada::runtime CLI11::CLI11)
+# export-fmu (docs/fmi.md, "Export"): needs core/fmi's archive writer (libzip) and the FMU binary.
+if(TARGET cicada_fmi AND TARGET cicada_fmu_shim)
+  target_sources(cicada PRIVATE export_fmu.cpp fmu_export_shape.cpp fmu_model_description.cpp tuned_parameters.cpp)
+  target_link_libraries(cicada PRIVATE cicada::fmi cicada::fmu_manifest)
+  target_compile_definitions(cicada PRIVATE CICADA_HAVE_FMU_EXPORT)
+  add_dependencies(cicada cicada_fmu_shim)
+endif()
 install(TARGETS cicada RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -8,6 +8,7 @@
 //   cicada simulate-plant NAME --input u.csv --out y.csv [--params JSON] [--dt S] [--t-end S]
 //                         [--integrator I] [--rtol R] [--atol A]
 //   cicada new KIND NAME [--dir DIR]
+//   cicada export-fmu CONFIG COMPONENT --out X.fmu [--from RUN_DIR]
 //   cicada --version
 //
 // Exit status: 0 success, 1 a run failed, 2 bad input (config, plugin, command line, --out),
@@ -22,6 +23,9 @@
 #include "cicada/runtime/interrupt.hpp"
 #include "cicada/runtime/provenance.hpp"
 #include "cicada/runtime/simulate_plant.hpp"
+#ifdef CICADA_HAVE_FMU_EXPORT
+#include "export_fmu.hpp"
+#endif
 #include "run_command.hpp"
 #include "run_list.hpp"
 #include "scaffold.hpp"
@@ -146,6 +150,15 @@ int main(int argc, char** argv) {
   scaffold->add_option("name", new_name, "component name (lower case, digits, _): the config's \"type\"")->required();
   scaffold->add_option("--dir", new_dir, "folder to write (default NAME); must not exist, or be empty");
 
+#ifdef CICADA_HAVE_FMU_EXPORT
+  cicada::host::ExportFmuOptions ex;
+  auto* export_fmu = app.add_subcommand("export-fmu", "write one component of an experiment as an FMI 2.0 co-simulation FMU");
+  export_fmu->add_option("config", ex.config, "experiment JSON")->required();
+  export_fmu->add_option("component", ex.component, "the component's name in the config")->required();
+  export_fmu->add_option("--out", ex.out, "the .fmu file to write")->required();
+  export_fmu->add_option("--from", ex.from, "a run folder whose tuned parameters become the start values");
+#endif
+
   if (argc > 1 && argv[1][0] != '-' && !IsCommand(app, argv[1])) return UnknownCommand(app, argv[1]);
   try {
     app.parse(argc, argv);
@@ -198,6 +211,16 @@ int main(int argc, char** argv) {
       std::cout << (as_json ? rows.dump(2) + "\n" : cicada::host::RunTable(rows));
       return 0;
     }
+#ifdef CICADA_HAVE_FMU_EXPORT
+    if (*export_fmu) {
+      const cicada::host::ExportedFmu x = cicada::host::ExportFmu(ex, registry);
+      std::fprintf(stderr, "wrote %s: %s (%s) as FMI 2.0 co-simulation, model identifier %s, %d input(s), %d output(s), "
+                   "%d parameter(s), step %g s%s\n", ex.out.c_str(), ex.component.c_str(), x.type.c_str(),
+                   x.model_identifier.c_str(), x.inputs, x.outputs, x.parameters, x.step,
+                   x.from.empty() ? "" : (", start values from " + ex.from + "/" + x.from).c_str());
+      return 0;
+    }
+#endif
     registry.LoadDefault();
     if (*plugins) {
       if (as_json) {
