@@ -74,6 +74,12 @@ if(Python3_Interpreter_FOUND)
     set_tests_properties(scripts/${_case} PROPERTIES ENVIRONMENT
       "CICADA_CLI=$<TARGET_FILE:cicada>;CICADA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endforeach()
+  # cicada export-fmu (docs/fmi.md, "Export"): the round trip through the fmu component, the binary via ctypes.
+  if(TARGET cicada_fmu_shim AND TARGET cicada_fmi)
+    add_test(NAME scripts/export_fmu COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_export_fmu.py)
+    set_tests_properties(scripts/export_fmu PROPERTIES ENVIRONMENT
+      "CICADA_CLI=$<TARGET_FILE:cicada>;CICADA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endif()
   # cicada-mpi (docs/mpi.md), label mpi; skipped (77) with a message where MPI was not found.
   if(TARGET cicada-mpi)
     set(_cicada_mpi $<TARGET_FILE:cicada-mpi>)
