@@ -77,8 +77,14 @@ if(Python3_Interpreter_FOUND)
   # cicada export-fmu (docs/fmi.md, "Export"): the round trip through the fmu component, the binary via ctypes.
   if(TARGET cicada_fmu_shim AND TARGET cicada_fmi)
     add_test(NAME scripts/export_fmu COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_export_fmu.py)
+    # A sanitized FMU binary cannot be loaded by the plain interpreter (its ctypes tests are skipped).
+    if(CICADA_SANITIZER_FLAGS)
+      set(_sanitized 1)
+    else()
+      set(_sanitized 0)
+    endif()
     set_tests_properties(scripts/export_fmu PROPERTIES ENVIRONMENT
-      "CICADA_CLI=$<TARGET_FILE:cicada>;CICADA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+      "CICADA_CLI=$<TARGET_FILE:cicada>;CICADA_SOURCE_DIR=${PROJECT_SOURCE_DIR};CICADA_SANITIZED=${_sanitized}")
   endif()
   # cicada-mpi (docs/mpi.md), label mpi; skipped (77) with a message where MPI was not found.
   if(TARGET cicada-mpi)

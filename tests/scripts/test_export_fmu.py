@@ -152,6 +152,8 @@ class RoundTrip(unittest.TestCase):
         self.assertEqual(kp["max"], 1000.0)
 
 
+@unittest.skipIf(os.environ.get("CICADA_SANITIZED") == "1",
+                 "the sanitized FMU binary needs the sanitizer runtime, which this interpreter lacks")
 class Fmi2Binary(unittest.TestCase):
     """The binary driven as any FMI 2.0 importer would, through ctypes."""
 

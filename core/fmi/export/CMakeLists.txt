@@ -10,7 +10,10 @@ target_link_libraries(cicada_fmu_shim PRIVATE cicada::sdk nlohmann_json::nlohman
 set_target_properties(cicada_fmu_shim PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/cicada/fmu-export)
 # No undefined symbol may wait for the importer's process: an FMU binary is loaded by any tool.
-target_link_options(cicada_fmu_shim PRIVATE -Wl,--no-undefined)
+# (Not under the sanitizers, whose runtime the executable provides.)
+if(NOT CICADA_SANITIZER_FLAGS)
+  target_link_options(cicada_fmu_shim PRIVATE -Wl,--no-undefined)
+endif()
 install(TARGETS cicada_fmu_shim LIBRARY DESTINATION lib/cicada/fmu-export)
 
 # The manifest, for the exporter (cicada export-fmu) that writes it.
