@@ -278,3 +278,38 @@ TEST_CASE("after every structural change W and P are the ridge least squares of 
   CHECK(removed > 5);
   CHECK(checked >= 10);
 }
+
+// Issue 28, item 2: data in a small patch of a wide universe (as the CSTR's pre-training data in
+// the operating box) give a few centres, whose thin-plate sum cannot hold an affine map's slopes;
+// with the affine tail the window least squares fits it, and the local gains are right.
+TEST_CASE("ASFM affine tail: an affine target is fitted with its gains; off, the gains are wrong") {
+  const auto fit = [](bool tail) {
+    cn::AsfmOptions o;
+    o.fuzzy_sets = 5, o.n_s = 200, o.lambda = 1.0, o.affine_tail = tail;
+    cn::AdaptiveSfm a(Box(2, 0.0, 10.0), 1, o);
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(4.0, 5.0);
+    for (int k = 0; k < 300; ++k) {
+      const double x0 = u(rng), x1 = u(rng);
+      a.Update(Row({x0, x1}), Row({1 + 2 * x0 - 3 * x1}));
+    }
+    return a;
+  };
+  const auto gains = [](const cn::AdaptiveSfm& a) {
+    const double h = 1e-4, x0 = 4.5, x1 = 4.5;
+    return std::pair<double, double>{(a.Predict(Row({x0 + h, x1}))[0] - a.Predict(Row({x0 - h, x1}))[0]) / (2 * h),
+                                     (a.Predict(Row({x0, x1 + h}))[0] - a.Predict(Row({x0, x1 - h}))[0]) / (2 * h)};
+  };
+  const cn::AdaptiveSfm with = fit(true), without = fit(false);
+  const auto [g0, g1] = gains(with);
+  const auto [n0, n1] = gains(without);
+  CHECK(with.tail().rows() == 3);
+  CHECK(without.tail().rows() == 0);
+  CHECK(with.weights().rows() == with.centres());
+  CHECK(g0 == doctest::Approx(2.0).epsilon(1e-4));
+  CHECK(g1 == doctest::Approx(-3.0).epsilon(1e-4));
+  CHECK(std::abs(with.Predict(Row({4.2, 4.9}))[0] - (1 + 8.4 - 14.7)) < 1e-4);
+  CHECK(std::abs(n0 - 2.0) + std::abs(n1 + 3.0) > 0.1);
+  // The snapshot is the network without its tail.
+  CHECK(with.Model().weights().rows() == with.centres());
+}

@@ -594,3 +594,40 @@ TEST_CASE("nmpc: asymmetric du bounds: each side holds its own limit") {
     CHECK(u == doctest::Approx(target > 0 ? 0.1 : -0.02).epsilon(1e-9));
   }
 }
+
+// Issue 28, item 3: the plant is the NARX of eq. (176) plus a constant 0.05 the model does not
+// know. Tracking r = 0.5: the thesis' cost leaves a steady offset; offset_free removes it.
+TEST_CASE("nmpc: offset-free prediction removes the steady offset of a biased model") {
+  const auto run = [](bool offset_free, double* d_end) {
+    NarxModel narx;
+    cn::NmpcSettings s = Table17();
+    s.offset_free = offset_free;
+    cn::Nmpc c(nmpc_test::NarxLayout(), s);
+    c.SetModels({&narx});
+    const double zero = 0;
+    c.Reset(&zero, &zero);
+    double y1 = 0, y2 = 0, u1 = 0, u2 = 0, u3 = 0, y = 0;
+    const std::vector<double> ref(10, 0.5);
+    for (int k = 1; k <= 200; ++k) {
+      y = 0.72 * y1 + 0.025 * y2 * u1 + 0.01 * u2 * u2 + 0.2 * u3 + 0.05;
+      c.Observe(&y);
+      double u = 0;
+      c.Solve(ref.data(), &u);
+      y2 = y1, y1 = y, u3 = u2, u2 = u1, u1 = u;
+    }
+    *d_end = c.disturbance()[0];
+    return y;
+  };
+  double d_plain = 0, d_free = 0;
+  const double plain = run(false, &d_plain), free = run(true, &d_free);
+  CHECK(d_plain == 0.0);
+  CHECK(std::abs(plain - 0.5) > 0.05);   // measured 0.68: the bias over 1 - 0.72 - ... of gain
+  CHECK(std::abs(free - 0.5) < 1e-6);
+  CHECK(d_free == doctest::Approx(0.05).epsilon(1e-9));  // y(k) - yhat(k|k-1) at rest is the bias
+}
+
+TEST_CASE("nmpc: disturbance_filter outside [0, 1) is refused") {
+  cn::NmpcSettings s = Table17();
+  s.offset_free = true, s.disturbance_filter = 1.0;
+  CHECK_THROWS_WITH_AS(cn::Nmpc(nmpc_test::NarxLayout(), s), doctest::Contains("disturbance_filter"), std::invalid_argument);
+}

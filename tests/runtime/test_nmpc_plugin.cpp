@@ -1,6 +1,7 @@
 // The nmpc controller plugin over model services (docs/nmpc.md, "The plugin"): the true-model CSTR
 // NMPC config holds the unstable set point cA = 0.4; swapping the models is a JSON edit (the three
 // configs differ only there, and --set swaps them); validation names the component and the key.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -183,4 +184,34 @@ TEST_CASE("nmpc plugin: PSO tunes the NMPC's horizons and weights (group nmpc), 
   CHECK(Mae(r.ts->Column("reference.r"), r.ts->Column("plant.y")) == doctest::Approx(best).epsilon(1e-12));
   // As it came out with seed 1: 0.00366 tuned against 0.00461 by hand (docs/nmpc.md, "Tuning the NMPC").
   CHECK(best < Mae(hand.ts->Column("reference.r"), hand.ts->Column("plant.y")));
+}
+
+namespace {
+
+// A CSTR NMPC config for t_end seconds, its model files' paths made absolute (the configs name
+// them from the repository root).
+Json CstrRun(const std::string& name, double t_end) {
+  Json j = Load(name);
+  j["simulation"]["t_end"] = t_end;
+  for (const char* m : {"m0", "m1"}) {
+    Json& p = j["components"]["ctrl"]["models"][m]["params"];
+    for (const char* key : {"initial_model", "initial_data", "file"})
+      if (p.contains(key)) p[key] = Repo() + "/" + p[key].get<std::string>();
+  }
+  return j;
+}
+
+}  // namespace
+
+// Issue 28: the adaptive NMPC with its own universe and the affine tail (and offset-free
+// prediction) moves cA past 0.3 within 20 s (measured 0.345 at 18 s), where the printed Table 22
+// setting stalls near 0.22 (the hot-branch state at its box's Tj floor).
+TEST_CASE("nmpc plugin: the adaptive ASFM-NMPC with the issue 28 options leaves the printed setting's stall") {
+  const Ran printed = Simulate(CstrRun("nmpc_cstr_asfm.json", 20).dump());
+  const Ran adaptive = Simulate(CstrRun("nmpc_cstr_asfm_adaptive.json", 20).dump());
+  REQUIRE(printed.outcome.reason == Outcome::Completed);
+  REQUIRE(adaptive.outcome.reason == Outcome::Completed);
+  const auto ca_printed = printed.ts->Column("plant.cA"), ca = adaptive.ts->Column("plant.cA");
+  CHECK(*std::max_element(ca_printed.begin(), ca_printed.end()) < 0.26);
+  CHECK(*std::max_element(ca.begin(), ca.end()) > 0.3);
 }

@@ -73,12 +73,13 @@ AdaptiveSfm::AdaptiveSfm(InputScaling scaling, int outputs, AsfmOptions options)
   if (scaling_.min.size() != scaling_.max.size() || scaling_.dim() < 1)
     throw std::invalid_argument("AdaptiveSfm: bad input scaling");
   centres_.resize(0, scaling_.dim());
-  w_.resize(0, outputs);
-  p_.resize(0, 0);
+  a_ = options_.affine_tail ? scaling_.dim() + 1 : 0;
+  w_ = Eigen::MatrixXd::Zero(a_, outputs);
+  p_ = options_.p_initial * Eigen::MatrixXd::Identity(a_, a_);
   win_x_.resize(options_.n_s, scaling_.dim());
   win_y_.resize(options_.n_s, outputs);
   win_e_.resize(options_.n_s, outputs);
-  win_z_.resize(options_.n_s, 16);
+  win_z_.resize(options_.n_s, a_ + 16);
   sq_error_sum_ = Eigen::VectorXd::Zero(outputs);
 }
 
@@ -99,8 +100,10 @@ AdaptiveSfm::AdaptiveSfm(const RbfNetwork& model, AsfmOptions options,
     grid_.Add(j.data());
   }
   centres_ = grid_.Centres();
-  if (win_z_.cols() < centres()) win_z_.resize(options_.n_s, centres());
-  w_ = model.weights();
+  if (win_z_.cols() < a_ + centres()) win_z_.resize(options_.n_s, a_ + centres());
+  w_.resize(a_ + centres(), outputs());
+  w_.topRows(a_).setZero();
+  w_.bottomRows(centres()) = model.weights();
   h_.assign(static_cast<size_t>(centres()), 0);  // "assigned at time 0": removable after N_d samples
   if (window_x.rows() > 0) {
     if (window_x.rows() != window_y.rows() || window_x.cols() != n || window_y.cols() != outputs())
@@ -117,7 +120,7 @@ AdaptiveSfm::AdaptiveSfm(const RbfNetwork& model, AsfmOptions options,
     }
     Resolve(/*keep_weights=*/true);
   } else {
-    p_ = options_.p_initial * Eigen::MatrixXd::Identity(centres(), centres());
+    p_ = options_.p_initial * Eigen::MatrixXd::Identity(a_ + centres(), a_ + centres());
   }
 }
 
@@ -125,8 +128,9 @@ void AdaptiveSfm::ActivationsNormalised(const Eigen::RowVectorXd& xn, Eigen::Vec
                                         Eigen::ArrayXd& d2) const {
   d2.setZero(centres_.rows());
   for (Eigen::Index i = 0; i < centres_.cols(); ++i) d2 += (centres_.col(i).array() - xn[i]).square();
-  z.resize(d2.size());
-  ThinPlateFromSquaredInto(d2, z.array());
+  z.resize(a_ + d2.size());
+  if (a_ > 0) z[0] = 1.0, z.segment(1, a_ - 1) = xn.transpose();
+  ThinPlateFromSquaredInto(d2, z.tail(d2.size()).array());
 }
 
 void AdaptiveSfm::Push(const Eigen::RowVectorXd& xn, const Eigen::RowVectorXd& y,
@@ -134,23 +138,23 @@ void AdaptiveSfm::Push(const Eigen::RowVectorXd& xn, const Eigen::RowVectorXd& y
   win_x_.row(win_next_) = xn;
   win_y_.row(win_next_) = y;
   win_e_.row(win_next_) = e;
-  win_z_.row(win_next_).head(centres()) = z.transpose();
+  win_z_.row(win_next_).head(a_ + centres()) = z.transpose();
   win_next_ = (win_next_ + 1) % options_.n_s;
   win_count_ = std::min(win_count_ + 1, options_.n_s);
 }
 
 void AdaptiveSfm::AddWindowColumn() {
   const Eigen::Index l = centres() - 1;  // the newest centre, already in centres_
-  if (win_z_.cols() <= l) win_z_.conservativeResize(Eigen::NoChange, std::max<Eigen::Index>(16, 2 * win_z_.cols()));
+  if (win_z_.cols() <= a_ + l) win_z_.conservativeResize(Eigen::NoChange, std::max<Eigen::Index>(16, 2 * win_z_.cols()));
   Eigen::ArrayXd d2 = Eigen::ArrayXd::Zero(win_count_);
   for (Eigen::Index i = 0; i < centres_.cols(); ++i)
     d2 += (win_x_.col(i).head(win_count_).array() - centres_(l, i)).square();
-  win_z_.col(l).head(win_count_) = ThinPlateFromSquared(d2).matrix();
+  win_z_.col(a_ + l).head(win_count_) = ThinPlateFromSquared(d2).matrix();
 }
 
 void AdaptiveSfm::RemoveWindowColumn(int l) {
   // Called after centres_ lost row l: columns l+1 .. centres() move down by one.
-  for (Eigen::Index c = l; c < centres(); ++c) win_z_.col(c).head(win_count_) = win_z_.col(c + 1).head(win_count_);
+  for (Eigen::Index c = a_ + l; c < a_ + centres(); ++c) win_z_.col(c).head(win_count_) = win_z_.col(c + 1).head(win_count_);
 }
 
 void AdaptiveSfm::BoundP() {
@@ -164,7 +168,7 @@ void AdaptiveSfm::BoundP() {
 }
 
 void AdaptiveSfm::Resolve(bool keep_weights) {
-  const Eigen::Index l = centres(), m = outputs(), n = win_count_;
+  const Eigen::Index l = a_ + centres(), m = outputs(), n = win_count_;
   if (l == 0) {
     w_.resize(0, m);
     p_.resize(0, 0);
@@ -311,7 +315,7 @@ Eigen::MatrixXd AdaptiveSfm::p() const {
 }
 
 RbfNetwork AdaptiveSfm::Model() const {
-  return RbfNetwork(scaling_, centres_, w_, options_.fuzzy_sets);
+  return RbfNetwork(scaling_, centres_, weights(), options_.fuzzy_sets);
 }
 
 }  // namespace cicada::numerics

@@ -108,6 +108,8 @@ Nmpc::Nmpc(RegressorLayout layout, NmpcSettings settings)
     for (int n = 0; n < nu_; ++n) zlo_[q * nu_ + n] = dlo[n] / ru_[n], zhi_[q * nu_ + n] = dhi[n] / ru_[n];
   if (s.max_evaluations < 1) Bad("max_evaluations must be >= 1");
   if (!(s.terminal_tolerance > 0)) Bad("terminal_tolerance must be > 0");
+  if (!(s.disturbance_filter >= 0 && s.disturbance_filter < 1)) Bad("disturbance_filter must lie in [0, 1)");
+  d_.assign(ny_, 0.0);
   BuildSources();
   plan_.assign(nz_, 0.0);
   yhat_.assign(hp_ * ny_, 0.0), sens_.assign(hp_ * ny_ * nz_, 0.0), useq_.assign(nz_, 0.0);
@@ -174,12 +176,28 @@ void Nmpc::SetModels(const std::vector<PredictionModel*>& models) {
 void Nmpc::Reset(const double* y0, const double* u0) {
   history_.Fill(y0, u0);
   std::fill(plan_.begin(), plan_.end(), 0.0);
+  std::fill(d_.begin(), d_.end(), 0.0);
   cache_valid_ = false;
 }
 
 void Nmpc::Observe(const double* y) {
   history_.PushOutput(y);
   cache_valid_ = false;
+  if (settings_.offset_free) EstimateDisturbance(y);
+}
+
+// d(k) = y(k) - yhat(k|k-1): each model at the regressor whose target is y(k), before it learns
+// y(k). A model that fails there keeps the previous estimate of its outputs.
+void Nmpc::EstimateDisturbance(const double* y) {
+  const double alpha = settings_.disturbance_filter;
+  for (int m = 0; m < layout_.models(); ++m) {
+    if (!models_[m]) return;
+    TargetRegressor(m, x_.data());
+    if (!models_[m]->Predict(x_.data(), y_.data())) continue;
+    const auto& outs = layout_.model(m).predicts;
+    for (size_t o = 0; o < outs.size(); ++o)
+      if (std::isfinite(y_[o])) d_[outs[o]] = alpha * d_[outs[o]] + (1 - alpha) * (y[outs[o]] - y_[o]);
+  }
 }
 
 void Nmpc::RecordInput(const double* u) {
@@ -235,7 +253,9 @@ bool Nmpc::Rollout(const double* z, bool sensitivities) {
       for (size_t o = 0; ok && o < outs.size(); ++o) ok = std::isfinite(y_[o]);
       if (!ok) return false;
       for (size_t o = 0; o < outs.size(); ++o) {
-        yhat_[(i - 1) * ny_ + outs[o]] = y_[o];
+        // Offset-free: d(k) rides on every prediction, so the chained regressors carry it too
+        // (at a steady state the corrected prediction is then the plant's own, step after step).
+        yhat_[(i - 1) * ny_ + outs[o]] = settings_.offset_free ? y_[o] + d_[outs[o]] : y_[o];
         if (!sensitivities) continue;
         double* srow = sens_.data() + ((i - 1) * ny_ + outs[o]) * nz_;
         std::fill(srow, srow + nz_, 0.0);

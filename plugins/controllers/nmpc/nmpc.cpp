@@ -127,6 +127,11 @@ class NmpcController : public cicada::Controller {
         .Doc("a NaN at an SLSQP trial point: fail the solve (shifted plan), or reject the point");
     s.Boolean("check_jacobians", &NmpcController::check_jac_, true)
         .Doc("compare each analytic model Jacobian with differences once; finite differences if it fails");
+    s.Boolean("offset_free", &NmpcController::offset_free_, false)
+        .Doc("add d(k) = y(k) - yhat(k|k-1) (the models' a-priori one-step error) to the predictions over the "
+             "horizon, so a model error does not become a steady offset (docs/nmpc.md, \"Offset-free prediction\")");
+    s.Real("disturbance_filter", &NmpcController::d_filter_, 0.0).Bounds(0, 0.999999)
+        .Doc("alpha of d(k) = alpha d(k-1) + (1 - alpha) (y(k) - yhat(k|k-1)); 0 = the raw error");
     s.Boolean("learn", &NmpcController::learn_, true)
         .Doc("feed each new (regressor, measured) sample to the models (online models adapt; all are recorded)");
     s.RealVector("excitation_amplitude", &NmpcController::exc_amp_, "inputs", 0.0).Bounds(0, 1e300)
@@ -209,9 +214,9 @@ class NmpcController : public cicada::Controller {
   int nu_ = 1, ny_ = 1, nr_ = 1, in0_ = 1, out0_ = 1, in1_ = 1, out1_ = 1, hp_ = 10, hu_ = 8, max_eval_ = 100;
   int exc_n_ = 0, exc_hold_ = 1, exc_seed_ = 1;
   std::string layout_, mu_seq_, rho_seq_, nonfinite_;
-  double mu_ = 1, rho_ = 1, terminal_tol_ = 1e-6, dt_ = 1;
+  double mu_ = 1, rho_ = 1, terminal_tol_ = 1e-6, dt_ = 1, d_filter_ = 0;
   std::vector<double> du_min_, du_max_, u_min_, u_max_, u0_, w_, y_off_, y_range_, u_off_, u_range_, exc_amp_;
-  bool terminal_ = false, check_jac_ = true, learn_ = true;
+  bool terminal_ = false, check_jac_ = true, learn_ = true, offset_free_ = false;
 
  private:
   num::NmpcSettings Settings() const {
@@ -228,6 +233,7 @@ class NmpcController : public cicada::Controller {
     st.max_evaluations = max_eval_;
     st.nonfinite_trial = nonfinite_ == "backtrack" ? num::NonFiniteTrial::Backtrack : num::NonFiniteTrial::FailSolve;
     st.check_jacobians = check_jac_;
+    st.offset_free = offset_free_, st.disturbance_filter = d_filter_;
     return st;
   }
 

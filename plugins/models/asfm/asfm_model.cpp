@@ -32,6 +32,9 @@ class AsfmModel : public cicada::Model {
     s.Boolean("clip_inputs", &AsfmModel::clip_, false)
         .Doc("as a model service: evaluate at the regressor clipped to the network's input box (Jacobian 0 in "
              "the clipped inputs), so chained predictions cannot run away from the data (docs/nmpc.md)");
+    s.Boolean("affine_tail", &AsfmModel::tail_, false)
+        .Doc("add an affine part b_0 + b^T xn to the network, fitted with its weights (docs/fuzzy-means.md, "
+             "\"Affine tail\"); off = eq. (4)");
     s.Input("x", "inputs").Doc("regressor x(k)");
     s.Input("target", "outputs").Doc("measured y(k) the model learns from after predicting it");
     s.Output("prediction", "outputs").DependsOn({"x"}).Doc("a-priori prediction of y(k)");
@@ -53,6 +56,7 @@ class AsfmModel : public cicada::Model {
     o.n_d = n_d_;
     o.n_s = n_s_;
     o.lambda = lambda_;
+    o.affine_tail = tail_;
     if (!initial_.empty()) {
       model_ = std::make_unique<cicada::numerics::AdaptiveSfm>(initial_model_, o, data_x_, data_y_);
     } else {
@@ -87,6 +91,7 @@ class AsfmModel : public cicada::Model {
       if (clip_) cicada_models::ClipToBox(model_->scaling(), inputs_, xp, xc_.data(), clipped_), xp = xc_.data();
       double* jp = dydx ? dydx + p * outputs_ * inputs_ : nullptr;
       cicada::numerics::RbfEvaluate(model_->scaling(), model_->centres_normalised(), model_->weights(), xp, y + p * outputs_, jp, xn_.data());
+      if (tail_) AddTail(xn_.data(), y + p * outputs_, jp);
       if (clip_ && jp) cicada_models::ZeroClippedColumns(outputs_, inputs_, clipped_, jp);
     }
   }
@@ -96,6 +101,19 @@ class AsfmModel : public cicada::Model {
                      Eigen::Map<const Eigen::RowVectorXd>(y + p * outputs_, outputs_));
   }
   int DoModelSize() const { return model_->centres(); }
+
+  // The affine tail at xn (RbfEvaluate leaves the normalised input at the start of its work space).
+  void AddTail(const double* xn, double* y, double* jac) const {
+    const auto b = model_->tail();
+    const auto& sc = model_->scaling();
+    for (int o = 0; o < outputs_; ++o) {
+      double v = b(0, o);
+      for (int i = 0; i < inputs_; ++i) v += b(1 + i, o) * xn[i];
+      y[o] += v;
+      if (jac)
+        for (int i = 0; i < inputs_; ++i) jac[o * inputs_ + i] += b(1 + i, o) / sc.Scale(i);
+    }
+  }
 
  private:
   // initial_data: every row inputs_ + outputs_ numbers, x first (the header names are free).
@@ -120,7 +138,7 @@ class AsfmModel : public cicada::Model {
   Eigen::MatrixXd data_x_, data_y_;
   mutable std::vector<double> xc_;   // the clipped regressor (clip_inputs)
   mutable std::vector<char> clipped_;
-  bool clip_ = false;
+  bool clip_ = false, tail_ = false;
   mutable std::vector<double> xn_;  // work space of the service calls (RbfEvaluateWork; one instance, one thread)
   int inputs_ = 1, outputs_ = 1, s_ = 14, n_d_ = 1000, n_s_ = 200;
   double lambda_ = 1.0, dt_ = 1.0;

@@ -45,6 +45,10 @@ struct AsfmOptions {
   double p_trace_max = 1e8;  // bound on trace(P)
   // P when starting from a trained model without window data: p_initial * I.
   double p_initial = 1e4;
+  // An affine tail (docs/fuzzy-means.md, "Affine tail"): y = sum_l w_l phi_l(xn) + b_0 + sum_i b_i xn_i,
+  // the N + 1 tail weights fitted with the centre weights by the same window least squares and
+  // RLS (they are N + 1 more columns of the regressor, [1, xn], never removed). Off: eq. (4).
+  bool affine_tail = false;
 };
 
 struct AsfmStep {
@@ -81,7 +85,10 @@ class AdaptiveSfm {
   // The network as it stands: normalised centres (L x N), weights (L x M), the input scaling. For
   // evaluating without a copy (rbf_evaluate.hpp); Model() makes a copy.
   const Eigen::MatrixXd& centres_normalised() const { return centres_; }
-  const Eigen::MatrixXd& weights() const { return w_; }
+  // Centre weights (L x M) and the affine tail (N + 1 x M: b_0 first, then per input; 0 rows when
+  // affine_tail is off). Model() keeps the centres only: a snapshot has no tail.
+  Eigen::Block<const Eigen::MatrixXd> weights() const { return w_.bottomRows(centres()); }
+  Eigen::Block<const Eigen::MatrixXd> tail() const { return w_.topRows(a_); }
   const InputScaling& scaling() const { return scaling_; }
   // Running a-priori prediction error, per output: RMSE over the samples in the window (the last
   // N_s) and over every sample since the start.
@@ -89,7 +96,8 @@ class AdaptiveSfm {
   Eigen::VectorXd cumulative_rmse() const;
   int64_t structural_changes() const { return structural_changes_; }
   int64_t p_resets() const { return p_resets_; }
-  // Activation history h (eq. 147-148) per centre, and the covariance-like matrix P (full).
+  // Activation history h (eq. 147-148) per centre, and the covariance-like matrix P (full; with the
+  // affine tail its first N + 1 rows and columns are the tail's).
   const std::vector<int64_t>& activation_history() const { return h_; }
   Eigen::MatrixXd p() const;
   // Snapshot as a plain network (e.g. to save as JSON).
@@ -110,12 +118,14 @@ class AdaptiveSfm {
   CentreGrid grid_;
   bool lattice_centres_ = true;  // every centre is a lattice point of the partition
   Eigen::MatrixXd centres_;      // L x N, normalised; column-major: one input's coordinates contiguous
-  Eigen::MatrixXd w_;            // L x M
+  int a_ = 0;                    // tail columns: N + 1 with affine_tail, else 0
+  Eigen::MatrixXd w_;            // (a_ + L) x M: the tail's rows first, then the centres'
   Eigen::MatrixXd p_;            // L x L, lower triangle authoritative
   std::vector<int64_t> h_;
   int64_t k_ = 0;
   // Ring buffer of the last N_s samples: normalised inputs, outputs, a-priori errors, and the
-  // window's design matrix R (N_s x capacity; the first centres() columns are current).
+  // window's design matrix R (N_s x capacity; the first a_ + centres() columns are current: the
+  // tail's [1, xn], then one per centre).
   Eigen::MatrixXd win_x_, win_y_, win_e_, win_z_;
   int win_count_ = 0, win_next_ = 0;
   Eigen::MatrixXd qr_work_, rinv_work_;  // work space of Resolve, kept between calls

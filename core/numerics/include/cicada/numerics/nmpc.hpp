@@ -68,6 +68,14 @@ struct NmpcSettings {
   // finite differences (JacobianAgrees); one that disagrees is replaced by finite differences for
   // good, counted in jacobian_mismatches. Costs 2 inputs + 1 predictions per model, once.
   bool check_jacobians = true;
+  // Offset-free prediction (docs/nmpc.md): at each Observe, d(k) = y(k) - yhat(k|k-1), the models'
+  // a-priori one-step prediction of the sample just measured (before any model learns it), is
+  // added to every model prediction over the horizon (so also to the predictions the chained
+  // regressors carry), so a model error no longer becomes a steady offset. Off (eq. 159's
+  // predictions, bit for bit) by default.
+  bool offset_free = false;
+  // d(k) = alpha d(k-1) + (1 - alpha) (y(k) - yhat(k|k-1)), alpha in [0, 1) (0: the raw error).
+  double disturbance_filter = 0.0;
 };
 
 enum class NmpcStatus {
@@ -135,7 +143,8 @@ class Nmpc {
   double Cost(const double* reference, const double* du, double* grad);
 
   const std::vector<double>& plan() const { return plan_; }             // raw du, Hu x nu
-  const std::vector<double>& predictions() const { return yhat_; }     // Hp x ny, of the last rollout
+  const std::vector<double>& predictions() const { return yhat_; }     // Hp x ny, of the last rollout (with d when offset_free)
+  const std::vector<double>& disturbance() const { return d_; }        // d(k) per output (0 unless offset_free)
   const NmpcCounters& counters() const { return counters_; }
   const RegressorLayout& layout() const { return layout_; }
   const NmpcSettings& settings() const { return settings_; }
@@ -177,6 +186,8 @@ class Nmpc {
   // Rollout state: predictions Hp x ny, sensitivities (Hp * ny) x nz, inputs u(k+q) Hu x nu.
   std::vector<double> yhat_, sens_, useq_, x_, dxdz_, y_, jac_;
   std::vector<double> z_cached_;
+  std::vector<double> d_;  // output disturbance estimate d(k), ny (offset_free)
+  void EstimateDisturbance(const double* y);
   bool cache_valid_ = false, cache_has_sens_ = false, model_failed_ = false;
   int run_evaluations_ = 0;  // objective evaluations in the current SLSQP run
   bool RejectTrial();        // a non-finite trial point: true = backtrack, false = stop the solve
