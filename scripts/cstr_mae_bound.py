@@ -56,7 +56,7 @@ def main():
             rows = list(csv.DictReader(fh))
         col = next(c for c in rows[0] if c.startswith("plant.cA"))
         worst = max(float(r[col]) - rise[i] for i, r in enumerate(rows[: len(rise) - 1]))
-        print(f"{sys.argv[1]}: max over the rise of cA(run) - cA(bang-bang) = {worst:.3g} (<= 0: the floor holds for it)")
+        print(f"{sys.argv[1]}: max over the rise of cA(run) - cA(bang-bang) = {worst:.3g} (<= 1e-6: it rises no faster than the bang-bang input; the two integrators differ by ~1e-9)")
 
 
 if __name__ == "__main__":

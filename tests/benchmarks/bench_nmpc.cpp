@@ -23,6 +23,7 @@
 #include "cicada/numerics/cstr.hpp"
 #include "cicada/numerics/cstr_steady_state.hpp"
 #include "cicada/numerics/nmpc.hpp"
+#include "cicada/numerics/rbf_evaluate.hpp"
 #include "cicada/numerics/rbf_prediction_model.hpp"
 
 namespace cn = cicada::numerics;
@@ -85,10 +86,38 @@ class TrueModel : public cn::PredictionModel {
   int out_;
 };
 
+// An ASFM evaluated in place, with its affine tail (what asfm_model's service does; issue 28).
+class AsfmInPlace final : public cn::PredictionModel {
+ public:
+  const cn::AdaptiveSfm* net = nullptr;
+  int inputs() const override { return 3; }
+  int outputs() const override { return 1; }
+  bool Predict(const double* x, double* y) override { return Jacobian(x, y, nullptr); }
+  bool HasJacobian() const override { return true; }
+  bool Jacobian(const double* x, double* y, double* d) override {
+    work_.resize(cn::RbfEvaluateWork(3, net->centres()));
+    cn::RbfEvaluate(net->scaling(), net->centres_normalised(), net->weights(), x, y, d, work_.data());
+    const auto b = net->tail();
+    if (b.rows() == 0) return true;
+    y[0] += b(0, 0);
+    for (int i = 0; i < 3; ++i) {
+      y[0] += b(1 + i, 0) * work_[i];
+      if (d) d[i] += b(1 + i, 0) / net->scaling().Scale(i);
+    }
+    return true;
+  }
+
+ private:
+  std::vector<double> work_;
+};
+
 struct Asfms {
   std::vector<cn::AdaptiveSfm> nets;
   cn::RbfPredictionModel models[2];
+  AsfmInPlace in_place[2];
 };
+
+bool g_issue28 = false;  // the issue 28 options: affine tail, offset-free, models evaluated in place
 
 // Two empty ASFM networks over the box Tj [164, 350], cA [0, 1], T [250, 450], fed 50 samples of
 // random Tj from the lower steady state (all with cA < 0.2, as the thesis states).
@@ -98,6 +127,7 @@ Asfms Pretrained(const cn::CstrSteadyState& lower) {
   box.max = Eigen::Vector3d(350, 1, 450);
   cn::AsfmOptions o;
   o.fuzzy_sets = 20, o.n_d = 1000, o.n_s = 50, o.lambda = 0.91;
+  o.affine_tail = g_issue28;
   Asfms a;
   a.nets.emplace_back(box, 1, o);
   a.nets.emplace_back(box, 1, o);
@@ -127,9 +157,18 @@ LoopFigures ClosedLoop(const cn::CstrSteadyState& lower, bool use_asfm, bool sca
                        cn::NonFiniteTrial nf = cn::NonFiniteTrial::Backtrack) {
   Asfms a;
   TrueModel t0(0), t1(1);
-  cn::Nmpc c(Layout(), Table21(scaled, g, nf));
-  if (use_asfm) a = Pretrained(lower), c.SetModels({&a.models[0], &a.models[1]});
-  else c.SetModels({&t0, &t1});
+  cn::NmpcSettings st = Table21(scaled, g, nf);
+  st.offset_free = g_issue28;
+  cn::Nmpc c(Layout(), st);
+  if (use_asfm) a = Pretrained(lower);
+  if (use_asfm && g_issue28) {
+    for (int m = 0; m < 2; ++m) a.in_place[m].net = &a.nets[m];
+    c.SetModels({&a.in_place[0], &a.in_place[1]});
+  } else if (use_asfm) {
+    c.SetModels({&a.models[0], &a.models[1]});
+  } else {
+    c.SetModels({&t0, &t1});
+  }
   cn::CstrState x{lower.cA, lower.T};
   double tj = lower.Tj;
   c.Reset(x.data(), &tj);
@@ -147,7 +186,7 @@ LoopFigures ClosedLoop(const cn::CstrSteadyState& lower, bool use_asfm, bool sca
         Eigen::RowVector3d reg;
         c.TargetRegressor(m, reg.data());
         a.nets[m].Update(reg, Eigen::RowVectorXd::Constant(1, x[m]));
-        a.models[m].Assign(a.nets[m].Model());
+        if (!g_issue28) a.models[m].Assign(a.nets[m].Model());
       }
     c.Solve(ref.data(), &tj);
     step_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - s0).count());
@@ -225,6 +264,11 @@ int main(int argc, char** argv) {
   const double tf = FirstSolveUs(lower, cn::GradientMode::FiniteDifferenceCost, 20 * repeats, &ef);
   std::printf("(b) one solve, same problem (CPU): analytic %.1f us (%g evaluations), finite-difference %.1f us (%g "
               "evaluations), ratio %.2f\n", ta, ea, tf, ef, tf / ta);
+  g_issue28 = true;
+  std::vector<LoopFigures> opt;
+  for (int r = 0; r < repeats; ++r) opt.push_back(ClosedLoop(lower, true, true, cn::GradientMode::ModelJacobians));
+  PrintLoop("(d) ASFM-NMPC with the issue 28 options (affine tail, offset_free), analytic gradient, backtrack", opt);
+  g_issue28 = false;
   PrintLoop("(c) true-model NMPC, scaled (docs/nmpc.md)", {ClosedLoop(lower, false, true, cn::GradientMode::ModelJacobians)});
   PrintLoop("(c) true-model NMPC, raw units", {ClosedLoop(lower, false, false, cn::GradientMode::ModelJacobians)});
   return 0;
