@@ -214,4 +214,10 @@ TEST_CASE("nmpc plugin: the adaptive ASFM-NMPC with the issue 28 options leaves 
   const auto ca_printed = printed.ts->Column("plant.cA"), ca = adaptive.ts->Column("plant.cA");
   CHECK(*std::max_element(ca_printed.begin(), ca_printed.end()) < 0.26);
   CHECK(*std::max_element(ca.begin(), ca.end()) > 0.3);
+  // offset_free reaches the solver: without it the same run plans other inputs.
+  Json plain = CstrRun("nmpc_cstr_asfm_adaptive.json", 20);
+  plain["components"]["ctrl"]["params"]["offset_free"] = false;
+  const Ran without = Simulate(plain.dump());
+  REQUIRE(without.outcome.reason == Outcome::Completed);
+  CHECK(without.ts->Column("ctrl.u") != adaptive.ts->Column("ctrl.u"));
 }
