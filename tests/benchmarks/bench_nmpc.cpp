@@ -146,6 +146,38 @@ Asfms Pretrained(const cn::CstrSteadyState& lower) {
   return a;
 }
 
+// Issue 28, item 2: the pre-trained networks' local gain dT+/dcA and their one-step and 14-step
+// prediction errors at the start (cA = 0.1) and the set point (cA = 0.4), Tj held at the state's
+// own value, against the true map. With and without the affine tail (g_issue28).
+void LocalGains(const cn::CstrSteadyState& lower) {
+  const cn::CstrSteadyState target = cn::CstrSteadyStateAtConcentration(kPlant, 0.4);
+  for (bool tail : {false, true}) {
+    g_issue28 = tail;
+    Asfms a = Pretrained(lower);
+    for (int m = 0; m < 2; ++m) a.in_place[m].net = &a.nets[m];
+    for (const cn::CstrSteadyState* s : {&lower, &target}) {
+      double x[3] = {s->Tj, s->cA, s->T}, y[1], d[3];
+      a.in_place[1].Jacobian(x, y, d);
+      cn::CstrJacobian sens;
+      cn::CstrStep(kPlant, {s->cA, s->T}, s->Tj, kTs, &sens);
+      // One step and 14 chained steps from the state perturbed by +0.02 mol/l, Tj held.
+      cn::CstrState truth{s->cA + 0.02, s->T};
+      double ca = truth[0], temp = truth[1], e1 = 0;
+      for (int i = 1; i <= 14; ++i) {
+        truth = cn::CstrStep(kPlant, truth, s->Tj, kTs);
+        double r[3] = {s->Tj, ca, temp}, c_next, t_next;
+        a.in_place[0].Predict(r, &c_next);
+        a.in_place[1].Predict(r, &t_next);
+        ca = c_next, temp = t_next;
+        if (i == 1) e1 = std::abs(ca - truth[0]);
+      }
+      std::printf("(e) %s, cA = %.1f: dT+/dcA %.1f (truth %.1f); cA error after 1 step %.4f, after 14 steps %.4f "
+                  "mol/l\n", tail ? "affine tail" : "no tail    ", s->cA, d[1], sens[1][0], e1, std::abs(ca - truth[0]));
+    }
+  }
+  g_issue28 = false;
+}
+
 struct LoopFigures {
   double cpu_mean_us = 0, mean_us = 0, median_us = 0, max_us = 0, mae = 0, evals_per_solve = 0;
   long failures = 0, rejected = 0, not_converged = 0, model_failures = 0, solver_failures = 0;
@@ -269,6 +301,7 @@ int main(int argc, char** argv) {
   for (int r = 0; r < repeats; ++r) opt.push_back(ClosedLoop(lower, true, true, cn::GradientMode::ModelJacobians));
   PrintLoop("(d) ASFM-NMPC with the issue 28 options (affine tail, offset_free), analytic gradient, backtrack", opt);
   g_issue28 = false;
+  LocalGains(lower);
   PrintLoop("(c) true-model NMPC, scaled (docs/nmpc.md)", {ClosedLoop(lower, false, true, cn::GradientMode::ModelJacobians)});
   PrintLoop("(c) true-model NMPC, raw units", {ClosedLoop(lower, false, false, cn::GradientMode::ModelJacobians)});
   return 0;
