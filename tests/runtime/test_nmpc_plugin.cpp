@@ -220,4 +220,8 @@ TEST_CASE("nmpc plugin: the adaptive ASFM-NMPC with the issue 28 options leaves 
   const Ran without = Simulate(plain.dump());
   REQUIRE(without.outcome.reason == Outcome::Completed);
   CHECK(without.ts->Column("ctrl.u") != adaptive.ts->Column("ctrl.u"));
+  // The asfm_model service evaluates the tail: its one-step prediction yhat(k+1|k) (no d without
+  // offset_free) meets the next sample on the pre-trained lower branch (measured 0.0028 mol/l at most).
+  const auto yhat = without.ts->Column("ctrl.yhat[0]"), ca_without = without.ts->Column("plant.cA");
+  for (size_t k = 0; k < 8; ++k) CHECK(std::fabs(yhat[k] - ca_without[k + 1]) < 0.005);
 }
