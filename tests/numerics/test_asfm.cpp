@@ -282,7 +282,7 @@ TEST_CASE("after every structural change W and P are the ridge least squares of 
 // Issue 28, item 2: data in a small patch of a wide universe (as the CSTR's pre-training data in
 // the operating box) give a few centres, whose thin-plate sum cannot hold an affine map's slopes;
 // with the affine tail the window least squares fits it, and the local gains are right.
-TEST_CASE("ASFM affine tail: an affine target is fitted with its gains; off, the gains are wrong") {
+TEST_CASE("ASFM affine tail: an affine target is fitted with its gains, and without it the gains are wrong") {
   const auto fit = [](bool tail) {
     cn::AsfmOptions o;
     o.fuzzy_sets = 5, o.n_s = 200, o.lambda = 1.0, o.affine_tail = tail;

@@ -626,7 +626,7 @@ TEST_CASE("nmpc: offset-free prediction removes the steady offset of a biased mo
   CHECK(d_free == doctest::Approx(0.05).epsilon(1e-9));  // y(k) - yhat(k|k-1) at rest is the bias
 }
 
-TEST_CASE("nmpc: disturbance_filter outside [0, 1) is refused") {
+TEST_CASE("nmpc: a disturbance_filter of 1 or more is refused") {
   cn::NmpcSettings s = Table17();
   s.offset_free = true, s.disturbance_filter = 1.0;
   CHECK_THROWS_WITH_AS(cn::Nmpc(nmpc_test::NarxLayout(), s), doctest::Contains("disturbance_filter"), std::invalid_argument);
