@@ -141,6 +141,43 @@ TEST_CASE("loop kernel: divergence and failures are reported as the generic loop
   }
 }
 
+// The kernel writes the first step (k = 0, no tracking sums), the steps in between and the last
+// (k = steps: output instead of step, nothing after the sums) out apart: each of them, and runs
+// of one and two steps, must still be the generic loop's.
+TEST_CASE("loop kernel: the first and the last step, and runs of one and two steps, are the generic loop's") {
+  auto faulty = [](const std::string& mode, const std::string& at) {
+    return "{\"components\": {\"s\": {\"type\": \"step\", \"params\": {\"initial\": 1, \"final\": 2, \"t_step\": 0.2}},"
+           " \"f\": {\"type\": \"test_faulty\", \"params\": {\"mode\": \"" + mode + "\", \"at\": " + at + "}},"
+           " \"g\": {\"type\": \"test_gain\", \"params\": {\"k\": 2}}},"
+           " \"connections\": [\"f.y -> g.u\"], \"simulation\": {\"t_end\": 1, \"dt\": 0.1}}";
+  };
+  SUBCASE("one step") { CheckKernelMatchesGeneric(Loop("narx", "", "{\"t_end\": 1, \"dt\": 1}"), "ref.r", "plant.y", Outcome::Completed); }
+  SUBCASE("two steps") { CheckKernelMatchesGeneric(Loop("narx", "", "{\"t_end\": 2, \"dt\": 1}"), "ref.r", "plant.y", Outcome::Completed); }
+  SUBCASE("a NaN at the first step") {
+    const Outcome o = CheckKernelMatchesGeneric(faulty("nan", "0"), "s.r", "f.y", Outcome::Diverged);
+    CHECK(o.t_reached == 0);
+  }
+  SUBCASE("a failure at the first step") { CheckKernelMatchesGeneric(faulty("error", "0"), "s.r", "f.y", Outcome::Failed); }
+  SUBCASE("a NaN at the last step") {
+    const Outcome o = CheckKernelMatchesGeneric(faulty("nan", "0.95"), "s.r", "f.y", Outcome::Diverged);
+    CHECK(o.t_reached == 1);
+  }
+  SUBCASE("a failure at the last step") {
+    const Outcome o = CheckKernelMatchesGeneric(faulty("error", "0.95"), "s.r", "f.y", Outcome::Failed);
+    CHECK(o.t_reached == 1);
+  }
+  SUBCASE("an advanced plant whose first output is NaN") {
+    const Outcome o = CheckKernelMatchesGeneric(Loop("test_lag", "\"a\": 0.8, \"nan_at\": 0", kEveryStep), "ref.r",
+                                                "plant.y", Outcome::Diverged);
+    CHECK(o.t_reached == 0);
+  }
+  SUBCASE("an advanced plant whose output turns NaN at the last step") {
+    const Outcome o = CheckKernelMatchesGeneric(Loop("test_lag", "\"a\": 0.8, \"nan_at\": 500", kEveryStep), "ref.r",
+                                                "plant.y", Outcome::Diverged);
+    CHECK(o.t_reached == 500);
+  }
+}
+
 TEST_CASE("loop kernel: refused for another graph, and where it does not apply") {
   Compiled a = Compile(Loop("narx", "", kEveryStep));
   Compiled b = Compile(Loop("narx", "", kEveryStep, ", \"f\": {\"type\": \"test_lag\", \"params\": {\"a\": 0.3}}",

@@ -39,6 +39,8 @@ inline bool AllFinite(const double* v, int n) {
   double sum;
   if (__builtin_expect(n <= 4, 1)) {
     sum = (v[0] + v[1]) + (v[2] + v[3]);
+  } else if (__builtin_expect(n <= 6, 1)) {
+    sum = ((v[0] + v[1]) + (v[2] + v[3])) + (v[4] + v[5]);
   } else if (__builtin_expect(n <= kSumWidth, 1)) {
     sum = ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
   } else {
@@ -638,7 +640,6 @@ Outcome GraphInstance::Loop(StepObserver* observer, InputProvider* external,
   Op* const adv_last = adv_first + adv_ops_.size();
   const RangeElement* const r_first = range_elements_.data();
   const RangeElement* const r_last = r_first + range_elements_.size();
-  Integrator* const integrator = integrator_.get();
   const auto restarts = [](const Op& o) { return o.restarts; };
   const bool any_restarts = std::any_of(upd_ops_.begin(), upd_ops_.end(), restarts) ||
                             std::any_of(adv_ops_.begin(), adv_ops_.end(), restarts) ||
@@ -651,113 +652,126 @@ Outcome GraphInstance::Loop(StepObserver* observer, InputProvider* external,
   long n = 0;
   if (kObserver == kFusedObserver) sae = *fused.sae, ise = *fused.ise, n = *fused.n;
 
-  const Op* failed = nullptr;
-  cicada_status failed_status = CICADA_OK;
-  Outcome result;
-  double t = t0;
-  // One major step; false when the run ends here (failed, diverged, integration failed).
-  auto step = [&](auto last_tag, long k) __attribute__((always_inline)) -> bool {
-    constexpr bool kLast = decltype(last_tag)::value;
-    t = t0 + k * dt;
-    // Did a held input change (a discrete block sampled, or the external table moved on)?
-    // Then the integrator restarts from here.
-    bool hit = external != nullptr || (kEvery && any_restarts) || adv_restarts;
-    if (__builtin_expect(external != nullptr, 0))
-      for (int i = 0; i < nblocks; ++i)
-        if (plan_.blocks[i].nu > 0) external->Inputs(k, t, i, inputs_.data() + u_offset_[i], plan_.blocks[i].nu);
-    // Output pass in feedthrough order; discrete outputs are held between hits.
-    for (Op* o = out_first; o != out_last; ++o) {
-      if (!kEvery) {
-        if (o->next_hit != k) continue;
-        o->next_hit += o->period;
-        hit |= o->restarts;
-      }
-      for (const Copy* c = o->copy_begin; c != o->copy_end; ++c) *c->dst = *c->src;
-      if (!kLast && o->step) {  // with this sample's update
-        const cicada_status st = o->step(o->s_handle, t, o->s_u, o->s_nu, o->s_y, o->s_ny);
-        if (__builtin_expect(st < 0, 0)) {
-          failed = o, failed_status = st;
-          return false;
+  // The rest twice: for a plain run (every block every step, no integrator, no external inputs)
+  // with that code compiled out, and for any other.
+  auto run = [&](auto plain_tag) -> Outcome {
+    constexpr bool kPlain = kEvery && decltype(plain_tag)::value;
+    Integrator* const integrator = kPlain ? nullptr : integrator_.get();
+    InputProvider* const ext = kPlain ? nullptr : external;
+    const Op* failed = nullptr;
+    cicada_status failed_status = CICADA_OK;
+    Outcome result;
+    double t = t0;
+    // The time of the next step: step k's is the one advance was given at step k - 1 (the same
+    // expression, t0 + k dt).
+    double t_next = t0 + 0L * dt;
+    // One major step; false when the run ends here (failed, diverged, integration failed).
+    auto step = [&](auto last_tag, long k) __attribute__((always_inline)) -> bool {
+      constexpr bool kLast = decltype(last_tag)::value;
+      t = t_next;
+      // Did a held input change (a discrete block sampled, or the external table moved on)?
+      // Then the integrator restarts from here.
+      bool hit = ext != nullptr || (kEvery && any_restarts) || adv_restarts;
+      if (__builtin_expect(ext != nullptr, 0))
+        for (int i = 0; i < nblocks; ++i)
+          if (plan_.blocks[i].nu > 0) ext->Inputs(k, t, i, inputs_.data() + u_offset_[i], plan_.blocks[i].nu);
+      // Output pass in feedthrough order; discrete outputs are held between hits.
+      for (Op* o = out_first; o != out_last; ++o) {
+        if (!kEvery) {
+          if (o->next_hit != k) continue;
+          o->next_hit += o->period;
+          hit |= o->restarts;
         }
-      } else {
-        const cicada_status st = o->output(o->handle, t, o->x, o->nx, o->u, o->nu, o->y, o->ny);
-        if (__builtin_expect(st < 0, 0)) {
-          failed = o, failed_status = st;
-          return false;
+        for (const Copy* c = o->copy_begin; c != o->copy_end; ++c) *c->dst = *c->src;
+        if (!kLast && o->step) {  // with this sample's update
+          const cicada_status st = o->step(o->s_handle, t, o->s_u, o->s_nu, o->s_y, o->s_ny);
+          if (__builtin_expect(st < 0, 0)) {
+            failed = o, failed_status = st;
+            return false;
+          }
+        } else {
+          const cicada_status st = o->output(o->handle, t, o->x, o->nx, o->u, o->nu, o->y, o->ny);
+          if (__builtin_expect(st < 0, 0)) {
+            failed = o, failed_status = st;
+            return false;
+          }
         }
       }
-    }
-    // Divergence. A sum of the signals that no finite safe range covers is finite when they all
-    // are (an overflow is rescanned); the range test also fails for NaN and infinities.
-    bool out_of_range = !AllFinite(sig, n_finite);
-    for (const RangeElement* e = r_first; e != r_last; ++e) out_of_range |= !((*e->v >= e->lo) & (*e->v <= e->hi));
-    if (__builtin_expect(out_of_range, 0)) {
-      result = CheckSignals(t);
-      if (result.reason != Outcome::Completed) return false;
-    }
-    if (kObserver == kFusedObserver) {
-      if (k != 0) {
-        const double e = *f_ref - *f_out;
-        sae += std::fabs(e);
-        ise += e * e;
-        ++n;
+      // Divergence. A sum of the signals that no finite safe range covers is finite when they all
+      // are (an overflow is rescanned); the range test also fails for NaN and infinities.
+      bool out_of_range = !AllFinite(sig, n_finite);
+      for (const RangeElement* e = r_first; e != r_last; ++e) out_of_range |= !((*e->v >= e->lo) & (*e->v <= e->hi));
+      if (__builtin_expect(out_of_range, 0)) {
+        result = CheckSignals(t);
+        if (result.reason != Outcome::Completed) return false;
       }
-    } else if (kObserver == kVirtualObserver) {
-      observer->OnStep(k, t, sig);
-    }
-    if (kLast) return true;
+      if (kObserver == kFusedObserver) {
+        if (k != 0) {
+          const double e = *f_ref - *f_out;
+          sae += std::fabs(e);
+          ise += e * e;
+          ++n;
+        }
+      } else if (kObserver == kVirtualObserver) {
+        observer->OnStep(k, t, sig);
+      }
+      if (kLast) return true;
 
-    // Discrete updates at sample hits, with this step's inputs.
-    for (Op* o = upd_first; o != upd_last; ++o) {
-      if (!kEvery) {
-        if (o->next_hit != k) continue;
-        o->next_hit += o->period;
-        hit |= o->restarts;
+      // Discrete updates at sample hits, with this step's inputs.
+      for (Op* o = upd_first; o != upd_last; ++o) {
+        if (!kEvery) {
+          if (o->next_hit != k) continue;
+          o->next_hit += o->period;
+          hit |= o->restarts;
+        }
+        for (const Copy* c = o->copy_begin; c != o->copy_end; ++c) *c->dst = *c->src;
+        const cicada_status st = o->update(o->s_handle, t, o->s_u, o->s_nu);
+        if (__builtin_expect(st < 0, 0)) {
+          failed = o, failed_status = st;
+          return false;
+        }
       }
-      for (const Copy* c = o->copy_begin; c != o->copy_end; ++c) *c->dst = *c->src;
-      const cicada_status st = o->update(o->s_handle, t, o->s_u, o->s_nu);
-      if (__builtin_expect(st < 0, 0)) {
-        failed = o, failed_status = st;
-        return false;
+      // Continuous states to t_{k+1}; a hit that changed their held inputs restarts the integrator.
+      if (integrator) {
+        result = Integrate(k, t, hit);
+        if (result.reason != Outcome::Completed) return false;
       }
-    }
-    // Continuous states to t_{k+1}; a hit that changed their held inputs restarts the integrator.
-    if (integrator) {
-      result = Integrate(k, t, hit);
-      if (result.reason != Outcome::Completed) return false;
-    }
-    // Last, nothing reads this step's signals any more: update + the output at t_{k+1}.
-    for (Op* o = adv_first; o != adv_last; ++o) {
-      for (const Copy* c = o->copy_begin; c != o->copy_end; ++c) *c->dst = *c->src;
-      const cicada_status st = o->advance(o->s_handle, t, o->s_u, o->s_nu, t0 + (k + 1) * dt, o->s_y, o->s_ny);
-      if (__builtin_expect(st < 0, 0)) {
-        failed = o, failed_status = st;
-        return false;
+      // Last, nothing reads this step's signals any more: update + the output at t_{k+1}.
+      t_next = t0 + (k + 1) * dt;
+      for (Op* o = adv_first; o != adv_last; ++o) {
+        for (const Copy* c = o->copy_begin; c != o->copy_end; ++c) *c->dst = *c->src;
+        const cicada_status st = o->advance(o->s_handle, t, o->s_u, o->s_nu, t_next, o->s_y, o->s_ny);
+        if (__builtin_expect(st < 0, 0)) {
+          failed = o, failed_status = st;
+          return false;
+        }
       }
+      return true;
+    };
+    // In chunks sized by elapsed time, so that a long simulation stops within milliseconds of a
+    // signal at no cost per step (StopPoll; the inner loop is the plain loop over k).
+    bool ok = true;
+    stop_poll_.Start(steps);
+    for (long k = 0; k < steps && ok;) {
+      const long end = std::min(steps, k + stop_poll_.chunk());
+      for (; k < end && ok; ++k) ok = step(std::false_type{}, k);
+      if (ok && k < steps) stop_poll_.Check();
     }
-    return true;
+    if (ok) step(std::true_type{}, steps);
+
+    if (kObserver == kFusedObserver) *fused.sae = sae, *fused.ise = ise, *fused.n = n;
+    if (failed) {
+      const Live& l = live_[failed->block];
+      return Fail(failed_status == CICADA_DISCARD ? Outcome::Diverged : Outcome::Failed, t, failed->block,
+                  LastError(l));
+    }
+    if (result.reason != Outcome::Completed) return result;
+    Outcome done;
+    done.t_reached = t0 + steps * dt;
+    return done;
   };
-  // In chunks sized by elapsed time, so that a long simulation stops within milliseconds of a
-  // signal at no cost per step (StopPoll; the inner loop is the plain loop over k).
-  bool ok = true;
-  stop_poll_.Start(steps);
-  for (long k = 0; k < steps && ok;) {
-    const long end = std::min(steps, k + stop_poll_.chunk());
-    for (; k < end && ok; ++k) ok = step(std::false_type{}, k);
-    if (ok && k < steps) stop_poll_.Check();
-  }
-  if (ok) step(std::true_type{}, steps);
-
-  if (kObserver == kFusedObserver) *fused.sae = sae, *fused.ise = ise, *fused.n = n;
-  if (failed) {
-    const Live& l = live_[failed->block];
-    return Fail(failed_status == CICADA_DISCARD ? Outcome::Diverged : Outcome::Failed, t, failed->block,
-                LastError(l));
-  }
-  if (result.reason != Outcome::Completed) return result;
-  Outcome done;
-  done.t_reached = t0 + steps * dt;
-  return done;
+  if (kEvery && !external && !integrator_) return run(std::true_type{});
+  return run(std::false_type{});
 }
 
 }  // namespace cicada::runtime

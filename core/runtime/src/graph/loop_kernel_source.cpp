@@ -138,9 +138,14 @@ LoopKernelSpec GraphInstance::GenerateKernel(const StepObserver::ScalarTracking*
     }
     return "h" + std::to_string(h);
   };
+  // One local per C-table entry, loaded once (the step is written out three times).
+  std::vector<std::pair<std::string, void*>> function_of;
   auto function = [&](const char* type, void* f) {
+    for (size_t i = 0; i < function_of.size(); ++i)
+      if (function_of[i].first == type && function_of[i].second == f) return "f" + std::to_string(i);
     const int i = static_cast<int>(fs.size());
     fs.push_back(f);
+    function_of.emplace_back(type, f);
     decl << "  const " << type << " f" << i << " = reinterpret_cast<" << type << ">(a->functions[" << i << "]);\n";
     return "f" + std::to_string(i);
   };
@@ -152,8 +157,9 @@ LoopKernelSpec GraphInstance::GenerateKernel(const StepObserver::ScalarTracking*
     return std::string(t) + ", " + ptr(o.x) + ", " + std::to_string(o.nx) + ", " + ptr(o.u) + ", " + std::to_string(o.nu) +
            ", " + ptr(o.y) + ", " + std::to_string(o.ny);
   };
-  auto copies = [&](const Op& o) {
-    for (const Copy* c = o.copy_begin; c != o.copy_end; ++c) body << "    " << elem(c->dst) << " = " << elem(c->src) << ";\n";
+  auto copies = [&](const Op& o, const char* indent) {
+    for (const Copy* c = o.copy_begin; c != o.copy_end; ++c)
+      body << indent << elem(c->dst) << " = " << elem(c->src) << ";\n";
   };
   auto comment = [&](const Op& o, const char* indent, const char* what) {
     const PlannedBlock& b = plan_.blocks[o.block];
@@ -165,69 +171,83 @@ LoopKernelSpec GraphInstance::GenerateKernel(const StepObserver::ScalarTracking*
     comment(o, "  ", "output at t0");
     body << "  " << call(o, function("OutputFn", reinterpret_cast<void*>(o.output)), output_args(o, "t0")) << "\n";
   }
-  body << "  for (k = 0;; ++k) {\n";
-  body << "    const double t = t0 + k * dt;\n";
-  body << "    const bool last = k == steps;\n";
-  for (const Op& o : out_ops_) {
-    if (o.step) {
-      comment(o, "    ", "output and update in one call (step), the output alone at the last step");
-      copies(o);
-      const std::string fstep = function("StepFn", reinterpret_cast<void*>(o.step));
-      const std::string fout = function("OutputFn", reinterpret_cast<void*>(o.output));
-      body << "    if (!last) { "
-           << call(o, fstep, "t, " + ptr(o.s_u) + ", " + std::to_string(o.s_nu) + ", " + ptr(o.s_y) + ", " + std::to_string(o.s_ny))
-           << " }\n";
-      body << "    else " << call(o, fout, output_args(o, "t")) << "\n";
-    } else {
-      comment(o, "    ", "output");
-      copies(o);
-      body << "    " << call(o, function("OutputFn", reinterpret_cast<void*>(o.output)), output_args(o, "t")) << "\n";
+  // Step k of Loop, written for where it sits: the first step (k = 0) counts no tracking sums,
+  // the last (k = steps) calls output instead of step and nothing after the sums, and the time
+  // of step k + 1 is the one advance was given at step k (the same expression, t0 + (k + 1) dt).
+  enum Where { kFirst, kMiddle, kLast };
+  auto step = [&](Where where, const char* in) {
+    const std::string i1 = in, i2 = i1 + "  ";
+    body << i1 << "{\n" << i2 << "const double t = tn;\n";
+    for (const Op& o : out_ops_) {
+      if (o.step && where != kLast) {
+        comment(o, i2.c_str(), "output and update in one call (step)");
+        copies(o, i2.c_str());
+        const std::string f = function("StepFn", reinterpret_cast<void*>(o.step));
+        body << i2 << call(o, f, "t, " + ptr(o.s_u) + ", " + std::to_string(o.s_nu) + ", " + ptr(o.s_y) + ", " + std::to_string(o.s_ny))
+             << "\n";
+      } else {
+        comment(o, i2.c_str(), o.step ? "the output alone, at the last step" : "output");
+        copies(o, i2.c_str());
+        body << i2 << call(o, function("OutputFn", reinterpret_cast<void*>(o.output)), output_args(o, "t")) << "\n";
+      }
     }
-  }
-  body << "    // Divergence: the signals no finite safe range covers must sum to a finite value; the\n"
-          "    // others must be in their ranges (which NaN and infinities are not).\n";
-  body << "    bool bad = false;\n";
-  if (n_finite_ > 0 && n_finite_ <= 32) {
-    body << "    { const double v = " << SumTree(0, n_finite_) << "; bad = !(v - v == 0.0); }\n";
-  } else if (n_finite_ > 32) {
-    body << "    { double v = 0; for (int i = 0; i < " << n_finite_ << "; ++i) v += s[i]; bad = !(v - v == 0.0); }\n";
-  }
-  for (const RangeElement& e : range_elements_)
-    body << "    bad |= !((" << elem(e.v) << " >= " << Literal(e.lo) << ") & (" << elem(e.v) << " <= " << Literal(e.hi)
-         << "));\n";
-  body << "    if (__builtin_expect(bad, 0)) {\n"
-          "      a->sae = sae, a->ise = ise, a->n = n;\n"
-          "      if (a->check(a->host, k, t)) { a->k = k; return 1; }\n"
-          "    }\n";
+    body << i2 << "// Divergence: the signals no finite safe range covers must sum to a finite value; the\n"
+         << i2 << "// others must be in their ranges (which NaN and infinities are not).\n";
+    body << i2 << "bool bad = false;\n";
+    if (n_finite_ > 0 && n_finite_ <= 32) {
+      body << i2 << "{ const double v = " << SumTree(0, n_finite_) << "; bad = !(v - v == 0.0); }\n";
+    } else if (n_finite_ > 32) {
+      body << i2 << "{ double v = 0; for (int i = 0; i < " << n_finite_ << "; ++i) v += s[i]; bad = !(v - v == 0.0); }\n";
+    }
+    for (const RangeElement& e : range_elements_)
+      body << i2 << "bad |= !((" << elem(e.v) << " >= " << Literal(e.lo) << ") & (" << elem(e.v) << " <= " << Literal(e.hi)
+           << "));\n";
+    body << i2 << "if (__builtin_expect(bad, 0)) {\n"
+         << i2 << "  a->sae = sae, a->ise = ise, a->n = n;\n"
+         << i2 << "  if (a->check(a->host, k, t)) { a->k = k; return 1; }\n"
+         << i2 << "}\n";
+    if (fused && where != kFirst) {
+      body << i2 << (where == kLast ? "if (kSums && k != 0) {\n" : "if (kSums) {\n")
+           << i2 << "  const double e = s[" << fused->ref << "] - s[" << fused->out << "];\n"
+           << i2 << "  sae += std::fabs(e);\n"
+           << i2 << "  ise += e * e;\n"
+           << i2 << "  ++n;\n"
+           << i2 << "}\n";
+    }
+    if (where != kLast) {
+      for (const Op& o : upd_ops_) {
+        comment(o, i2.c_str(), "update");
+        copies(o, i2.c_str());
+        body << i2
+             << call(o, function("UpdateFn", reinterpret_cast<void*>(o.update)), "t, " + ptr(o.s_u) + ", " + std::to_string(o.s_nu))
+             << "\n";
+      }
+      body << i2 << "tn = t0 + (k + 1) * dt;\n";
+      for (const Op& o : adv_ops_) {
+        comment(o, i2.c_str(), "update, then the output at the next step (advance)");
+        copies(o, i2.c_str());
+        body << i2
+             << call(o, function("AdvanceFn", reinterpret_cast<void*>(o.advance)),
+                     "t, " + ptr(o.s_u) + ", " + std::to_string(o.s_nu) + ", tn, " + ptr(o.s_y) + ", " + std::to_string(o.s_ny))
+             << "\n";
+      }
+    }
+    body << i1 << "}\n";
+  };
   if (fused) {
     spec.ref = fused->ref;
     spec.out = fused->out;
-    body << "    if (kSums && k != 0) {\n"
-            "      const double e = s[" << fused->ref << "] - s[" << fused->out << "];\n"
-            "      sae += std::fabs(e);\n"
-            "      ise += e * e;\n"
-            "      ++n;\n"
-            "    }\n";
   }
-  body << "    if (last) break;\n";
-  for (const Op& o : upd_ops_) {
-    comment(o, "    ", "update");
-    copies(o);
-    body << "    "
-         << call(o, function("UpdateFn", reinterpret_cast<void*>(o.update)), "t, " + ptr(o.s_u) + ", " + std::to_string(o.s_nu))
-         << "\n";
-  }
-  for (const Op& o : adv_ops_) {
-    comment(o, "    ", "update, then the output at the next step (advance)");
-    copies(o);
-    body << "    "
-         << call(o, function("AdvanceFn", reinterpret_cast<void*>(o.advance)),
-                 "t, " + ptr(o.s_u) + ", " + std::to_string(o.s_nu) + ", t0 + (k + 1) * dt, " + ptr(o.s_y) + ", " +
-                     std::to_string(o.s_ny))
-         << "\n";
-  }
-  body << "  }\n"
-          "  a->sae = sae, a->ise = ise, a->n = n, a->k = k;\n"
+  body << "  k = 0;\n"
+          "  tn = t0 + k * dt;  // the time of step k\n"
+          "  if (steps > 0) {\n";
+  step(kFirst, "    ");
+  body << "    for (k = 1; k < steps; ++k)\n";
+  step(kMiddle, "    ");
+  body << "  }\n";
+  body << "  // The last step, k = steps.\n";
+  step(kLast, "  ");
+  body << "  a->sae = sae, a->ise = ise, a->n = n, a->k = k;\n"
           "  return 0;\n"
           "failed:\n"
           "  a->sae = sae, a->ise = ise, a->n = n, a->k = k, a->block = blk, a->status = st;\n"
@@ -246,6 +266,7 @@ LoopKernelSpec GraphInstance::GenerateKernel(const StepObserver::ScalarTracking*
          "  double sae = a->sae, ise = a->ise;\n"
          "  long n = a->n;\n"
          "  long k = -1;\n"
+         "  double tn = t0;\n"
          "  int32_t st = 0, blk = -1;\n"
          "  (void)s, (void)in, (void)x, (void)steps;\n";
   src << body.str();
