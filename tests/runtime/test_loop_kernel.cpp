@@ -166,6 +166,17 @@ TEST_CASE("loop kernel: the first and the last step, and runs of one and two ste
     const Outcome o = CheckKernelMatchesGeneric(faulty("error", "0.95"), "s.r", "f.y", Outcome::Failed);
     CHECK(o.t_reached == 1);
   }
+  // Six signals no safe range covers (the sine's four, then p.a and p.b): a NaN in the sixth must
+  // be seen by the finiteness sum, which the generic loop takes six wide here.
+  SUBCASE("a NaN in the sixth signal without a safe range") {
+    const Outcome o = CheckKernelMatchesGeneric(
+        "{\"components\": {\"a\": {\"type\": \"sine\", \"params\": {\"period\": 40}},"
+        " \"p\": {\"type\": \"test_nan_plant\", \"params\": {\"fault\": \"output\", \"port\": \"b\", \"at\": 0.5}}},"
+        " \"connections\": [\"a.r -> p.u\"], \"simulation\": {\"t_end\": 1, \"dt\": 0.1}}",
+        "a.r", "p.a", Outcome::Diverged);
+    CHECK(o.component == "p");
+    CHECK_MESSAGE(o.message.find("non-finite output p.b = nan") != std::string::npos, o.message);
+  }
   SUBCASE("an advanced plant whose first output is NaN") {
     const Outcome o = CheckKernelMatchesGeneric(Loop("test_lag", "\"a\": 0.8, \"nan_at\": 0", kEveryStep), "ref.r",
                                                 "plant.y", Outcome::Diverged);

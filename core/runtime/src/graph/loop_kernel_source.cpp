@@ -172,12 +172,11 @@ LoopKernelSpec GraphInstance::GenerateKernel(const StepObserver::ScalarTracking*
     body << "  " << call(o, function("OutputFn", reinterpret_cast<void*>(o.output)), output_args(o, "t0")) << "\n";
   }
   // Step k of Loop, written for where it sits: the first step (k = 0) counts no tracking sums,
-  // the last (k = steps) calls output instead of step and nothing after the sums, and the time
-  // of step k + 1 is the one advance was given at step k (the same expression, t0 + (k + 1) dt).
+  // the last (k = steps) calls output instead of step and nothing after the sums.
   enum Where { kFirst, kMiddle, kLast };
   auto step = [&](Where where, const char* in) {
     const std::string i1 = in, i2 = i1 + "  ";
-    body << i1 << "{\n" << i2 << "const double t = tn;\n";
+    body << i1 << "{\n" << i2 << "const double t = t0 + k * dt;\n";
     for (const Op& o : out_ops_) {
       if (o.step && where != kLast) {
         comment(o, i2.c_str(), "output and update in one call (step)");
@@ -222,13 +221,12 @@ LoopKernelSpec GraphInstance::GenerateKernel(const StepObserver::ScalarTracking*
              << call(o, function("UpdateFn", reinterpret_cast<void*>(o.update)), "t, " + ptr(o.s_u) + ", " + std::to_string(o.s_nu))
              << "\n";
       }
-      body << i2 << "tn = t0 + (k + 1) * dt;\n";
       for (const Op& o : adv_ops_) {
         comment(o, i2.c_str(), "update, then the output at the next step (advance)");
         copies(o, i2.c_str());
         body << i2
              << call(o, function("AdvanceFn", reinterpret_cast<void*>(o.advance)),
-                     "t, " + ptr(o.s_u) + ", " + std::to_string(o.s_nu) + ", tn, " + ptr(o.s_y) + ", " + std::to_string(o.s_ny))
+                     "t, " + ptr(o.s_u) + ", " + std::to_string(o.s_nu) + ", t0 + (k + 1) * dt, " + ptr(o.s_y) + ", " + std::to_string(o.s_ny))
              << "\n";
       }
     }
@@ -239,7 +237,6 @@ LoopKernelSpec GraphInstance::GenerateKernel(const StepObserver::ScalarTracking*
     spec.out = fused->out;
   }
   body << "  k = 0;\n"
-          "  tn = t0 + k * dt;  // the time of step k\n"
           "  if (steps > 0) {\n";
   step(kFirst, "    ");
   body << "    for (k = 1; k < steps; ++k)\n";
@@ -266,7 +263,6 @@ LoopKernelSpec GraphInstance::GenerateKernel(const StepObserver::ScalarTracking*
          "  double sae = a->sae, ise = a->ise;\n"
          "  long n = a->n;\n"
          "  long k = -1;\n"
-         "  double tn = t0;\n"
          "  int32_t st = 0, blk = -1;\n"
          "  (void)s, (void)in, (void)x, (void)steps;\n";
   src << body.str();
