@@ -24,7 +24,7 @@ const FaultCase kFaults[] = {
     {"cicada_test_bad_descriptor_6.so", "component 'broken': output 'y' is declared twice"},
     {"cicada_test_bad_descriptor_7.so", "component 'broken': parameter 'k': default 5 is outside [0, 1]"},
     {"cicada_test_bad_descriptor_8.so", "component 'broken': parameter 'k': min 2 is above max 1"},
-    {"cicada_test_bad_descriptor_9.so", "the plugin chose 1.6, newer than the host's 1.5"},
+    {"cicada_test_bad_descriptor_9.so", "the plugin chose 1.7, newer than the host's 1.6"},
     {"cicada_test_bad_descriptor_10.so", "component 'broken': describe() returned NULL"},
     {"cicada_test_bad_descriptor_11.so", "component 'broken': its descriptor is not valid"},
     {"cicada_test_bad_descriptor_12.so", "component 'broken': an entry the host calls (describe, create"},

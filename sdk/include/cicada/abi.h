@@ -11,6 +11,9 @@
  *   1.5  cicada_block_api.configured_descriptor appended: a descriptor decided by configure, for
  *        blocks whose static descriptor says "shape": "configured" (FMUs). A 1.4 plugin still
  *        loads: its blocks keep their static descriptors.
+ *   1.6  events: cicada_block_api.event_sizes, event_indicators, event, time_event and
+ *        completed_step appended (state, time and step events, FMI model exchange's). A 1.5
+ *        plugin still loads: its blocks have no events.
  *
  * Rules every table and struct here follows (the headers are the spec):
  *   - Plain C99; nothing of C++ crosses. Fixed-width integers and double only.
@@ -32,7 +35,7 @@ extern "C" {
 
 /* [abi-version] */
 #define CICADA_ABI_MAJOR 1
-#define CICADA_ABI_MINOR 5
+#define CICADA_ABI_MINOR 6
 #define CICADA_ABI_VERSION ((uint32_t)((CICADA_ABI_MAJOR << 16) | CICADA_ABI_MINOR))
 #define CICADA_ABI_MAJOR_OF(v) ((uint32_t)(v) >> 16)
 #define CICADA_ABI_MINOR_OF(v) ((uint32_t)(v) & 0xFFFFu)

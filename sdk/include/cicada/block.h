@@ -11,6 +11,9 @@
  *        all optional; see cicada/model.h.
  *   1.5  appended `configured_descriptor` (a descriptor decided by configure, for components
  *        whose shape comes from a file such as an FMU), optional.
+ *   1.6  appended events (FMI model exchange's state, time and step events): `event_sizes`,
+ *        `event_indicators`, `event`, `time_event`, `completed_step`, all optional; a table
+ *        without them (1.5 and older) has no events.
  *
  * A block has input ports, output ports, an optional continuous state (integrated by the host),
  * optional discrete state (kept inside the instance) and parameters. Its JSON descriptor (see
@@ -45,6 +48,9 @@ extern "C" {
 #endif
 
 typedef struct cicada_block_s* cicada_block;
+
+/* The kinds of an event (ABI 1.6), or-ed in `event`'s kind argument. */
+enum { CICADA_EVENT_STATE = 1, CICADA_EVENT_TIME = 2, CICADA_EVENT_STEP = 4 };
 
 /* [block-api] */
 typedef struct cicada_block_api {
@@ -178,6 +184,42 @@ typedef struct cicada_block_api {
    * configure must accept both the static parameters alone and the full set, and the same static
    * parameters must always give the same shape. */
   const char* (*configured_descriptor)(cicada_block b);
+
+  /* ---- 1.6: optional; check struct_size before use, may be NULL ---- */
+
+  /* Events of continuous blocks, as in FMI model exchange. The host's integrator finds them and
+   * calls `event` there; between events the state is smooth. A block without these has none, and
+   * costs the host nothing.
+   *
+   * CONFIGURED or RUNNING: what this instance uses, as its configuration decided (an FMU's
+   * numberOfEventIndicators), fixed from then on: *n_indicators event indicators (0: no state
+   * events) and *uses, an or of CICADA_EVENT_TIME (it may ask for time events through time_event)
+   * and CICADA_EVENT_STEP (it wants completed_step after every integrator step). All zero, or the
+   * entry NULL: no events, and the host treats the block as a 1.5 one. */
+  cicada_status (*event_sizes)(cicada_block b, int32_t* n_indicators, int32_t* uses);
+  /* RUNNING. z = the nz event indicators at (t, x, u). A state event is where one changes sign:
+   * from > 0 to <= 0, or from < 0 to >= 0. Must not change the instance's state (the host calls
+   * it many times per step, inside the integrator's root finding). */
+  cicada_status (*event_indicators)(cicada_block b, double t, const double* x, int32_t nx, const double* u,
+                                    int32_t nu, double* z, int32_t nz);
+  /* RUNNING, at an event at t with state x and inputs u (the held ones: the event does not make the
+   * other blocks step). `kind` is an or of CICADA_EVENT_STATE (then roots[i] is +1 where indicator
+   * i rose through 0, -1 where it fell, 0 elsewhere; nz entries), CICADA_EVENT_TIME (t is the time
+   * the block asked for through time_event) and CICADA_EVENT_STEP (the block asked for one from
+   * completed_step). The block updates its discrete state; it may overwrite x with a
+   * reinitialised state, and then sets *states_changed = 1 (the host restarts its integrator
+   * from there), else 0. Every block that has events is called at every event of the graph
+   * (roots all 0 for those not its own), as FMI calls every FMU of a system. */
+  cicada_status (*event)(cicada_block b, double t, double* x, int32_t nx, const double* u, int32_t nu,
+                         int32_t kind, const int32_t* roots, int32_t nz, int32_t* states_changed);
+  /* RUNNING: the time of the block's next time event, as init or the last event decided it, into
+   * *t_next; +INFINITY for none. The host asks after init and after every event. */
+  cicada_status (*time_event)(cicada_block b, double* t_next);
+  /* RUNNING, when event_sizes said CICADA_EVENT_STEP: after every step the integrator completed (CVODE's and
+   * ARKODE's internal steps, RK4's substeps), with the state and inputs there. *enter_event = 1
+   * asks for a step event at t (FMI's completedIntegratorStep). */
+  cicada_status (*completed_step)(cicada_block b, double t, const double* x, int32_t nx, const double* u,
+                                  int32_t nu, int32_t* enter_event);
 } cicada_block_api;
 /* [block-api] */
 

@@ -15,6 +15,7 @@
 //   };
 #pragma once
 
+#include <cmath>
 #include <new>
 #include <type_traits>
 #include <vector>
@@ -58,6 +59,28 @@ class Block : public Component {
   // Return false (the default) for none: the host then uses a dense Jacobian.
   virtual bool DoJacobianPattern(std::vector<int32_t>& col_ptr, std::vector<int32_t>& rows) const {
     (void)col_ptr; (void)rows;
+    return false;
+  }
+
+  // Optional, continuous blocks with events (ABI 1.6, block.h): declare these in the class itself
+  // (not virtual, like DoStep); a class that declares none of them has no events. The number of
+  // event indicators (fixed after configure); the indicators z at (t, x, u), without changing the
+  // object (a state event is a sign change of one); at an event (kind: CICADA_EVENT_STATE / TIME /
+  // STEP or-ed; roots[i] = +1 / -1 where indicator i rose / fell through 0) update the discrete
+  // state, and return true after overwriting x with a reinitialised state; the next time event
+  // (+infinity: none), asked after DoInit and after every DoEvent; after each completed integrator
+  // step, true to ask for a step event there.
+  int DoEventIndicatorCount() const { return 0; }
+  void DoEventIndicators(double t, const double* x, const double* u, double* z) const {
+    (void)t; (void)x; (void)u; (void)z;
+  }
+  bool DoEvent(double t, double* x, const double* u, int kind, const int32_t* roots) {
+    (void)t; (void)x; (void)u; (void)kind; (void)roots;
+    return false;
+  }
+  double DoTimeEvent() const { return HUGE_VAL; }
+  bool DoCompletedStep(double t, const double* x, const double* u) {
+    (void)t; (void)x; (void)u;
     return false;
   }
 
@@ -149,6 +172,12 @@ struct BlockTable {
   // Does the class define its own DoStep? (If not, the name finds Block's.)
   static constexpr bool kOwnStep =
       !std::is_same_v<decltype(&T::DoStep), void (Block::*)(double, const double*, double*)>;
+  // Events (ABI 1.6): does the class declare its own indicators, time events or completed-step hook?
+  static constexpr bool kOwnEvents =
+      !std::is_same_v<decltype(&T::DoEventIndicatorCount), int (Block::*)() const> ||
+      !std::is_same_v<decltype(&T::DoTimeEvent), double (Block::*)() const>;
+  static constexpr bool kOwnCompletedStep =
+      !std::is_same_v<decltype(&T::DoCompletedStep), bool (Block::*)(double, const double*, const double*)>;
   // Model services (ABI 1.4): which of Model's hooks the class declares itself.
   static constexpr bool kIsModel = std::is_base_of_v<Model, T>;
   template <class U, bool = std::is_base_of_v<Model, U>>
@@ -409,6 +438,52 @@ struct BlockTable {
     });
   }
 
+  static cicada_status EventSizes(cicada_block b, int32_t* n_indicators, int32_t* uses) {
+    Inst* in = Get(b);
+    if (!in || !n_indicators || !uses) return CICADA_ERROR;
+    *n_indicators = *uses = 0;
+    if (in->state != State::Configured && in->state != State::Running) return in->CallOrder("event_sizes");
+    return in->Guard([&] {
+      *n_indicators = static_cast<int32_t>(in->obj.T::DoEventIndicatorCount());
+      *uses = (kOwnEvents ? CICADA_EVENT_TIME : 0) | (kOwnCompletedStep ? CICADA_EVENT_STEP : 0);
+    });
+  }
+
+  static cicada_status EventIndicators(cicada_block b, double t, const double* x, int32_t nx, const double* u,
+                                       int32_t nu, double* z, int32_t nz) {
+    Inst* in = Get(b);
+    if (!in || in->state != State::Running) return in ? in->CallOrder("event_indicators") : CICADA_ERROR;
+    if (nx != in->nx || nu != in->nu || nz != in->obj.T::DoEventIndicatorCount()) return LengthError(in, "event_indicators");
+    return in->Guard([&] { in->obj.T::DoEventIndicators(t, x, u, z); });
+  }
+
+  static cicada_status Event(cicada_block b, double t, double* x, int32_t nx, const double* u, int32_t nu,
+                             int32_t kind, const int32_t* roots, int32_t nz, int32_t* states_changed) {
+    Inst* in = Get(b);
+    if (!in || !states_changed) return CICADA_ERROR;
+    if (in->state != State::Running) return in->CallOrder("event");
+    if (nx != in->nx || nu != in->nu || nz != in->obj.T::DoEventIndicatorCount()) return LengthError(in, "event");
+    *states_changed = 0;
+    return in->Guard([&] { *states_changed = in->obj.T::DoEvent(t, x, u, kind, roots) ? 1 : 0; });
+  }
+
+  static cicada_status TimeEvent(cicada_block b, double* t_next) {
+    Inst* in = Get(b);
+    if (!in || !t_next) return CICADA_ERROR;
+    if (in->state != State::Running) return in->CallOrder("time_event");
+    return in->Guard([&] { *t_next = in->obj.T::DoTimeEvent(); });
+  }
+
+  static cicada_status CompletedStep(cicada_block b, double t, const double* x, int32_t nx, const double* u,
+                                     int32_t nu, int32_t* enter_event) {
+    Inst* in = Get(b);
+    if (!in || !enter_event) return CICADA_ERROR;
+    if (in->state != State::Running) return in->CallOrder("completed_step");
+    if (nx != in->nx || nu != in->nu) return LengthError(in, "completed_step");
+    *enter_event = 0;
+    return in->Guard([&] { *enter_event = in->obj.T::DoCompletedStep(t, x, u) ? 1 : 0; });
+  }
+
   static cicada_status LengthError(Inst* in, const char* call) {
     return in->Fail(CICADA_ERROR, std::string(call) + ": buffer lengths differ from the configured sizes (nx=" +
                                       std::to_string(in->nx) + ", nu=" + std::to_string(in->nu) +
@@ -425,7 +500,9 @@ struct BlockTable {
         kOwnJacobian ? &Jacobian : nullptr, kOwnLearn ? &Learn : nullptr,
         kService ? &ModelSize : nullptr,
         spec().model_slots().empty() ? nullptr : &BindModels,
-        nullptr};  // configured_descriptor: an SDK class's shape is its static descriptor
+        nullptr,  // configured_descriptor: an SDK class's shape is its static descriptor
+        kOwnEvents || kOwnCompletedStep ? &EventSizes : nullptr, kOwnEvents ? &EventIndicators : nullptr,
+        kOwnEvents || kOwnCompletedStep ? &Event : nullptr, &TimeEvent, &CompletedStep};
     return &api;
   }
 };
