@@ -9,6 +9,7 @@
 #include "cicada/runtime/interrupt.hpp"
 #include "cicada/runtime/message_text.hpp"
 #include "simulation/jacobian_pattern.hpp"
+#include "graph/live_block.hpp"
 #include "graph/model_service.hpp"
 
 namespace cicada::runtime {
@@ -50,12 +51,6 @@ inline bool AllFinite(const double* v, int n) {
 }
 }  // namespace
 
-struct GraphInstance::Live {
-  const cicada_block_api* api = nullptr;
-  cicada_block handle = nullptr;
-  const PlannedBlock* plan = nullptr;
-  std::vector<std::unique_ptr<ModelService>> models;  // this instance's own, one per model slot
-};
 
 GraphInstance::GraphInstance(const Plan& plan) : plan_(plan) {
   live_.resize(plan.blocks.size());
@@ -75,6 +70,7 @@ GraphInstance::GraphInstance(const Plan& plan) : plan_(plan) {
     o.max_step = plan.max_step;
     o.max_order = plan.max_order;
     ChooseLinearSolver(o);
+    CollectEvents(o);
     integrator_ = MakeIntegrator(plan.integrator, plan.n_states, &GraphInstance::RhsThunk, this, o, plan.dt);
   }
 }

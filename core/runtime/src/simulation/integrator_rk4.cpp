@@ -1,58 +1,53 @@
 // Classical fixed-step Runge–Kutta 4: no allocation, no error control; the fast path for smooth
 // non-stiff plants when the major step (or max_step) resolves the dynamics.
+#include <algorithm>
 #include <cmath>
-#include <vector>
 
 #include "simulation/integrators.hpp"
+#include "simulation/rk4_integrator.hpp"
 
 namespace cicada::runtime {
 
-class Rk4Integrator : public Integrator {
- public:
-  Rk4Integrator(int n, RhsFn rhs, void* ctx, const IntegratorOptions& o, double major_step)
-      : n_(n), rhs_(rhs), ctx_(ctx), k1_(n), k2_(n), k3_(n), k4_(n), tmp_(n), x_(n) {
-    substeps_ = o.max_step > 0 ? std::max(1L, (long)std::ceil(major_step / o.max_step - 1e-12)) : 1;
-  }
-  void Start(double t0, const double* x0) override {
-    t_ = t0;
-    for (int i = 0; i < n_; ++i) x_[i] = x0[i];
-  }
-  int Advance(double t1, double* x) override {
-    const double h = (t1 - t_) / substeps_;
-    for (long s = 0; s < substeps_; ++s) {
-      const double t = t_ + s * h;
-      if (Eval(t, x_.data(), k1_.data())) return -1;
-      for (int i = 0; i < n_; ++i) tmp_[i] = x_[i] + 0.5 * h * k1_[i];
-      if (Eval(t + 0.5 * h, tmp_.data(), k2_.data())) return -1;
-      for (int i = 0; i < n_; ++i) tmp_[i] = x_[i] + 0.5 * h * k2_[i];
-      if (Eval(t + 0.5 * h, tmp_.data(), k3_.data())) return -1;
-      for (int i = 0; i < n_; ++i) tmp_[i] = x_[i] + h * k3_[i];
-      if (Eval(t + h, tmp_.data(), k4_.data())) return -1;
-      for (int i = 0; i < n_; ++i) x_[i] += h / 6.0 * (k1_[i] + 2 * k2_[i] + 2 * k3_[i] + k4_[i]);
-    }
-    t_ = t1;
-    for (int i = 0; i < n_; ++i) x[i] = x_[i];
-    return 0;
-  }
-  const std::string& message() const override { return message_; }
+Rk4Integrator::Rk4Integrator(int n, RhsFn rhs, void* ctx, const IntegratorOptions& o, double major_step)
+    : n_(n), rhs_(rhs), ctx_(ctx), k1_(n), k2_(n), k3_(n), k4_(n), tmp_(n), x_(n) {
+  substeps_ = o.max_step > 0 ? std::max(1L, (long)std::ceil(major_step / o.max_step - 1e-12)) : 1;
+}
 
- private:
-  int Eval(double t, const double* x, double* xdot) {
-    int r = rhs_(ctx_, t, x, xdot);
-    if (r != 0) message_ = r > 0 ? "the model rejected the state (fixed-step RK4 cannot retry smaller)"
-                                 : "the right-hand side failed";
-    return r;
-  }
-  int n_;
-  RhsFn rhs_;
-  void* ctx_;
-  long substeps_ = 1;
-  double t_ = 0;
-  std::vector<double> k1_, k2_, k3_, k4_, tmp_, x_;
-  std::string message_;
-};
+void Rk4Integrator::Start(double t0, const double* x0) {
+  t_ = t0;
+  for (int i = 0; i < n_; ++i) x_[i] = x0[i];
+}
+
+int Rk4Integrator::Step(double t, double h, const double* x0, double* x1) {
+  if (Eval(t, x0, k1_.data())) return -1;
+  for (int i = 0; i < n_; ++i) tmp_[i] = x0[i] + 0.5 * h * k1_[i];
+  if (Eval(t + 0.5 * h, tmp_.data(), k2_.data())) return -1;
+  for (int i = 0; i < n_; ++i) tmp_[i] = x0[i] + 0.5 * h * k2_[i];
+  if (Eval(t + 0.5 * h, tmp_.data(), k3_.data())) return -1;
+  for (int i = 0; i < n_; ++i) tmp_[i] = x0[i] + h * k3_[i];
+  if (Eval(t + h, tmp_.data(), k4_.data())) return -1;
+  for (int i = 0; i < n_; ++i) x1[i] = x0[i] + h / 6.0 * (k1_[i] + 2 * k2_[i] + 2 * k3_[i] + k4_[i]);
+  return 0;
+}
+
+int Rk4Integrator::Advance(double t1, double* x) {
+  const double h = (t1 - t_) / substeps_;
+  for (long s = 0; s < substeps_; ++s)
+    if (Step(t_ + s * h, h, x_.data(), x_.data())) return -1;
+  t_ = t1;
+  for (int i = 0; i < n_; ++i) x[i] = x_[i];
+  return 0;
+}
+
+int Rk4Integrator::Eval(double t, const double* x, double* xdot) {
+  int r = rhs_(ctx_, t, x, xdot);
+  if (r != 0) message_ = r > 0 ? "the model rejected the state (fixed-step RK4 cannot retry smaller)"
+                               : "the right-hand side failed";
+  return r;
+}
 
 std::unique_ptr<Integrator> MakeRk4(int n, RhsFn rhs, void* ctx, const IntegratorOptions& o, double major_step) {
+  if (o.events) return MakeRk4WithEvents(n, rhs, ctx, o, major_step);
   return std::make_unique<Rk4Integrator>(n, rhs, ctx, o, major_step);
 }
 

@@ -15,6 +15,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include "cicada/block.h"
 #include "simulation/integrators.hpp"
 #include "simulation/sundials_fast_ops.hpp"
 
@@ -26,11 +27,18 @@ struct Rhs {
   RhsFn fn;
   void* ctx;
   void* owner;  // the integrator: CVODE's one user pointer is the Rhs, the Jacobian needs more
+  const EventHooks* events;  // null without events
 };
 
 int SundialsRhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* r = static_cast<Rhs*>(user);
   return r->fn(r->ctx, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+}
+
+// The graph's event indicators as SUNDIALS's root functions (ABI 1.6).
+int SundialsRoots(realtype t, N_Vector y, realtype* g, void* user) {
+  auto* r = static_cast<Rhs*>(user);
+  return r->events->indicators(r->events->ctx, t, N_VGetArrayPointer(y), g);
 }
 
 // SUNDIALS prints errors by default; keep the message for the outcome instead.
@@ -41,7 +49,8 @@ void KeepMessage(int, const char* module, const char* function, char* msg, void*
 
 class SundialsBase : public Integrator {
  public:
-  SundialsBase(int n, RhsFn rhs, void* ctx, const IntegratorOptions& o) : n_(n), rhs_{rhs, ctx, this}, o_(o) {
+  SundialsBase(int n, RhsFn rhs, void* ctx, const IntegratorOptions& o)
+      : n_(n), rhs_{rhs, ctx, this, o.events}, o_(o) {
     SUNContext_Create(nullptr, &sunctx_);
     y_ = N_VNew_Serial(n, sunctx_);
     UseFastVectorOps(y_);  // the vectors CVODE and ARKODE clone from it too
@@ -53,6 +62,49 @@ class SundialsBase : public Integrator {
   const std::string& message() const override { return message_; }
 
  protected:
+  // What one solver call towards a stop time ended with.
+  enum Reached { kFailed = -1, kStep, kStop, kRoot };
+  virtual Reached SolveTo(double stop, bool one_step, double* tret) = 0;
+  virtual void RootInfo(int* roots) = 0;
+  virtual void ReInitAt(double t, const double* x) = 0;  // the state changed at an event
+
+  // After (re)initialisation: the first time event, the root buffers.
+  void StartEvents() {
+    roots_.assign(rhs_.events->n_indicators, 0);
+    event_x_.assign(n_, 0.0);
+    event_failed_ = rhs_.events->next_time(rhs_.events->ctx, &next_time_) < 0;
+  }
+
+  // Advance with events (ABI 1.6): integrate to the earlier of t1 and the next time event, with
+  // the indicators as root functions (one internal step at a time when a block wants
+  // completed_step); at a root, a time event or a step event call the graph's handler and, if it
+  // changed the state, re-initialise there. An event at t1 itself is handled before returning.
+  int AdvanceWithEvents(double t1, double* x) {
+    const EventHooks& ev = *rhs_.events;
+    if (event_failed_) return -1;
+    for (double t = -HUGE_VAL; t < t1;) {
+      const double stop = std::min(t1, next_time_);
+      const Reached r = SolveTo(stop, ev.step_hooks, &t);
+      if (r == kFailed) return -1;
+      int kind = 0;
+      std::fill(roots_.begin(), roots_.end(), 0);
+      if (r == kRoot) RootInfo(roots_.data()), kind |= CICADA_EVENT_STATE;
+      if (r == kStop && stop == next_time_) kind |= CICADA_EVENT_TIME;
+      double* y = N_VGetArrayPointer(y_);
+      bool enter = false;
+      if (ev.step_hooks && r != kRoot && ev.completed_step(ev.ctx, t, y, &enter) < 0) return -1;
+      if (enter) kind |= CICADA_EVENT_STEP;
+      if (kind == 0) continue;
+      std::copy(y, y + n_, event_x_.begin());
+      bool changed = false;
+      if (ev.event(ev.ctx, t, event_x_.data(), kind, roots_.data(), &changed) < 0) return -1;
+      if (changed) ReInitAt(t, event_x_.data());
+      if (ev.next_time(ev.ctx, &next_time_) < 0) return -1;
+    }
+    std::memcpy(x, N_VGetArrayPointer(y_), sizeof(double) * n_);
+    return 0;
+  }
+
   int n_;
   Rhs rhs_;
   IntegratorOptions o_;
@@ -60,6 +112,10 @@ class SundialsBase : public Integrator {
   N_Vector y_ = nullptr;
   std::string message_;
   bool started_ = false;
+  std::vector<int> roots_;       // the last root return's directions, per indicator
+  std::vector<double> event_x_;  // the state an event handler may reinitialise
+  double next_time_ = HUGE_VAL;  // the graph's next time event
+  bool event_failed_ = false;    // next_time failed at Start: the next Advance reports it
 };
 
 class CvodeIntegrator : public SundialsBase {
@@ -95,10 +151,12 @@ class CvodeIntegrator : public SundialsBase {
       CVodeSetErrHandlerFn(mem_, KeepMessage, &message_);
       if (o_.max_step > 0) CVodeSetMaxStep(mem_, o_.max_step);
       if (o_.max_order > 0) CVodeSetMaxOrd(mem_, o_.max_order);
+      if (o_.events && o_.events->n_indicators > 0) CVodeRootInit(mem_, o_.events->n_indicators, SundialsRoots);
       started_ = true;
     } else {
       CVodeReInit(mem_, t0, y_);
     }
+    if (o_.events) StartEvents();
   }
   void Restart(double t0, const double* x0) override {
     carried_ = statistics();  // CVodeReInit zeroes CVODE's counters; the run's go on
@@ -129,6 +187,7 @@ class CvodeIntegrator : public SundialsBase {
     return s;
   }
   int Advance(double t1, double* x) override {
+    if (rhs_.events) return AdvanceWithEvents(t1, x);
     realtype tret = 0;
     CVodeSetStopTime(mem_, t1);
     int flag = CVode(mem_, t1, y_, &tret, CV_NORMAL);
@@ -138,6 +197,25 @@ class CvodeIntegrator : public SundialsBase {
     }
     std::memcpy(x, N_VGetArrayPointer(y_), sizeof(double) * n_);
     return 0;
+  }
+
+ protected:
+  Reached SolveTo(double stop, bool one_step, double* tret) override {
+    CVodeSetStopTime(mem_, stop);
+    const int flag = CVode(mem_, stop, y_, tret, one_step ? CV_ONE_STEP : CV_NORMAL);
+    if (flag < 0) {
+      if (message_.empty()) message_ = std::string("CVODE failed: ") + CVodeGetReturnFlagName(flag);
+      return kFailed;
+    }
+    if (flag == CV_ROOT_RETURN) return kRoot;
+    return *tret >= stop ? kStop : kStep;
+  }
+  void RootInfo(int* roots) override { CVodeGetRootInfo(mem_, roots); }
+  void ReInitAt(double t, const double* x) override {
+    carried_ = statistics();  // as Restart: the run's counters go on
+    std::memcpy(N_VGetArrayPointer(y_), x, sizeof(double) * n_);
+    CVodeReInit(mem_, t, y_);
+    carried_run_ = true;
   }
 
  private:
@@ -226,12 +304,15 @@ class ArkodeIntegrator : public SundialsBase {
       ERKStepSetMaxNumSteps(mem_, o_.max_internal_steps);
       ERKStepSetErrHandlerFn(mem_, KeepMessage, &message_);
       if (o_.max_step > 0) ERKStepSetMaxStep(mem_, o_.max_step);
+      if (o_.events && o_.events->n_indicators > 0) ERKStepRootInit(mem_, o_.events->n_indicators, SundialsRoots);
       started_ = true;
     } else {
       ERKStepReInit(mem_, SundialsRhs, t0, y_);
     }
+    if (o_.events) StartEvents();
   }
   int Advance(double t1, double* x) override {
+    if (rhs_.events) return AdvanceWithEvents(t1, x);
     realtype tret = 0;
     ERKStepSetStopTime(mem_, t1);
     int flag = ERKStepEvolve(mem_, t1, y_, &tret, ARK_NORMAL);
@@ -241,6 +322,24 @@ class ArkodeIntegrator : public SundialsBase {
     }
     std::memcpy(x, N_VGetArrayPointer(y_), sizeof(double) * n_);
     return 0;
+  }
+
+ protected:
+  Reached SolveTo(double stop, bool one_step, double* tret) override {
+    ERKStepSetStopTime(mem_, stop);
+    const int flag = ERKStepEvolve(mem_, stop, y_, tret, one_step ? ARK_ONE_STEP : ARK_NORMAL);
+    if (flag < 0) {
+      if (message_.empty()) message_ = std::string("ARKODE failed: ") + ERKStepGetReturnFlagName(flag);
+      return kFailed;
+    }
+    if (flag == ARK_ROOT_RETURN) return kRoot;
+    return *tret >= stop ? kStop : kStep;
+  }
+  void RootInfo(int* roots) override { ERKStepGetRootInfo(mem_, roots); }
+  // ERKStepReInit re-runs root finding's start from t, as CVodeReInit does.
+  void ReInitAt(double t, const double* x) override {
+    std::memcpy(N_VGetArrayPointer(y_), x, sizeof(double) * n_);
+    ERKStepReInit(mem_, SundialsRhs, t, y_);
   }
 
  private:

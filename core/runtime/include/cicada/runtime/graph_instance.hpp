@@ -107,6 +107,17 @@ class GraphInstance {
   int StateOwner(int state) const;                        // the block whose state it is, or -1
   std::string StateName(int state) const;                 // "state 2 of 3" (of its block)
   Outcome Integrate(long k, double t, bool restart);
+  // Events (ABI 1.6, graph_events.cpp): the blocks that have them, as the integrator's EventHooks
+  // (o.events stays null, and nothing changes, when none has).
+  friend struct GraphEvents;
+  void CollectEvents(IntegratorOptions& o);
+  struct EventBlock {
+    int block, nz, z_offset;  // its indicators at z[z_offset .. z_offset + nz)
+    bool step_hook;           // it wants completed_step
+    bool time_events;         // it may ask for time events
+  };
+  std::vector<EventBlock> event_blocks_;
+  EventHooks event_hooks_;
   // The major-step loop, one instantiation per observer kind (none, fused, virtual).
   template <int kObserver, bool kEvery>
   Outcome Loop(StepObserver* observer, InputProvider* external, const StepObserver::ScalarTracking& fused);

@@ -12,6 +12,24 @@ namespace cicada::runtime {
 // Right-hand side: 0 = ok, > 0 = recoverable (step rejected, retry smaller), < 0 = fatal.
 using RhsFn = int (*)(void* ctx, double t, const double* x, double* xdot);
 
+// The events of the graph's blocks (ABI 1.6) as an integrator sees them: one vector of indicators
+// over the whole state, one event handler, the earliest time event. Each hook returns 0, or < 0
+// for a failure (the integrator stops; the graph keeps what failed).
+struct EventHooks {
+  void* ctx = nullptr;
+  int n_indicators = 0;       // root functions
+  bool step_hooks = false;    // some block wants completed_step after every integrator step
+  // z = the indicators at (t, x).
+  int (*indicators)(void* ctx, double t, const double* x, double* z) = nullptr;
+  // An event at t (kind: CICADA_EVENT_* bits; roots: +1 / -1 / 0 per indicator). x may be
+  // overwritten with a reinitialised state; then *changed = true.
+  int (*event)(void* ctx, double t, double* x, int kind, const int* roots, bool* changed) = nullptr;
+  // The earliest time event of any block, +inf for none (asked after Start and after every event).
+  int (*next_time)(void* ctx, double* t) = nullptr;
+  // After a completed integrator step: *enter = true asks for a step event at t.
+  int (*completed_step)(void* ctx, double t, const double* x, bool* enter) = nullptr;
+};
+
 struct IntegratorOptions {
   double rtol = 1e-6, atol = 1e-8;
   double max_step = 0;  // 0 = no limit (adaptive) / one RK4 step per major step
@@ -20,6 +38,8 @@ struct IntegratorOptions {
   // CVODE only: with a pattern (compressed columns of d(xdot)/dx over the whole state), a sparse
   // LU (KLU) with a Jacobian by coloured difference quotients; without one, dense LU.
   std::vector<int> jacobian_col_ptr, jacobian_rows;
+  // Null: no block has events, and the integrators run exactly as without them.
+  const EventHooks* events = nullptr;
 };
 
 // Counters of the last run (since the last Start, over its restarts), as CVODE reports them; zero
