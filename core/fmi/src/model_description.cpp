@@ -60,6 +60,10 @@ std::optional<InterfaceInfo> read_interface(const pugi::xml_node& root, const ch
   info.can_be_instantiated_only_once_per_process = flag(n, "canBeInstantiatedOnlyOncePerProcess");
   info.can_handle_variable_step_size = flag(n, "canHandleVariableCommunicationStepSize");
   info.needs_execution_tool = flag(n, "needsExecutionTool");
+  // FMI 2 says who does not need it (default: needed), FMI 3 who does (default: not needed).
+  info.needs_completed_integrator_step = c.version == FmiVersion::fmi2
+                                             ? !flag(n, "completedIntegratorStepNotNeeded")
+                                             : flag(n, "needsCompletedIntegratorStep");
   return info;
 }
 

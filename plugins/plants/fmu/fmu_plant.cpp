@@ -118,18 +118,13 @@ cicada_status FmuPlant::finish_model_exchange_init(double* x0) {
   cf::EventUpdate event;
   cicada_status s = me_->update_discrete_states(event);
   if (s < 0) return fail(s);
-  if (event.next_event_time) {
-    broken_ = true;
-    error_ = fmu_->name() + " schedules a time event at t = " + number_text(*event.next_event_time) +
-             "; model exchange with time events is not supported yet: use \"interface\": \"co_simulation\"";
-    return CICADA_ERROR;
-  }
   if (event.terminate_requested) {
     broken_ = true;
     error_ = fmu_->name() + " asked to terminate during its initialisation (fmi2NewDiscreteStates / "
              "fmi3UpdateDiscreteStates)";
     return CICADA_ERROR;
   }
+  next_time_ = event.next_event_time ? *event.next_event_time : HUGE_VAL;
   if ((s = me_->enter_continuous_time_mode()) < 0) return fail(s);
   if ((s = me_->get_continuous_states(x0)) < 0) return fail(s);
   return CICADA_OK;
@@ -212,6 +207,63 @@ cicada_status FmuPlant::update(double t, const double* u) {
   if (stop) {
     broken_ = true;
     error_ = fmu_->name() + " asked to terminate the simulation at t = " + number_text(cs_->time());
+    return CICADA_ERROR;
+  }
+  return CICADA_OK;
+}
+
+cicada_status FmuPlant::indicators(double t, const double* x, const double* u, double* z) {
+  cicada_status s = send_time_and_states(t, x);
+  if (s == CICADA_OK) s = send_inputs(u, false);
+  if (s != CICADA_OK) return s;
+  s = me_->get_event_indicators(z);
+  return s == CICADA_OK ? s : fail(s);
+}
+
+// An event of the graph at t (its own state event, its time event, a step event it asked for, or
+// another block's): event mode, the event iteration (fmi2NewDiscreteStates /
+// fmi3UpdateDiscreteStates until no new iteration is needed), back to continuous time, and the
+// reinitialised state when valuesOfContinuousStatesChanged.
+cicada_status FmuPlant::event(double t, double* x, const double* u, bool* states_changed) {
+  *states_changed = false;
+  cicada_status s = send_time_and_states(t, x);
+  if (s == CICADA_OK) s = send_inputs(u, false);
+  if (s != CICADA_OK) return s;
+  if ((s = me_->enter_event_mode()) < 0) return fail(s);
+  cf::EventUpdate update;
+  if ((s = me_->update_discrete_states(update)) < 0) return fail(s);
+  return finish_event(update, t, x, states_changed);
+}
+
+cicada_status FmuPlant::finish_event(const cf::EventUpdate& update, double t, double* x, bool* states_changed) {
+  if (update.terminate_requested) {
+    broken_ = true;
+    error_ = fmu_->name() + " asked to terminate the simulation at an event at t = " + number_text(t);
+    return CICADA_ERROR;
+  }
+  next_time_ = update.next_event_time ? *update.next_event_time : HUGE_VAL;
+  cicada_status s = me_->enter_continuous_time_mode();
+  if (s < 0) return fail(s);
+  if (update.states_changed && shape_.states) {
+    if ((s = me_->get_continuous_states(x)) < 0) return fail(s);
+    std::copy(x, x + shape_.states, sent_x_.begin());  // the FMU holds them
+    x_known_ = true;
+    *states_changed = true;
+  }
+  return CICADA_OK;
+}
+
+cicada_status FmuPlant::completed_step(double t, const double* x, const double* u, bool* enter_event) {
+  *enter_event = false;
+  cicada_status s = send_time_and_states(t, x);
+  if (s == CICADA_OK) s = send_inputs(u, false);
+  if (s != CICADA_OK) return s;
+  bool terminate = false;
+  if ((s = me_->completed_integrator_step(*enter_event, terminate)) < 0) return fail(s);
+  if (terminate) {
+    broken_ = true;
+    error_ = fmu_->name() + " asked to terminate the simulation at t = " + number_text(t) +
+             " (completedIntegratorStep)";
     return CICADA_ERROR;
   }
   return CICADA_OK;

@@ -6,6 +6,7 @@
 // table's to catch.
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -37,11 +38,20 @@ class FmuPlant {
   cicada_status derivatives(double t, const double* x, const double* u, double* xdot);
   cicada_status update(double t, const double* u);
 
+  // Events (ABI 1.6), model exchange: indicators, the event iteration, completedIntegratorStep.
+  int event_indicators() const { return static_cast<int>(shape_.event_indicators); }
+  bool needs_completed_step() const { return shape_.needs_completed_step; }
+  cicada_status indicators(double t, const double* x, const double* u, double* z);
+  cicada_status event(double t, double* x, const double* u, bool* states_changed);
+  double next_time_event() const { return next_time_; }
+  cicada_status completed_step(double t, const double* x, const double* u, bool* enter_event);
+
   const std::string& error() const { return error_; }
 
  private:
   cicada_status start(double t0);  // a new evaluation: reset or instantiate, parameters, initialisation
   cicada_status finish_model_exchange_init(double* x0);
+  cicada_status finish_event(const cf::EventUpdate& update, double t, double* x, bool* states_changed);
   cicada_status send_inputs(const double* u, bool feedthrough_only);
   cicada_status send_time_and_states(double t, const double* x);
   cicada_status fail(cicada_status s);  // keeps the instance's last_error()
@@ -60,6 +70,7 @@ class FmuPlant {
   std::vector<bool> u_known_;
   double sent_t_ = 0.0;
   bool t_known_ = false, x_known_ = false;
+  double next_time_ = HUGE_VAL;  // model exchange: the FMU's next time event (nextEventTime)
   bool broken_ = false;  // the last evaluation ended in Error or Fatal: instantiate anew
   std::vector<std::uint32_t> output_vrs_;  // every output a float64: one get_float64 call
   bool outputs_float64_ = false;

@@ -15,12 +15,8 @@ bool is_tunable(const cf::Variable& v) { return v.type != cf::VariableType::bool
 
 namespace {
 
-// auto: model exchange when the FMU has it, unless it has event indicators (not supported in
-// model exchange yet) and co-simulation to fall back on.
-bool auto_picks_model_exchange(const cf::Fmu& fmu) {
-  if (!fmu.has(cf::Interface::model_exchange)) return false;
-  return fmu.description().number_of_event_indicators == 0 || !fmu.has(cf::Interface::co_simulation);
-}
+// auto: model exchange when the FMU has it (events included, ABI 1.6).
+bool auto_picks_model_exchange(const cf::Fmu& fmu) { return fmu.has(cf::Interface::model_exchange); }
 
 cf::Interface choose_interface(const cf::Fmu& fmu, const std::string& wanted) {
   if (wanted == "model_exchange" || (wanted == "auto" && auto_picks_model_exchange(fmu))) {
@@ -35,18 +31,12 @@ cf::Interface choose_interface(const cf::Fmu& fmu, const std::string& wanted) {
   return cf::Interface::co_simulation;
 }
 
-void refuse_unsupported(const cf::Fmu& fmu, const FmuShape& s) {
+void refuse_unsupported(const cf::Fmu& fmu) {
   const cf::ModelDescription& md = fmu.description();
   for (const cf::Variable& v : md.variables)
     if (v.type == cf::VariableType::clock)
       throw std::invalid_argument(fmu.name() + " declares the clock '" + v.name +
                                   "'; FMI 3 clocks and scheduled execution are not supported");
-  if (s.interface == cf::Interface::model_exchange && md.number_of_event_indicators > 0) {
-    const std::size_t n = md.number_of_event_indicators;
-    throw std::invalid_argument(fmu.name() + " has " + std::to_string(n) + " event indicator" + (n == 1 ? "" : "s") +
-                                "; model exchange with events is not supported yet: use \"interface\": "
-                                "\"co_simulation\"");
-  }
 }
 
 double step_of(const cf::Fmu& fmu, const FmuSettings& settings) {
@@ -84,8 +74,12 @@ FmuShape shape_of(const cf::Fmu& fmu, const FmuSettings& settings) {
   const cf::ModelDescription& md = fmu.description();
   FmuShape s;
   s.interface = choose_interface(fmu, settings.interface);
-  refuse_unsupported(fmu, s);
-  if (s.interface == cf::Interface::model_exchange) s.states = md.number_of_continuous_states;
+  refuse_unsupported(fmu);
+  if (s.interface == cf::Interface::model_exchange) {
+    s.states = md.number_of_continuous_states;
+    s.event_indicators = md.number_of_event_indicators;
+    s.needs_completed_step = fmu.info(s.interface).needs_completed_integrator_step;
+  }
   else s.step = step_of(fmu, settings);
   s.once_per_process = fmu.info(s.interface).can_be_instantiated_only_once_per_process;
   const auto& statics = static_parameter_names();

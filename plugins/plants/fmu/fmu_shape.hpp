@@ -21,6 +21,8 @@ struct FmuShape {
   cf::Interface interface = cf::Interface::co_simulation;
   double step = 0.0;        // co-simulation communication step
   std::size_t states = 0;   // model exchange: the FMU's continuous states
+  std::size_t event_indicators = 0;      // model exchange: its numberOfEventIndicators
+  bool needs_completed_step = false;     // model exchange: call completedIntegratorStep
   bool once_per_process = false;
   std::vector<std::size_t> inputs, outputs, parameters;  // indices into the description's variables
   std::vector<std::vector<std::size_t>> output_reads;    // per output: positions in `inputs` it reads directly
@@ -28,8 +30,7 @@ struct FmuShape {
   std::map<std::string, std::string> unavailable;        // String, Binary, Clock inputs and outputs
 };
 
-// Throws std::invalid_argument naming the FMU: a missing interface, model exchange with events,
-// clocks, no step for co-simulation, an FMU parameter named like a static one.
+// Throws std::invalid_argument naming the FMU: a missing interface, clocks, no step for co-simulation, an FMU parameter named like a static one.
 FmuShape shape_of(const cf::Fmu& fmu, const FmuSettings& settings);
 
 // The configured descriptor (block.h 1.5), in describe()'s JSON form.

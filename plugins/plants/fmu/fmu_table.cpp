@@ -154,6 +154,68 @@ const char* configured_descriptor(cicada_block b) {
   return h->plant.descriptor().c_str();
 }
 
+// Events (ABI 1.6), model exchange only: a co-simulation FMU handles its own.
+cicada_status event_sizes(cicada_block b, int32_t* n_indicators, int32_t* uses) {
+  Handle* h = of(b);
+  if (!h || !n_indicators || !uses) return CICADA_ERROR;
+  *n_indicators = *uses = 0;
+  if (h->state != State::configured && h->state != State::running) return call_order(h, "event_sizes");
+  if (!h->plant.model_exchange()) return CICADA_OK;
+  *n_indicators = h->plant.event_indicators();
+  *uses = CICADA_EVENT_TIME | (h->plant.needs_completed_step() ? CICADA_EVENT_STEP : 0);
+  return CICADA_OK;
+}
+
+// A running model-exchange call's checks: state, lengths (nz < 0: not checked).
+cicada_status running_me(Handle* h, const char* call, int32_t nx, int32_t nu, int32_t nz) {
+  if (!h) return CICADA_ERROR;
+  if (h->state != State::running) return call_order(h, call);
+  if (!h->plant.model_exchange()) return h->error = std::string(call) + ": a co-simulation fmu has no events", CICADA_ERROR;
+  if (nx != h->plant.states() || nu != h->plant.inputs() || (nz >= 0 && nz != h->plant.event_indicators()))
+    return lengths(h, call);
+  return CICADA_OK;
+}
+
+cicada_status event_indicators(cicada_block b, double t, const double* x, int32_t nx, const double* u, int32_t nu,
+                               double* z, int32_t nz) {
+  Handle* h = of(b);
+  const cicada_status c = running_me(h, "event_indicators", nx, nu, nz);
+  if (c != CICADA_OK) return c;
+  return settle(h, guarded(h, [&] { return h->plant.indicators(t, x, u, z); }));
+}
+
+cicada_status event(cicada_block b, double t, double* x, int32_t nx, const double* u, int32_t nu, int32_t,
+                    const int32_t*, int32_t nz, int32_t* states_changed) {
+  Handle* h = of(b);
+  const cicada_status c = running_me(h, "event", nx, nu, nz);
+  if (c != CICADA_OK) return c;
+  if (!states_changed) return h->error = "event: null states_changed", CICADA_ERROR;
+  bool changed = false;
+  const cicada_status s = settle(h, guarded(h, [&] { return h->plant.event(t, x, u, &changed); }));
+  *states_changed = changed ? 1 : 0;
+  return s;
+}
+
+cicada_status time_event(cicada_block b, double* t_next) {
+  Handle* h = of(b);
+  if (!h || !t_next) return CICADA_ERROR;
+  if (h->state != State::running) return call_order(h, "time_event");
+  *t_next = h->plant.next_time_event();
+  return CICADA_OK;
+}
+
+cicada_status completed_step(cicada_block b, double t, const double* x, int32_t nx, const double* u, int32_t nu,
+                             int32_t* enter_event) {
+  Handle* h = of(b);
+  const cicada_status c = running_me(h, "completed_step", nx, nu, -1);
+  if (c != CICADA_OK) return c;
+  if (!enter_event) return h->error = "completed_step: null enter_event", CICADA_ERROR;
+  bool enter = false;
+  const cicada_status s = settle(h, guarded(h, [&] { return h->plant.completed_step(t, x, u, &enter); }));
+  *enter_event = enter ? 1 : 0;
+  return s;
+}
+
 const cicada_block_api kApi = {
     sizeof(cicada_block_api), CICADA_ABI_VERSION, "fmu", CICADA_KIND_PLANT, 0,
     &describe, &create, &destroy, &last_error, &configure, &set_parameters, &init,
@@ -161,7 +223,8 @@ const cicada_block_api kApi = {
     nullptr /* step */, nullptr /* tunable_groups: the descriptor's */, nullptr /* advance */,
     nullptr /* jacobian_pattern: dense */,
     nullptr, nullptr, nullptr, nullptr, nullptr /* model services */, nullptr /* bind_models */,
-    &configured_descriptor};
+    &configured_descriptor,
+    &event_sizes, &event_indicators, &event, &time_event, &completed_step};
 
 }  // namespace
 

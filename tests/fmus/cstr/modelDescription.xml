@@ -5,7 +5,7 @@
   description="exothermic CSTR, thesis eqs. 179-180, Table 19 (cicada's test FMU)"
   generationTool="cicada tests/fmus" guid="{c1cada00-c57a-4f0e-8d2b-000000000002}"
   numberOfEventIndicators="0">
-  <ModelExchange modelIdentifier="cstr"/>
+  <ModelExchange modelIdentifier="cstr" completedIntegratorStepNotNeeded="true"/>
   <CoSimulation modelIdentifier="cstr" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
     <Unit name="J/(g K)"/>

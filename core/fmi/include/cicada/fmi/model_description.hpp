@@ -41,6 +41,7 @@ struct InterfaceInfo {
   bool can_be_instantiated_only_once_per_process = false;
   bool can_handle_variable_step_size = false;  // co-simulation only
   bool needs_execution_tool = false;
+  bool needs_completed_integrator_step = false;  // model exchange: call completed_integrator_step
 };
 
 // One output of <ModelStructure> (FMI 2 <Outputs><Unknown index dependencies>, FMI 3 <Output
