@@ -86,20 +86,31 @@ TEST_CASE("Feedthrough (FMI 2 and 3): every numeric type is a port, String and B
   }
 }
 
-TEST_CASE("refused at configure, by name: a bad interface, no step, model exchange with events, unknown parameters") {
+TEST_CASE("refused at configure, by name: a bad interface, no step, unknown parameters, and the events reported") {
   Block b(fmu_api());
   CHECK(b.configure({{"file", test_fmu("cstr")}, {"interface", "sideways"}}) == CICADA_ERROR);
   CHECK(b.error() == "parameter 'interface' = \"sideways\" is not one of auto, model_exchange, co_simulation");
   CHECK(b.configure({{"interface", "auto"}}) == CICADA_ERROR);
   CHECK(contains(b.error(), "parameter 'file' is required"));
-  {  // auto picks co-simulation for an FMU with events and both interfaces
+  {  // auto picks model exchange for an FMU with events (ABI 1.6), which reports them per instance
     Block a(fmu_api());
     REQUIRE(a.configure({{"file", test_fmu("first_order")}}) == CICADA_OK);
-    CHECK(a.descriptor()["fmu"]["interface"] == "co_simulation");
+    CHECK(a.descriptor()["fmu"]["interface"] == "model_exchange");
+    int32_t nz = -1, uses = -1;
+    REQUIRE(a.api->event_sizes(a.b, &nz, &uses) == CICADA_OK);
+    CHECK(nz == 1);
+    CHECK(uses == (CICADA_EVENT_TIME | CICADA_EVENT_STEP));  // FMI 2 without completedIntegratorStepNotNeeded
+    Block c(fmu_api());
+    REQUIRE(c.configure({{"file", test_fmu("cstr")}}) == CICADA_OK);
+    REQUIRE(c.api->event_sizes(c.b, &nz, &uses) == CICADA_OK);
+    CHECK(nz == 0);
+    CHECK(uses == CICADA_EVENT_TIME);  // it says completedIntegratorStepNotNeeded
+    REQUIRE(c.configure({{"file", test_fmu("cstr")}, {"interface", "co_simulation"}}) == CICADA_ERROR);  // call order
+    Block cs(fmu_api());
+    REQUIRE(cs.configure({{"file", test_fmu("first_order")}, {"interface", "co_simulation"}}) == CICADA_OK);
+    REQUIRE(cs.api->event_sizes(cs.b, &nz, &uses) == CICADA_OK);
+    CHECK((nz == 0 && uses == 0));  // co-simulation handles its events itself
   }
-  CHECK(b.configure({{"file", test_fmu("first_order")}, {"interface", "model_exchange"}}) == CICADA_ERROR);
-  CHECK(b.error() == "first_order.fmu has 1 event indicator; model exchange with events is not supported yet: use "
-                     "\"interface\": \"co_simulation\"");
   CHECK(b.configure({{"file", test_fmu("cstr")}, {"Fj", 2.0}}) == CICADA_ERROR);
   CHECK(b.error() == "unknown parameter 'Fj': cstr.fmu has no numeric fixed or tunable parameter of that name");
   CHECK(b.configure({{"file", test_fmu("cstr")}, {"F", "fast"}}) == CICADA_ERROR);

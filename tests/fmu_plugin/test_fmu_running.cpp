@@ -191,3 +191,37 @@ TEST_CASE("co-simulation output sends the inputs an output reads directly first 
     CHECK(y[out] == -3.0);
   }
 }
+
+TEST_CASE("model exchange events through the table: indicators, the event iteration's reinit, no time event") {
+  // first_order resets x to x0 in fmi2NewDiscreteStates when x <= x_low; its indicator is x - x_low.
+  Block b(fmu_api());
+  b.configure_ok({{"file", test_fmu("first_order")}, {"interface", "model_exchange"}, {"x_low", 0.5}, {"x0", 1.0}});
+  std::vector<double> x, u(static_cast<std::size_t>(b.nu), 0.0);
+  REQUIRE(b.init(0.0, x) == CICADA_OK);
+  REQUIRE(x.size() == 1);
+  CHECK(x[0] == 1.0);
+  double t_next = 0;
+  REQUIRE(b.api->time_event(b.b, &t_next) == CICADA_OK);
+  CHECK(std::isinf(t_next));
+  double z = 0;
+  x[0] = 0.6;
+  REQUIRE(b.api->event_indicators(b.b, 0.1, x.data(), 1, u.data(), b.nu, &z, 1) == CICADA_OK);
+  CHECK(z == doctest::Approx(0.1));
+  int32_t changed = -1, enter = -1;
+  const int32_t fell = -1, none = 0;
+  REQUIRE(b.api->event(b.b, 0.1, x.data(), 1, u.data(), b.nu, CICADA_EVENT_STEP, &none, 1, &changed) == CICADA_OK);
+  CHECK(changed == 0);  // above x_low: nothing to reset
+  CHECK(x[0] == 0.6);
+  x[0] = 0.5 - 1e-12;
+  REQUIRE(b.api->event_indicators(b.b, 0.2, x.data(), 1, u.data(), b.nu, &z, 1) == CICADA_OK);
+  CHECK(z < 0);
+  REQUIRE(b.api->event(b.b, 0.2, x.data(), 1, u.data(), b.nu, CICADA_EVENT_STATE, &fell, 1, &changed) == CICADA_OK);
+  CHECK(changed == 1);
+  CHECK(x[0] == 1.0);  // reinitialised, read back from the FMU
+  std::vector<double> dx;
+  REQUIRE(b.derivatives(0.2, x, u, dx) == CICADA_OK);
+  CHECK(dx[0] == doctest::Approx(-1.0));  // -k x + u at the reinitialised state
+  REQUIRE(b.api->completed_step(b.b, 0.25, x.data(), 1, u.data(), b.nu, &enter) == CICADA_OK);
+  CHECK(enter == 0);
+  CHECK(b.api->event_indicators(b.b, 0.3, x.data(), 1, u.data(), b.nu, &z, 2) == CICADA_ERROR);  // nz is 1
+}

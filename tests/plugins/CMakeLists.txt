@@ -12,6 +12,8 @@ cicada_add_plugin(test_predictor SOURCES predictor/predictor.cpp OUTPUT_DIRECTOR
 # A plant whose ports, states and parameters come from the .shape file it opens (ABI 1.5,
 # configured_descriptor), written against the raw table. In shaped/, loaded by the tests that use it.
 cicada_add_plugin(test_shaped SOURCES shaped/shaped.cpp OUTPUT_DIRECTORY ${test_plugin_dir}/shaped NO_INSTALL)
+# A bouncing ball with a state event, a reinitialised state and a time event (ABI 1.6, events).
+cicada_add_plugin(test_bouncer SOURCES bouncer/bouncer.cpp OUTPUT_DIRECTORY ${test_plugin_dir} NO_INSTALL)
 # The refused ones go to refused/, so that loading the test folder itself succeeds.
 # A plain C99 plugin that claims a future major ABI version.
 cicada_add_plugin(test_bad_abi SOURCES bad_abi/bad_abi.c OUTPUT_DIRECTORY ${test_plugin_dir}/refused NO_INSTALL)
@@ -33,4 +35,4 @@ foreach(fault RANGE 1 15)
   target_compile_definitions(cicada_plugin_test_bad_descriptor_${fault} PRIVATE BAD_DESCRIPTOR=${fault})
   list(APPEND broken_plugins cicada_plugin_test_bad_descriptor_${fault})
 endforeach()
-add_custom_target(cicada_test_plugins DEPENDS cicada_plugin_test_crash ${broken_plugins} cicada_plugin_test_probe cicada_plugin_test_predictor cicada_plugin_test_lag cicada_plugin_test_chain cicada_plugin_test_shaped cicada_plugin_test_bad_abi cicada_test_no_entry)
+add_custom_target(cicada_test_plugins DEPENDS cicada_plugin_test_crash ${broken_plugins} cicada_plugin_test_probe cicada_plugin_test_predictor cicada_plugin_test_lag cicada_plugin_test_chain cicada_plugin_test_bouncer cicada_plugin_test_shaped cicada_plugin_test_bad_abi cicada_test_no_entry)

@@ -129,10 +129,10 @@ TEST_CASE("fmu component: ports named with dots, brackets and parentheses are wi
   REQUIRE(g.Run(&ts).reason == Outcome::Completed);
   const auto& y = ts.Column("plant.tank.der(h)");  // x' = -x + 1 from x0 = 1: stays at 1
   CHECK(y.back() == doctest::Approx(1.0).epsilon(1e-12));
-  // auto falls back on co-simulation for an FMU with events; model exchange asked for is refused
+  // auto picks model exchange for an FMU with events too (ABI 1.6)
   const CommandResult r = Cli("describe first_order_dotted.fmu", dir);
   REQUIRE_MESSAGE(r.status == 0, r.output);
-  CHECK(Json::parse(r.output)["fmu"]["interface"] == "co_simulation");
+  CHECK(Json::parse(r.output)["fmu"]["interface"] == "model_exchange");
 }
 
 TEST_CASE("fmu component: an FMU's parameters are searched only when task.tunables names them (opt_in)") {
