@@ -8,6 +8,7 @@
 // The substep then goes on from the event to its end, so the grid of major steps is kept.
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "cicada/block.h"
 #include "simulation/integrators.hpp"
@@ -26,7 +27,7 @@ class Rk4EventIntegrator : public Rk4Integrator {
  public:
   Rk4EventIntegrator(int n, RhsFn rhs, void* ctx, const IntegratorOptions& o, double major_step)
       : Rk4Integrator(n, rhs, ctx, o, major_step), ev_(*o.events), z_(ev_.n_indicators), z_new_(ev_.n_indicators),
-        z_try_(ev_.n_indicators), roots_(ev_.n_indicators), x_new_(n), x_try_(n) {}
+        z_try_(ev_.n_indicators), roots_(ev_.n_indicators), x_new_(n), x_try_(n), max_pieces_(o.max_internal_steps) {}
 
   void Start(double t0, const double* x0) override {
     Rk4Integrator::Start(t0, x0);
@@ -38,8 +39,9 @@ class Rk4EventIntegrator : public Rk4Integrator {
     const double t_start = t_, h = (t1 - t_) / substeps_;
     for (long s = 0; s < substeps_; ++s) {
       const double end = s + 1 == substeps_ ? t1 : t_start + (s + 1) * h;
-      while (t_ < end) {
+      for (long pieces = 0; t_ < end; ++pieces) {
         if (next_time_ < t_) return PastTimeEvent();
+        if (pieces > max_pieces_) return TooManyEvents();
         if (Piece(std::min(end, next_time_)) < 0) return -1;
       }
     }
@@ -109,6 +111,12 @@ class Rk4EventIntegrator : public Rk4Integrator {
     return 0;
   }
 
+  int TooManyEvents() {
+    message_ = "more than " + std::to_string(max_pieces_) + " events in one RK4 substep (at t = " + std::to_string(t_) +
+               "): events that follow each other without end?";
+    return -1;
+  }
+
   int PastTimeEvent() {
     message_ = "a block asked for a time event at t = " + std::to_string(next_time_) + ", before the current time " +
                std::to_string(t_);
@@ -119,6 +127,7 @@ class Rk4EventIntegrator : public Rk4Integrator {
   std::vector<double> z_, z_new_, z_try_;  // the indicators at t_, at a step's end, at a trial
   std::vector<int> roots_;
   std::vector<double> x_new_, x_try_;
+  long max_pieces_;  // pieces of one substep (max_internal_steps): a guard against endless events
   double next_time_ = HUGE_VAL;
   bool start_failed_ = false;
 };

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include <arkode/arkode_erkstep.h>
@@ -82,7 +83,9 @@ class SundialsBase : public Integrator {
   int AdvanceWithEvents(double t1, double* x) {
     const EventHooks& ev = *rhs_.events;
     if (event_failed_) return -1;
+    long calls = 0;  // in one-step mode CVODE's own step limit counts one call at a time
     for (double t = -HUGE_VAL; t < t1;) {
+      if (++calls > o_.max_internal_steps) return TooManyEvents(t);
       const double stop = std::min(t1, next_time_);
       const Reached r = SolveTo(stop, ev.step_hooks, &t);
       if (r == kFailed) return -1;
@@ -103,6 +106,12 @@ class SundialsBase : public Integrator {
     }
     std::memcpy(x, N_VGetArrayPointer(y_), sizeof(double) * n_);
     return 0;
+  }
+
+  int TooManyEvents(double t) {
+    message_ = "more than " + std::to_string(o_.max_internal_steps) + " integrator steps and events in one major step "
+               "(from t = " + std::to_string(t) + "): events that follow each other without end?";
+    return -1;
   }
 
   int n_;
