@@ -69,12 +69,16 @@ struct Running {
 
 using namespace block_table_test;
 
-TEST_CASE("sdk block table: 1.5 layout, with step and advance filled in, no configured descriptor") {
+TEST_CASE("sdk block table: 1.6 layout, with step and advance filled in, no configured descriptor, no events") {
   const cicada_block_api* api = cicada::BlockTable<Recorder>::Api();
   CHECK(api->abi_version == CICADA_ABI_VERSION);
-  CHECK(CICADA_ABI_MINOR_OF(api->abi_version) == 5);
+  CHECK(CICADA_ABI_MINOR_OF(api->abi_version) == 6);
   REQUIRE(CICADA_HAS_FIELD(api, cicada_block_api, configured_descriptor));
   CHECK(!api->configured_descriptor);  // an SDK class's shape is its static descriptor
+  REQUIRE(CICADA_HAS_FIELD(api, cicada_block_api, completed_step));
+  CHECK(!api->event_sizes);  // a class that declares no event hook has no events: the host sees none
+  CHECK(!api->event_indicators);
+  CHECK(!api->event);
   CHECK(api->struct_size >= offsetof(cicada_block_api, jacobian_pattern) + sizeof(api->jacobian_pattern));
   CHECK(static_cast<bool>(api->step));
   CHECK(static_cast<bool>(api->advance));

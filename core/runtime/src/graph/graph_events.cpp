@@ -68,7 +68,7 @@ struct GraphEvents {
       const PlannedBlock& b = *l.plan;
       int32_t mine = 0;
       const cicada_status s = l.api->event(l.handle, t, x + b.x_offset, b.nx, Inputs(g, e.block), b.nu, kind,
-                                           roots + e.z_offset, e.nz, &mine);
+                                           e.nz > 0 ? roots + e.z_offset : nullptr, e.nz, &mine);
       if (s < 0) return Refused(g, e.block, s, t, "event");
       *changed = *changed || mine != 0;
     }
