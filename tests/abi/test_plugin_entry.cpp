@@ -51,15 +51,15 @@ void CountLog(void*, int32_t, const char*) { ++log_calls; }
 using namespace plugin_entry_test;
 
 TEST_CASE("plugin entry: answers the newest version both sides speak") {
-  REQUIRE(CICADA_ABI_VERSION == V(1, 5));  // the cases below are written for a 1.5 SDK
+  REQUIRE(CICADA_ABI_VERSION == V(1, 6));  // the cases below are written for a 1.6 SDK
   struct Case {
     uint32_t min, max, answer;
   };
   const Case cases[] = {
-      {V(1, 0), V(1, 5), V(1, 5)},  // the same version
-      {V(1, 2), V(1, 9), V(1, 5)},  // a newer minor host that still accepts 1.5
+      {V(1, 0), V(1, 6), V(1, 6)},  // the same version
+      {V(1, 2), V(1, 9), V(1, 6)},  // a newer minor host that still accepts 1.6
       {V(1, 0), V(1, 2), V(1, 2)},  // an older host: it reads the 1.2 fields of our tables
-      {V(1, 0), V(2, 0), V(1, 5)},  // a major-2 host that still accepts 1.x
+      {V(1, 0), V(2, 0), V(1, 6)},  // a major-2 host that still accepts 1.x
   };
   for (const Case& c : cases) {
     CAPTURE(c.min);
@@ -78,9 +78,9 @@ TEST_CASE("plugin entry: refuses a host that accepts nothing from 1.0 to its ver
     const char* message;
   };
   const Case cases[] = {
-      {V(1, 6), V(1, 9), "plugin 'entry_test' speaks ABI 1.0 to 1.5; the host accepts 1.6 to 1.9"},
-      {V(2, 0), V(2, 3), "plugin 'entry_test' speaks ABI 1.0 to 1.5; the host accepts 2.0 to 2.3"},
-      {V(1, 3), V(1, 2), "plugin 'entry_test' speaks ABI 1.0 to 1.5; the host accepts 1.3 to 1.2"},
+      {V(1, 7), V(1, 9), "plugin 'entry_test' speaks ABI 1.0 to 1.6; the host accepts 1.7 to 1.9"},
+      {V(2, 0), V(2, 3), "plugin 'entry_test' speaks ABI 1.0 to 1.6; the host accepts 2.0 to 2.3"},
+      {V(1, 3), V(1, 2), "plugin 'entry_test' speaks ABI 1.0 to 1.6; the host accepts 1.3 to 1.2"},
   };
   for (const Case& c : cases) {
     const Answer a = Call(Host(c.min, c.max));
