@@ -30,20 +30,24 @@ int Rk4Integrator::Step(double t, double h, const double* x0, double* x1) {
   return 0;
 }
 
+// The plain path, written out as before events existed (not through Step): the same code, so
+// that a graph without events pays nothing for them.
 int Rk4Integrator::Advance(double t1, double* x) {
   const double h = (t1 - t_) / substeps_;
-  for (long s = 0; s < substeps_; ++s)
-    if (Step(t_ + s * h, h, x_.data(), x_.data())) return -1;
+  for (long s = 0; s < substeps_; ++s) {
+    const double t = t_ + s * h;
+    if (Eval(t, x_.data(), k1_.data())) return -1;
+    for (int i = 0; i < n_; ++i) tmp_[i] = x_[i] + 0.5 * h * k1_[i];
+    if (Eval(t + 0.5 * h, tmp_.data(), k2_.data())) return -1;
+    for (int i = 0; i < n_; ++i) tmp_[i] = x_[i] + 0.5 * h * k2_[i];
+    if (Eval(t + 0.5 * h, tmp_.data(), k3_.data())) return -1;
+    for (int i = 0; i < n_; ++i) tmp_[i] = x_[i] + h * k3_[i];
+    if (Eval(t + h, tmp_.data(), k4_.data())) return -1;
+    for (int i = 0; i < n_; ++i) x_[i] += h / 6.0 * (k1_[i] + 2 * k2_[i] + 2 * k3_[i] + k4_[i]);
+  }
   t_ = t1;
   for (int i = 0; i < n_; ++i) x[i] = x_[i];
   return 0;
-}
-
-int Rk4Integrator::Eval(double t, const double* x, double* xdot) {
-  int r = rhs_(ctx_, t, x, xdot);
-  if (r != 0) message_ = r > 0 ? "the model rejected the state (fixed-step RK4 cannot retry smaller)"
-                               : "the right-hand side failed";
-  return r;
 }
 
 std::unique_ptr<Integrator> MakeRk4(int n, RhsFn rhs, void* ctx, const IntegratorOptions& o, double major_step) {

@@ -18,7 +18,13 @@ class Rk4Integrator : public Integrator {
  protected:
   // One RK4 step of size h from (t, x0) into x1 (x1 may be x0). 0, or non-zero with message_.
   int Step(double t, double h, const double* x0, double* x1);
-  int Eval(double t, const double* x, double* xdot);
+  // In the class, so inlined into the plain Advance as before events existed.
+  int Eval(double t, const double* x, double* xdot) {
+    int r = rhs_(ctx_, t, x, xdot);
+    if (r != 0) message_ = r > 0 ? "the model rejected the state (fixed-step RK4 cannot retry smaller)"
+                                 : "the right-hand side failed";
+    return r;
+  }
 
   int n_;
   RhsFn rhs_;
