@@ -90,7 +90,7 @@ TEST_CASE("plugin entry: refuses a host that accepts nothing from 1.0 to its ver
     CHECK(a.info.n_blocks == 0);
   }
   SUBCASE("the message is written only where the host's plugin_info holds it") {
-    cicada_host_info host = Host(V(1, 6), V(1, 9));
+    cicada_host_info host = Host(V(1, 7), V(1, 9));
     cicada_plugin_info info{};
     info.struct_size = offsetof(cicada_plugin_info, message);
     CHECK(cicada::detail::PluginEntry<Pass>("entry_test", &host, &info) == CICADA_FATAL);
