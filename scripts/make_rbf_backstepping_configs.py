@@ -8,7 +8,7 @@ import json
 import os
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-MODELS = {f"model_h_{a}": f"configs/models/rbf_backstepping/h_{a}.json"
+MODELS = {f"model_h_{a}": f"models/rbf_backstepping/h_{a}.json"  # relative to the config, in configs/
           for a in ("x", "y", "z", "phi", "theta", "psi")}
 # Table 11 physics with Table 7's drag magnitudes (ERRATA Q13), as configs/quadrotor_backstepping_spiral.json.
 DRAG = {"Kx": 0.096, "Ky": 0.222, "Kz": 0.092, "Kphi": 0.06, "Ktheta": 0.06, "Kpsi": 0.02}

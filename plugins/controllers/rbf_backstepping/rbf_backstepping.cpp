@@ -35,9 +35,11 @@ class RbfBackstepping : public cicada_backstepping::BacksteppingBlock {
     DeclareLaw(s);
     for (int i = 0; i < 6; ++i)
       s.String(kModelParams[i], FileMember(i), std::string(kDefaultDir) + kFiles[i])
+          .File({"none"})
           .Doc(std::string("model.json of the network for ") + kAxes[i] + " = RBF(" +
                kInputs[i] + ") (2 inputs in that order, 1 output, an acceleration); relative "
-               "paths are taken from the working directory, as rbf_model does; \"none\": no "
+               "paths are taken from the config's folder (the default: configs/models/ for a config in "
+               "configs/); \"none\": no "
                "network, " + kAxes[i] + " = 0 (standard backstepping on this channel)");
     s.String("outside_training_range", &RbfBackstepping::outside_, "clamp")
         .Choices({"clamp", "extrapolate"})
@@ -83,7 +85,7 @@ class RbfBackstepping : public cicada_backstepping::BacksteppingBlock {
   }
 
  private:
-  static constexpr const char* kDefaultDir = "configs/models/rbf_backstepping/";
+  static constexpr const char* kDefaultDir = "models/rbf_backstepping/";
   static constexpr const char* kModelParams[6] = {"model_h_x",   "model_h_y",     "model_h_z",
                                                   "model_h_phi", "model_h_theta", "model_h_psi"};
   static constexpr const char* kFiles[6] = {"h_x.json",   "h_y.json",     "h_z.json",

@@ -23,9 +23,10 @@ class AsfmModel : public cicada::Model {
     s.Integer("n_d", &AsfmModel::n_d_, 1000).Bounds(1, 1000000000).Doc("remove a centre unassigned this many samples");
     s.Integer("n_s", &AsfmModel::n_s_, 200).Bounds(1, 1000000).Doc("moving window of samples for re-solving");
     s.Real("lambda", &AsfmModel::lambda_, 1.0).Bounds(1e-6, 1.0).Doc("RLS forgetting factor");
-    s.String("initial_model", &AsfmModel::initial_, "").Doc("optional model.json to start from (fit task output)");
-    s.String("initial_data", &AsfmModel::initial_data_, "")
-        .Doc("optional CSV of samples (a header, then inputs + outputs numbers a row, x first): with initial_model "
+    s.String("initial_model", &AsfmModel::initial_, "").File()
+        .Doc("optional model.json to start from (fit task output; relative to the config's folder)");
+    s.String("initial_data", &AsfmModel::initial_data_, "").File()
+        .Doc("optional CSV of samples (relative to the config's folder) (a header, then inputs + outputs numbers a row, x first): with initial_model "
              "they fill the moving window (the model's weights kept), without it the model learns them in order at init");
     s.Real("dt", &AsfmModel::dt_, 1.0).Bounds(1e-9, 1e9).Unit("s").Doc("sample period");
     s.SampleTime("dt");

@@ -23,7 +23,7 @@ inline cicada::numerics::RbfNetwork LoadModelFile(const std::string& param, cons
   if (std::filesystem::is_directory(path, ec))
     throw std::invalid_argument(where + ": is a folder, not a model file");
   if (!std::filesystem::is_regular_file(path, ec))
-    throw std::invalid_argument(where + ": no such model file (relative paths are taken from the working directory)");
+    throw std::invalid_argument(where + ": no such model file");
   cicada::numerics::RbfNetwork net;
   try {
     net = cicada::numerics::RbfNetwork::Load(path);

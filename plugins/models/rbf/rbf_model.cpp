@@ -12,7 +12,7 @@ class RbfModel : public cicada::Model {
   static constexpr const char* kName = "rbf_model";
   static void Declare(cicada::Spec<RbfModel>& s) {
     s.Summary("Trained RBF network loaded from a model file (fit task output): y = f(x)");
-    s.String("file", &RbfModel::file_, "").Doc("model.json written by a fit task (relative to the working directory)");
+    s.String("file", &RbfModel::file_, "").File().Doc("model.json written by a fit task (relative to the config's folder)");
     s.Integer("inputs", &RbfModel::inputs_, 1).Bounds(1, 1000).Structural().Doc("must match the file");
     s.Integer("outputs", &RbfModel::outputs_, 1).Bounds(1, 1000).Structural().Doc("must match the file");
     s.Boolean("clip_inputs", &RbfModel::clip_, false)

@@ -27,7 +27,8 @@ class DataFit : public cicada::Objective {
     s.Input("y", "n_signals").Doc("the simulated signals, in the order of 'columns'");
     s.Output("J").DependsOn({"y"}).Doc("sum_k sum_i w_i (d_ki - y_ki)^2 / (matched rows x n_signals); 0 before any match");
     s.Output("matched").DependsOn({"y"}).Doc("number of data rows matched so far");
-    s.String("file", &DataFit::file_, "").Doc("CSV: a header row of column names, then rows of numbers");
+    s.String("file", &DataFit::file_, "").File()
+        .Doc("CSV: a header row of column names, then rows of numbers (relative to the config's folder)");
     s.String("time_column", &DataFit::time_column_, "").Doc("name of the time column; empty = the first column");
     s.String("columns", &DataFit::columns_text_, "")
         .Doc("comma-separated data column names compared with y[0], y[1], ...; empty = every column except the time");

@@ -22,7 +22,7 @@ namespace {
 
 namespace num = cicada::numerics;
 
-// Where the network files are: data_dir if given (relative: to the working directory), else the
+// Where the network files are: data_dir if given (the host made it absolute, from the config's folder), else the
 // share folder beside this plugin's lib folder, as installed and as in the build tree.
 std::string DataDir(const std::string& given) {
   if (!given.empty()) return given;
@@ -41,8 +41,9 @@ class Ieee123Orpf : public cicada::Objective {
     s.Summary("ORPF on the IEEE 123-bus feeder with 20 PV inverters (thesis 2.4.1): VDM or RPLM of one sweep "
               "power flow plus a voltage-limit penalty; tunables grouped by Girvan-Newman voltage zones");
     s.String("data_dir", &T::data_dir_, "")
+        .Folder()
         .Doc("folder of the network files (buses.csv, branches.csv, ...); \"\" = the installed "
-             "share/cicada/ieee123; a relative path is taken from the working directory");
+             "share/cicada/ieee123; a relative path is taken from the config's folder");
     s.Integer("scenario", &T::scenario_, 1).Bounds(0, 1000000)
         .Doc("row of scenarios.csv (Table 2: 1 = partial cloud, undervoltage; 2 = full sun, overvoltage); "
              "0 = custom: slack_voltage, irradiance and load_multiplier below");

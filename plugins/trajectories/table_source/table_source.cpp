@@ -17,7 +17,8 @@ class TableSource : public cicada::Trajectory {
     s.Summary("Columns of a CSV table against time: zero-order hold or linear interpolation, optionally repeated");
     s.Output("y", "n_columns").Doc("the chosen columns, in the order of 'columns'");
     s.String("file", &TableSource::file_, "")
-        .Doc("CSV file: a header row of column names, then rows of numbers (relative to the working directory)");
+        .File()
+        .Doc("CSV file: a header row of column names, then rows of numbers (relative to the config's folder)");
     s.String("time_column", &TableSource::time_column_, "")
         .Doc("name of the time column, in the simulation's time unit; empty = the first column");
     s.String("columns", &TableSource::columns_text_, "")

@@ -101,6 +101,11 @@ class Spec {
     double hi = std::numeric_limits<double>::infinity();
     std::string unit, group, doc;
     std::vector<std::string> choices;
+    // A string naming a file or folder ("file" | "folder"; "" = not a path): the host resolves a
+    // relative value against the config's folder and refuses a missing one, before the plugin
+    // sees it. path_words are values that are not paths (rbf_backstepping's "none").
+    std::string path_kind;
+    std::vector<std::string> path_words;
     Mutability mutability = Mutability::Fixed;
     double T::*real = nullptr;
     // Vector parameters (real only): `size` elements, each a tunable slot of its own.
@@ -143,12 +148,19 @@ class Spec {
     ParamRef& Unit(std::string u) { p().unit = std::move(u); return *this; }
     ParamRef& Doc(std::string d) { p().doc = std::move(d); return *this; }
     ParamRef& Choices(std::initializer_list<const char*> c) { p().choices.assign(c.begin(), c.end()); return *this; }
+    // The value names a file (a folder): the host hands the plugin an absolute path, a relative one
+    // taken from the config's folder, and refuses a missing one naming the path it tried.
+    ParamRef& File(std::initializer_list<const char*> words = {}) { return Path("file", words); }
+    ParamRef& Folder(std::initializer_list<const char*> words = {}) { return Path("folder", words); }
     ParamRef& Tunable(std::string group) {
       p().mutability = Mutability::Tunable; p().group = std::move(group); return *this;
     }
     ParamRef& Structural() { p().mutability = Mutability::Structural; return *this; }
     ParamRef& Online() { p().mutability = Mutability::Online; return *this; }
    private:
+    ParamRef& Path(const char* kind, std::initializer_list<const char*> words) {
+      p().path_kind = kind; p().path_words.assign(words.begin(), words.end()); return *this;
+    }
     Param& p() { return (*v_)[i_]; }
     std::vector<Param>* v_;
     size_t i_;
@@ -260,6 +272,8 @@ class Spec {
       if (!p.group.empty()) j["group"] = p.group;
       if (p.is_vector) j["size"] = p.size.ToJson();
       if (!p.choices.empty()) j["choices"] = p.choices;
+      if (!p.path_kind.empty()) j["path"] = p.path_kind;
+      if (!p.path_words.empty()) j["path_words"] = p.path_words;
       ps.push_back(j);
     }
     d["inputs"] = ins;

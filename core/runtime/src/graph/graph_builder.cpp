@@ -12,6 +12,7 @@
 #include <boost/graph/topological_sort.hpp>
 
 #include "cicada/runtime/configured_shape.hpp"
+#include "cicada/runtime/file_parameter.hpp"
 #include "cicada/runtime/integrator.hpp"
 #include "cicada/runtime/whole_number.hpp"
 #include "config/config_access.hpp"
@@ -182,8 +183,11 @@ Json ResolveParameters(const JsonDocument& doc, const std::string& ptr, const De
   return out;
 }
 
-Json GraphBuilder::ResolveParams(const std::string& ptr, const Descriptor& d, const Json& given) {
-  return ResolveParameters(doc_, ptr, d, given, errors_);
+Json GraphBuilder::ResolveParams(const std::string& ptr, const Descriptor& d, const Json& given, const std::string& who) {
+  const size_t before = errors_.size();
+  Json params = ResolveParameters(doc_, ptr, d, given, errors_);
+  if (errors_.size() == before) ResolvePathParameters(doc_, ptr, who.empty() ? "" : who + ": ", d, params, errors_);
+  return params;
 }
 
 // A component whose own definition failed (unknown type, bad parameter) stays in the plan as a
@@ -233,13 +237,6 @@ static std::string UnavailableOrHint(const Plan& plan, const std::string& signal
   return NearestHint(signal, plan.signal_names);
 }
 
-// The folder a component's relative `file` parameter is resolved against: the config's ("" for
-// a config that is not a file, e.g. simulate-plant's: the working directory).
-static std::string ConfigFolder(const JsonDocument& doc) {
-  const boost::filesystem::path file(doc.file());
-  return file.filename().string().find('<') == 0 ? std::string() : file.parent_path().string();
-}
-
 // The shape of component `name` of type f: f's static descriptor, or for a shape-configured type
 // its configured descriptor (ABI 1.5: the static parameters resolved, unknown keys left for later,
 // the file resolved against the config's folder and written back into `given`, then the probe).
@@ -253,9 +250,9 @@ std::shared_ptr<const Descriptor> GraphBuilder::ComponentShape(const std::string
     for (auto it = given.begin(); it != given.end(); ++it)
       if (f.descriptor.ParamIndex(it.key()) < 0) static_given.erase(it.key());
   const size_t before = errors_.size();
-  Json static_params = ResolveParams(pptr, f.descriptor, static_given);
-  if (errors_.size() != before) return nullptr;
   const std::string who = "component '" + name + "' (" + f.descriptor.name + ")";
+  Json static_params = ResolveParams(pptr, f.descriptor, static_given, who);
+  if (errors_.size() != before) return nullptr;
   if (!f.descriptor.opens.empty() && static_params.contains("file") && static_params["file"].is_string()) {
     std::string why;
     const std::string file = ResolveOpenedFile(static_params["file"].get<std::string>(), ConfigFolder(doc_), why);
@@ -295,7 +292,9 @@ void GraphBuilder::BuildComponents(Plan& plan) {
     size_t before = errors_.size();
     Json given = c.value("params", Json());
     b.descriptor = ComponentShape(cptr, b.name, *f, given);
-    if (b.descriptor) b.params = ResolveParams(PointerJoin(cptr, "params"), *b.descriptor, given);
+    if (b.descriptor)
+      b.params = ResolveParams(PointerJoin(cptr, "params"), *b.descriptor, given,
+                               "component '" + b.name + "' (" + f->descriptor.name + ")");
     if (errors_.size() != before || !b.descriptor) {
       AddPlaceholder(plan, b.name);
       continue;
@@ -454,7 +453,8 @@ void GraphBuilder::BuildModel(const std::string& cptr, const std::string& sptr, 
   pm.log_name = b.name + "." + slot.name;
   pm.factory = f;
   const size_t before = errors_.size();
-  pm.params = ResolveParams(PointerJoin(sptr, "params"), f->descriptor, m.value("params", Json()));
+  pm.params = ResolveParams(PointerJoin(sptr, "params"), f->descriptor, m.value("params", Json()),
+                            who + ", model slot '" + slot.name + "' (" + f->descriptor.name + ")");
   if (errors_.size() != before) return;
   auto width = [&](int value, const std::string& param) -> int {
     if (param.empty()) return value;
@@ -520,11 +520,13 @@ void GraphBuilder::BuildConnections(Plan& plan) {
     return;
   }
   std::map<std::pair<int, int>, std::string> connected;  // (block, input port) -> source
+  std::map<int, std::vector<std::string>> misnamed;
   for (size_t ci = 0; ci < conns.size(); ++ci) {
     const std::string ptr = "/connections/" + std::to_string(ci);
     std::string from_s, to_s;
-    if (ReadConnection(ptr, conns[ci], from_s, to_s)) Connect(plan, ptr, from_s, to_s, connected);
+    if (ReadConnection(ptr, conns[ci], from_s, to_s)) Connect(plan, ptr, from_s, to_s, connected, misnamed);
   }
+  for (auto& [bi, names] : misnamed) ExcuseMisnamedInputs(plan.blocks[bi], bi, names, connected);
   for (size_t bi = 0; bi < plan.blocks.size(); ++bi) {
     auto& b = plan.blocks[bi];
     if (!b.factory) continue;
@@ -532,6 +534,23 @@ void GraphBuilder::BuildConnections(Plan& plan) {
     for (size_t i = 0; i < ins.size(); ++i)
       if (!connected.count({(int)bi, (int)i}) && !options_.external_inputs)
         Error(PointerJoin("/components", b.name), "input " + b.name + "." + ins[i].name + " is not connected");
+  }
+}
+
+// A connection to an input the block does not have ("ctrl.rr") was meant for one it has: that
+// error stands for the unconnected input nearest in name, which is not reported again (one
+// mistake, one error). Each misnamed connection excuses one input.
+void GraphBuilder::ExcuseMisnamedInputs(const PlannedBlock& b, int bi, const std::vector<std::string>& names,
+                                        std::map<std::pair<int, int>, std::string>& connected) {
+  const auto& ins = b.descriptor->inputs;
+  for (const std::string& name : names) {
+    int nearest = -1;
+    size_t best = SIZE_MAX;
+    for (size_t i = 0; i < ins.size(); ++i) {
+      const size_t d = EditDistance(name, ins[i].name);
+      if (!connected.count({bi, (int)i}) && d < best) best = d, nearest = (int)i;
+    }
+    if (nearest >= 0) connected[{bi, nearest}] = b.name + "." + name;
   }
 }
 
@@ -562,7 +581,8 @@ bool GraphBuilder::ReadConnection(const std::string& ptr, const Json& entry, std
 // One connection from_s -> to_s: both ends known, the ports exist, the sizes agree and the input is
 // free; then the copy into the input. `connected` records every input so connected.
 void GraphBuilder::Connect(Plan& plan, const std::string& ptr, const std::string& from_s, const std::string& to_s,
-                           std::map<std::pair<int, int>, std::string>& connected) {
+                           std::map<std::pair<int, int>, std::string>& connected,
+                           std::map<int, std::vector<std::string>>& misnamed) {
   std::string fb, fp, tb, tp;
   if (!SplitEndpoint(from_s, fb, fp)) { Error(ptr, "'" + from_s + "' is not of the form block.port"); return; }
   if (!SplitEndpoint(to_s, tb, tp)) { Error(ptr, "'" + to_s + "' is not of the form block.port"); return; }
@@ -571,8 +591,8 @@ void GraphBuilder::Connect(Plan& plan, const std::string& ptr, const std::string
   int fi = BlockIndex(plan, fb), ti = BlockIndex(plan, tb);
   if (fi < 0) Error(ptr, "unknown component '" + fb + "'" + NearestHint(fb, block_names));
   if (ti < 0) Error(ptr, "unknown component '" + tb + "'" + NearestHint(tb, block_names));
-  if (fi < 0 || ti < 0) return;
-  if (!plan.blocks[fi].factory || !plan.blocks[ti].factory) {
+  if (ti < 0) return;
+  if (fi < 0 || !plan.blocks[fi].factory || !plan.blocks[ti].factory) {
     // An end that failed was reported: count a healthy input as connected (not "not connected").
     if (const Descriptor* d = plan.blocks[ti].factory ? plan.blocks[ti].descriptor.get() : nullptr)
       for (size_t i = 0; i < d->inputs.size(); ++i)
@@ -587,6 +607,7 @@ void GraphBuilder::Connect(Plan& plan, const std::string& ptr, const std::string
   // input does not get "is not connected" as well.
   if (op < 0 || ip < 0) {
     if (ip >= 0) connected.emplace(std::make_pair(ti, ip), from_s);
+    else misnamed[ti].push_back(tp);
     return;
   }
   if (from.output_sizes[op] != to.input_sizes[ip]) {

@@ -5,6 +5,7 @@
 #include <boost/filesystem.hpp>
 
 #include "cicada/runtime/diagnostics.hpp"
+#include "cicada/runtime/file_parameter.hpp"
 #include "cicada/runtime/graph_builder.hpp"
 #include "cicada/runtime/message_text.hpp"
 #include "plugins/descriptor_check.hpp"
@@ -83,15 +84,7 @@ std::string ResolveOpenedFile(const std::string& value, const std::string& folde
     why = "parameter 'file' names no file";
     return "";
   }
-  boost::system::error_code ec;
-  const fs::path base = folder.empty() ? fs::current_path(ec) : fs::absolute(folder);
-  const fs::path p = fs::absolute(fs::path(value), base).lexically_normal();
-  if (!fs::is_regular_file(p, ec)) {
-    const char* base_name = folder.empty() ? " (relative to the working directory)" : " (relative to the config's folder)";
-    why = "parameter 'file': no file " + p.string() + (fs::path(value).is_relative() ? base_name : "");
-    return "";
-  }
-  return p.string();
+  return ResolvePath(value, "file", folder, "file", why);
 }
 
 const BlockFactory* OpenerOf(const PluginRegistry& registry, const std::string& path) {

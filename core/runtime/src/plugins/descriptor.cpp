@@ -39,6 +39,18 @@ void ReadShapeKeys(const Json& j, Descriptor& d) {
   d.one_instance_per_process = j.value("one_instance_per_process", false);
 }
 
+// A parameter's "path" is "file" or "folder", on a string; the `file` of a component that "opens"
+// files is a file whether or not its descriptor says so (the one rule for paths, file_parameter.hpp).
+void ReadPathKinds(Descriptor& d) {
+  for (ParamInfo& p : d.parameters) {
+    if (!d.opens.empty() && p.name == "file" && p.path.empty()) p.path = "file";
+    if (p.path.empty()) continue;
+    if (p.path != "file" && p.path != "folder")
+      throw std::runtime_error("parameter '" + p.name + "': \"path\" must be \"file\" or \"folder\", got \"" + p.path + "\"");
+    if (p.type != "string") throw std::runtime_error("parameter '" + p.name + "': \"path\" is for string parameters");
+  }
+}
+
 }  // namespace
 
 Descriptor Descriptor::FromJson(const std::string& text) {
@@ -65,6 +77,8 @@ Descriptor Descriptor::FromJson(const std::string& text) {
     q.doc = p.value("doc", "");
     q.opt_in = p.value("opt_in", false);
     if (p.contains("choices")) q.choices = p["choices"].get<std::vector<std::string>>();
+    q.path = p.value("path", "");
+    if (p.contains("path_words")) q.path_words = p["path_words"].get<std::vector<std::string>>();
     if (p.contains("size")) {
       q.is_vector = true;
       ReadSize(p["size"], q.size, q.size_param);
@@ -87,6 +101,7 @@ Descriptor Descriptor::FromJson(const std::string& text) {
   d.sequential_only = j.value("sequential_only", false);
   d.max_batch = j.value("max_batch", 0);
   ReadShapeKeys(j, d);
+  ReadPathKinds(d);
   return d;
 }
 

@@ -34,6 +34,10 @@ struct ParamInfo {
   // A tunable searched only when the config names it (task.tunables only, bounds or groups):
   // a file-shaped component's parameters (an FMU's physics) are not the controller's to tune.
   bool opt_in = false;
+  // A string naming a file or folder ("file" | "folder", "" = not a path), resolved by the host
+  // against the config's folder (file_parameter.hpp); path_words are values that are not paths.
+  std::string path;
+  std::vector<std::string> path_words;
   bool is_vector = false;  // a real vector: `size` elements (or the size parameter's value)
   int size = 1;
   std::string size_param;

@@ -41,8 +41,12 @@ class GraphBuilder {
                                 const std::vector<std::string>& model_types);
   void BuildConnections(Plan& plan);
   bool ReadConnection(const std::string& ptr, const Json& entry, std::string& from_s, std::string& to_s);
+  void ExcuseMisnamedInputs(const PlannedBlock& b, int bi, const std::vector<std::string>& names,
+                            std::map<std::pair<int, int>, std::string>& connected);
+  // `misnamed`: block -> the input names its connections gave that it does not have.
   void Connect(Plan& plan, const std::string& ptr, const std::string& from_s, const std::string& to_s,
-               std::map<std::pair<int, int>, std::string>& connected);
+               std::map<std::pair<int, int>, std::string>& connected,
+               std::map<int, std::vector<std::string>>& misnamed);
   int PortIndex(const std::string& ptr, const PlannedBlock& b, const std::string& block, const std::string& port,
                 bool output);
   void BuildOrder(Plan& plan);
@@ -62,7 +66,9 @@ class GraphBuilder {
   void AdmitTunables(Plan& plan, const TunableCandidates& c, const std::vector<bool>& keep,
                      const std::vector<std::string>& bounds_at, bool searched);
   Json ElementGroups(const PlannedBlock& b);
-  Json ResolveParams(const std::string& ptr, const Descriptor& d, const Json& given);
+  // Resolved and checked parameters, path parameters made absolute (file_parameter.hpp); `who`
+  // ("component 'ref' (table_source)") heads a missing file's error.
+  Json ResolveParams(const std::string& ptr, const Descriptor& d, const Json& given, const std::string& who = "");
 
   const JsonDocument& doc_;
   const PluginRegistry& registry_;
