@@ -69,7 +69,8 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(scripts/stop_signals PROPERTIES ENVIRONMENT
     "CICADA_CLI=$<TARGET_FILE:cicada>;CICADA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   # Provenance in metrics.json, config.resolved.json and comparison.md; tuned.json (issue 25).
-  foreach(_case provenance tuned_config)
+  # One rule for relative paths, one error for a misnamed input; the reverse-acting PID on the CSTR.
+  foreach(_case provenance tuned_config relative_paths cstr_ca_pid)
     add_test(NAME scripts/${_case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_${_case}.py)
     set_tests_properties(scripts/${_case} PROPERTIES ENVIRONMENT
       "CICADA_CLI=$<TARGET_FILE:cicada>;CICADA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

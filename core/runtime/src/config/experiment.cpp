@@ -14,6 +14,7 @@
 
 #include "tasks/checkpoint.hpp"
 #include "config/config_access.hpp"
+#include "cicada/runtime/file_parameter.hpp"
 #include "cicada/runtime/log_memory.hpp"
 #include "plugins/configure_check.hpp"
 #include "tasks/task_support.hpp"
@@ -242,13 +243,13 @@ bool LoadBaseline(const JsonDocument& doc, PluginRegistry& registry, const Plan&
     errs.push_back(doc.At(PointerJoin(ptr, "name"), "a baseline's name must be a non-empty string")), ok = false;
   if (!ok) return false;
   out.config = spec["config"].get<std::string>();
-  fs::path path(out.config);
-  if (path.is_relative()) path = fs::path(doc.file()).parent_path() / path;
-  out.name = spec.value("name", path.stem().string());
+  std::string why;
+  fs::path path = ResolvePath(out.config, "file", ConfigFolder(doc), "config", why);
+  out.name = spec.value("name", fs::path(out.config).stem().string());
   const std::string cptr = PointerJoin(ptr, "config");
   const std::string who = "baseline '" + out.name + "' (" + out.config + ")";
-  if (!fs::is_regular_file(path)) {
-    errs.push_back(doc.At(cptr, who + ": cannot read '" + path.string() + "'"));
+  if (path.empty()) {
+    errs.push_back(doc.At(cptr, who + ": cannot read '" + why.substr(why.find("no file ") + 8) + "'"));
     return false;
   }
   try {

@@ -15,14 +15,14 @@ std::string ConfigFolder(const JsonDocument& doc) {
 }
 
 std::string ResolvePath(const std::string& value, const std::string& kind, const std::string& folder,
-                        const std::string& key, std::string& why) {
+                        const std::string& what, std::string& why) {
   boost::system::error_code ec;
   const fs::path base = folder.empty() ? fs::current_path(ec) : fs::absolute(folder);
   const fs::path p = fs::absolute(fs::path(value), base).lexically_normal();
   const bool there = kind == "folder" ? fs::is_directory(p, ec) : fs::is_regular_file(p, ec);
   if (there) return p.string();
   const char* from = folder.empty() ? " (relative to the working directory)" : " (relative to the config's folder)";
-  why = "parameter '" + key + "': no " + (kind == "folder" ? "folder " : "file ") + p.string() +
+  why = what + ": no " + (kind == "folder" ? "folder " : "file ") + p.string() +
         (fs::path(value).is_relative() ? from : "");
   return "";
 }
@@ -35,7 +35,7 @@ void ResolvePathParameters(const JsonDocument& doc, const std::string& ptr, cons
     const std::string value = params[p.name].get<std::string>();
     if (value.empty() || std::find(p.path_words.begin(), p.path_words.end(), value) != p.path_words.end()) continue;
     std::string why;
-    const std::string path = ResolvePath(value, p.path, folder, p.name, why);
+    const std::string path = ResolvePath(value, p.path, folder, "parameter '" + p.name + "'", why);
     if (path.empty())
       errors.push_back(doc.At(PointerJoin(ptr, p.name), who + why));
     else

@@ -1088,7 +1088,7 @@ void LoadPluginsFor(const JsonDocument& doc, PluginRegistry& registry) {
     for (size_t i = 0; i < pp.size(); ++i) {
       if (!pp[i].is_string()) throw ConfigError({doc.At("/plugin_paths/" + std::to_string(i), "a plugin path must be a string")});
       boost::filesystem::path p(pp[i].get<std::string>());
-      if (p.is_relative()) p = base / p;
+      if (p.is_relative()) p = boost::filesystem::absolute(base / p).lexically_normal();
       if (!boost::filesystem::exists(p))
         throw ConfigError({doc.At("/plugin_paths/" + std::to_string(i), "plugin path '" + p.string() + "' does not exist")});
       paths.push_back(p.string());

@@ -84,7 +84,7 @@ std::string ResolveOpenedFile(const std::string& value, const std::string& folde
     why = "parameter 'file' names no file";
     return "";
   }
-  return ResolvePath(value, "file", folder, "file", why);
+  return ResolvePath(value, "file", folder, "parameter 'file'", why);
 }
 
 const BlockFactory* OpenerOf(const PluginRegistry& registry, const std::string& path) {

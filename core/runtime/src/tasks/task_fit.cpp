@@ -13,6 +13,7 @@
 #include <boost/filesystem.hpp>
 
 #include "cicada/numerics/fuzzy_means.hpp"
+#include "cicada/runtime/file_parameter.hpp"
 #include "cicada/runtime/csv.hpp"
 #include "cicada/runtime/plots.hpp"
 #include "cicada/runtime/whole_number.hpp"
@@ -95,9 +96,12 @@ FitSpec ParseFit(const JsonDocument& doc, const RunOptions& ro) {
     errs.push_back(doc.At("/task", "a fit task needs \"data\": the CSV file (relative to the config)"));
     throw ConfigError(errs);
   }
-  boost::filesystem::path data(task["data"].get<std::string>());
-  if (data.is_relative()) data = boost::filesystem::path(doc.file()).parent_path() / data;
-  f.data = data.string();
+  std::string why;
+  f.data = ResolvePath(task["data"].get<std::string>(), "file", ConfigFolder(doc), "task.data", why);
+  if (f.data.empty()) {
+    errs.push_back(doc.At("/task/data", why));
+    throw ConfigError(errs);
+  }
   CsvTable table;
   try {
     table = ReadCsv(f.data);

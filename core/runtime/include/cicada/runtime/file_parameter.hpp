@@ -18,10 +18,10 @@ namespace cicada::runtime {
 std::string ConfigFolder(const JsonDocument& doc);
 
 // `value` made absolute against `folder` ("" = the working directory) and normalised. "" with
-// `why` set ("parameter 'KEY': no file /abs/path (relative to the config's folder)") when no file
-// (kind "file") or folder (kind "folder") is there.
+// `why` set ("WHAT: no file /abs/path (relative to the config's folder)", WHAT e.g. "parameter
+// 'file'" or "task.data") when no file (kind "file") or folder (kind "folder") is there.
 std::string ResolvePath(const std::string& value, const std::string& kind, const std::string& folder,
-                        const std::string& key, std::string& why);
+                        const std::string& what, std::string& why);
 
 // Every path parameter of `d` in the resolved `params` (non-empty, not one of its path_words)
 // made absolute against the config's folder; a missing one is an error at its pointer under
