@@ -1,5 +1,6 @@
 // Discrete PID controller in velocity form with a filtered derivative, thesis eq. (125) with the
-// b2 typo fixed (ERRATA P1) and e = r - y (ERRATA P2). The arithmetic, including the anti-windup
+// b2 typo fixed (ERRATA P1) and e = r - y (ERRATA P2); `direction` "reverse" takes e = y - r
+// for a plant whose output falls as u rises (docs/pid-velocity-form.md, "Direction"). The arithmetic, including the anti-windup
 // rule for the output limits, is cicada::numerics::PidVelocity (derived in
 // docs/pid-velocity-form.md).
 #include <cstdio>
@@ -29,7 +30,7 @@ class Pid : public cicada::Controller {
     s.Input("y").Doc("measurement y(k), in the units of r");
     s.Output("u")
         .DependsOn({"r", "y"})
-        .Doc("control u(k) from e(k) = r(k) - y(k), clamped to [u_min, u_max]");
+        .Doc("control u(k) from e(k) = r(k) - y(k) (reverse: y(k) - r(k)), clamped to [u_min, u_max]");
     s.Real("kp", &Pid::kp_, 1.0)
         .Bounds(0, 1e3)
         .Tunable("pid")
@@ -56,6 +57,10 @@ class Pid : public cicada::Controller {
         .Doc("upper output limit (large finite default: JSON has no infinity)");
     s.Real("u0", &Pid::u0_, 0.0)
         .Doc("initial output u(-1) = u(-2), the output at rest; within the limits");
+    s.String("direction", &Pid::direction_, "direct")
+        .Choices({"direct", "reverse"})
+        .Doc("direct: e = r - y, for a plant whose y rises with u; reverse: e = y - r, for one whose y "
+             "falls as u rises (the CSTR's cA against Tj); the gains stay non-negative either way");
     s.SampleTime("dt");
   }
 
@@ -73,6 +78,7 @@ class Pid : public cicada::Controller {
           "n*dt = " + Num(n_ * dt_) + " with kd > 0: forward Euler puts the derivative filter " +
           "pole at 1 - n*dt = " + Num(1.0 - n_ * dt_) + ", outside the unit circle; keep " +
           "n < 2/dt = " + Num(2.0 / dt_) + " (or shorten dt)");
+    reverse_ = direction_ == "reverse";
     pid_ = cicada::numerics::PidVelocity(gains, u_min_, u_max_);
     pid_.Reset(u0_);
   }
@@ -81,14 +87,20 @@ class Pid : public cicada::Controller {
 
   // u(k) from e(k) and the committed history; the host may call this several times per sample.
   void DoOutput(double, const double*, const double* in, double* out) override {
-    out[0] = pid_.Evaluate(in[0] - in[1]).saturated;  // in = {r, y}
+    out[0] = pid_.Evaluate(Error(in)).saturated;
   }
 
   // At the sample hit, after DoOutput: commit e(k) and the applied u(k) to the history.
-  void DoUpdate(double, const double* in) override { pid_.Step(in[0] - in[1]); }
+  void DoUpdate(double, const double* in) override { pid_.Step(Error(in)); }
 
  private:
+  // e(k) from in = {r, y}: r - y, or y - r acting in reverse (the same subtraction, so a direct
+  // PID's arithmetic is the one it always had).
+  double Error(const double* in) const { return reverse_ ? in[1] - in[0] : in[0] - in[1]; }
+
   double kp_, ki_, kd_, n_, dt_, u_min_, u_max_, u0_;
+  std::string direction_;
+  bool reverse_ = false;
   cicada::numerics::PidVelocity pid_;
 };
 
