@@ -68,9 +68,9 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME scripts/stop_signals COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_stop_signals.py)
   set_tests_properties(scripts/stop_signals PROPERTIES ENVIRONMENT
     "CICADA_CLI=$<TARGET_FILE:cicada>;CICADA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-  # Provenance in metrics.json, config.resolved.json and comparison.md; tuned.json (issue 25).
+  # Provenance in metrics.json, config.resolved.json and comparison.md; tuned.json; the results index (issue 25).
   # One rule for relative paths, one error for a misnamed input; the reverse-acting PID on the CSTR.
-  foreach(_case provenance tuned_config relative_paths cstr_ca_pid)
+  foreach(_case provenance tuned_config relative_paths cstr_ca_pid results_index)
     add_test(NAME scripts/${_case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_${_case}.py)
     set_tests_properties(scripts/${_case} PROPERTIES ENVIRONMENT
       "CICADA_CLI=$<TARGET_FILE:cicada>;CICADA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
