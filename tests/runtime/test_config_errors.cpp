@@ -387,7 +387,7 @@ TEST_CASE("validate: model files that are missing, broken, mis-sized or never na
   const std::string m = "component 'm' (rbf_model) refuses its parameters: parameter 'file'";
   BothRefuse(dir, config("unnamed.json", "rbf_model", ""), {"unnamed.json:2:", m + " is empty: name a model.json"});
   BothRefuse(dir, config("missing.json", "rbf_model", "\"file\": \"" + dir + "/none.json\""),
-             {"missing.json:2:", m, "none.json", "no such model file"});
+             {"missing.json:2:", "component 'm' (rbf_model): parameter 'file': no file " + dir + "/none.json"});
   BothRefuse(dir, config("broken_cfg.json", "rbf_model", "\"file\": \"" + dir + "/broken.json\""),
              {"broken_cfg.json:2:", m, "broken.json", "not a valid RBF model"});
   BothRefuse(dir, config("typed_cfg.json", "rbf_model", "\"file\": \"" + dir + "/typed.json\""),

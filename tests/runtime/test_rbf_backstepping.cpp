@@ -98,12 +98,17 @@ std::string SpiralLoop(const std::string& controller, double t_end) {
          " \"simulation\": {\"t_end\": " + std::to_string(t_end) + ", \"dt\": 0.01}}";
 }
 
-// The run error a config's controller raises when it is configured ("" if none).
+// The run error a config's controller raises when it is configured, or the config error the host
+// gives before (a missing model file: the host checks file parameters), "" if none.
 std::string RunErrorOf(const std::string& cfg) {
   try {
     Simulate(cfg);
   } catch (const RunError& e) {
     return e.what();
+  } catch (const ConfigError& e) {
+    std::string all;
+    for (const Diagnostic& d : e.diagnostics()) all += d.message + "\n";
+    return all;
   }
   return "";
 }
@@ -187,7 +192,7 @@ TEST_CASE("rbf_backstepping refuses bad model files, naming the parameter and th
     const std::string e = RunErrorOf(with(1, dir + "/nope.json"));
     CHECK(e.find("model_h_y") != std::string::npos);
     CHECK(e.find(dir + "/nope.json") != std::string::npos);
-    CHECK(e.find("no such model file") != std::string::npos);
+    CHECK(e.find("parameter 'model_h_y': no file " + dir + "/nope.json") != std::string::npos);
   }
   SUBCASE("empty") {
     const std::string e = RunErrorOf(with(0, ""));
