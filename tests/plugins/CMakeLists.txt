@@ -27,7 +27,7 @@ cicada_add_plugin(test_crash SOURCES crash/crash.cpp OUTPUT_DIRECTORY ${test_plu
 set(broken_plugins cicada_plugin_test_throwing_declare)
 cicada_add_plugin(test_throwing_declare SOURCES throwing_declare/throwing_declare.cpp
   OUTPUT_DIRECTORY ${test_plugin_dir}/broken NO_INSTALL)
-foreach(fault RANGE 1 15)
+foreach(fault RANGE 1 16)
   cicada_add_plugin(test_bad_descriptor_${fault} SOURCES bad_descriptor/bad_descriptor.c
     OUTPUT_DIRECTORY ${test_plugin_dir}/broken NO_INSTALL)
   target_compile_definitions(cicada_plugin_test_bad_descriptor_${fault} PRIVATE BAD_DESCRIPTOR=${fault})

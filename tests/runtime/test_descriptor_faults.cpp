@@ -14,7 +14,7 @@ struct FaultCase {
   const char* fault;    // what the one-line warning must say
 };
 
-// bad_descriptor.c's faults in order (BAD_DESCRIPTOR = 1 ... 15), then the SDK's throwing Declare().
+// bad_descriptor.c's faults in order (BAD_DESCRIPTOR = 1 ... 16), then the SDK's throwing Declare().
 const FaultCase kFaults[] = {
     {"cicada_test_bad_descriptor_1.so", "1 block(s) announced, but the block list is NULL"},
     {"cicada_test_bad_descriptor_2.so", "block table 0: is NULL"},
@@ -32,6 +32,7 @@ const FaultCase kFaults[] = {
     {"cicada_test_bad_descriptor_14.so",
      "component 'broken' says \"shape\": \"configured\" but its table has no configured_descriptor (ABI 1.5)"},
     {"cicada_test_bad_descriptor_15.so", "\"shape\" must be \"static\" or \"configured\", got \"dynamic\""},
+    {"cicada_test_bad_descriptor_16.so", "component 'broken': port 'y': 2 element names for 3 elements"},
     {"cicada_test_throwing_declare.so", "a component's Declare() failed: parameter 'k' declared twice"},
 };
 

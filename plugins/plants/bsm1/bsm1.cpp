@@ -20,6 +20,35 @@ namespace {
 // exact solution stays >= 0; only a failing step goes this far).
 constexpr double kNegativeLimit = -0.1;
 constexpr double kConcentrationMax = 1e6;
+
+// A composition's element names (the 13 ASM1 components, then TSS) and units, for the CSV
+// headers and plots: "plant.effluent[S_NH] [g N/m3]".
+std::vector<std::string> CompositionNames() {
+  std::vector<std::string> n;
+  for (int c = 0; c < num::kAsm1Components; ++c) n.push_back(num::Asm1ComponentName(c));
+  n.push_back("TSS");
+  return n;
+}
+std::vector<std::string> CompositionUnits() {
+  const std::string cod = "g COD/m3", n = "g N/m3";
+  return {cod, cod, cod, cod, cod, cod, cod, "g O2/m3", n, n, n, n, "mol/m3", "g SS/m3"};
+}
+// The influent's: the composition, then Q.
+std::vector<std::string> InfluentNames() {
+  std::vector<std::string> v = CompositionNames();
+  v.push_back("Q");
+  return v;
+}
+std::vector<std::string> InfluentUnits() {
+  std::vector<std::string> v = CompositionUnits();
+  v.push_back("m3/d");
+  return v;
+}
+std::vector<std::string> LayerNames() {
+  std::vector<std::string> v;
+  for (int j = 1; j <= num::kSettlerLayers; ++j) v.push_back("layer_" + std::to_string(j));
+  return v;
+}
 }  // namespace
 
 class Bsm1 : public cicada::Plant {
@@ -159,16 +188,22 @@ void Bsm1::Declare(cicada::Spec<Bsm1>& s) {
   using D = Bsm1Declarations;
   const double inf = 1e300;
   s.Summary("BSM1 activated-sludge plant, open loop: ASM1 in 5 reactors + 10-layer Takacs settler (time in days)");
+  s.TimeUnit("d");
   s.Input("influent", num::kBsm1InfluentSize, "g/m3, m3/d")
+      .Elements(InfluentNames())
+      .ElementUnits(InfluentUnits())
       .Doc("S_I, S_S, X_I, X_S, X_BH, X_BA, X_P, S_O, S_NO, S_NH, S_ND, X_ND [g/m3], S_ALK [mol/m3], TSS (not "
            "used: derived from the particulates), Q [m3/d]: the column order of BSM1's influent files");
   const char* comp_doc =
       "S_I, S_S, X_I, X_S, X_BH, X_BA, X_P, S_O, S_NO, S_NH, S_ND, X_ND [g/m3], S_ALK [mol/m3], TSS [g SS/m3]";
   for (int l = 0; l < num::kBsm1Locations; ++l)
     s.Output(num::Bsm1LocationName(l), num::kBsm1CompositionSize, "g/m3")
+        .Elements(CompositionNames())
+        .ElementUnits(CompositionUnits())
         .Doc(std::string(l < 5 ? "concentrations in the reactor (= its outflow): " : "settler outlet: ") + comp_doc)
         .SafeRange(kNegativeLimit, kConcentrationMax);
   s.Output("settler_tss", num::kSettlerLayers, "g SS/m3")
+      .Elements(LayerNames())
       .Doc("TSS of the 10 settler layers, layer 1 (top, effluent) first")
       .SafeRange(kNegativeLimit, kConcentrationMax);
   s.Output("sensors", "n_sensors", "g/m3")

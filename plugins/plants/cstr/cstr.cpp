@@ -54,10 +54,13 @@ class Cstr : public cicada::Plant, public Table19Fields {
   static void Declare(cicada::Spec<Cstr>& s) {
     s.Summary("Exothermic CSTR with three steady states (thesis eqs. 179-180, Table 19); input the jacket "
               "temperature Tj, states cA and T");
+    s.TimeUnit("s");
     s.Input("Tj", 1, "K").Doc("coolant (jacket) temperature Tj; at or below 0 K the run ends as diverged");
     s.Output("cA", 1, "mol/l").Doc("concentration of A in the reactor; state only").SafeRange(-1.0, 1e3);
     s.Output("T", 1, "K").Doc("reactor temperature; state only").SafeRange(1.0, 1e4);
     s.Output("y", 2, "mol/l|K").Doc("[cA, T] on one port, for a controller that reads both; state only")
+        .Elements({"cA", "T"})
+        .ElementUnits({"mol/l", "K"})
         .SafeRange(-1.0, 1e4);
 
     DeclareTable19(s);

@@ -25,16 +25,20 @@ class Quadrotor : public cicada::Plant {
              "torque N m] (eq. 66, torques include the arm l); input_mode = \"rotor_speeds\": "
              "[W1 rear, W2 right, W3 front, W4 left] rad/s, clamped to [w_min, w_max]");
     s.Output("position", 3, "m")
+        .Elements({"x", "y", "z"})
         .Doc("[x, y, z] in the inertial frame E (z up); state only")
         .SafeRange(-1e3, 1e3);
     s.Output("attitude", 3, "rad")
+        .Elements({"phi", "theta", "psi"})
         .Doc("Euler angles Z-Y-X [phi roll, theta pitch, psi yaw]; state only. Roll or pitch beyond "
              "max_tilt ends the run as diverged (a crash)")
         .SafeRange(-1e3, 1e3);
     s.Output("velocity", 3, "m/s")
+        .Elements({"xd", "yd", "zd"})
         .Doc("[xd, yd, zd] in the inertial frame E; state only")
         .SafeRange(-1e3, 1e3);
     s.Output("rates", 3, "rad/s")
+        .Elements({"phid", "thetad", "psid"})
         .Doc("Euler-angle rates [phid, thetad, psid] (the model uses them in place of the body rates "
              "p, q, r, a retained approximation of the thesis); state only")
         .SafeRange(-1e3, 1e3);

@@ -82,6 +82,7 @@ class Spec {
     bool has_range = false;
     double lo = 0, hi = 0;
     std::string doc;
+    std::vector<std::string> elements, element_units;  // optional, one per element
   };
 
   // A model the block predicts with (ABI 1.4): its widths, each a number or an integer
@@ -130,6 +131,12 @@ class Spec {
     PortRef& SafeRange(double lo, double hi) {
       p().has_range = true; p().lo = lo; p().hi = hi; return *this;
     }
+    // Names of a vector port's elements, in order (one per element of a numeric size), so that
+    // the CSV headers and plots read "plant.effluent[S_NH]" instead of "plant.effluent[9]". A
+    // descriptor key ("elements") that hosts before it ignore: no ABI version change.
+    PortRef& Elements(std::vector<std::string> names) { p().elements = std::move(names); return *this; }
+    // Each element's unit where they differ (one per element; "element_units"), else Unit() holds.
+    PortRef& ElementUnits(std::vector<std::string> units) { p().element_units = std::move(units); return *this; }
    private:
     Port& p() { return (*v_)[i_]; }
     std::vector<Port>* v_;
@@ -166,6 +173,9 @@ class Spec {
   };
 
   void Summary(std::string s) { summary_ = std::move(s); }
+  // The unit of the block's time (and so of its sample time and t in the outputs), "s" unless
+  // declared: BSM1 runs in days ("d"). A descriptor key ("time_unit") older hosts ignore.
+  void TimeUnit(std::string u) { time_unit_ = std::move(u); }
   void Version(std::string v) { version_ = std::move(v); }
 
   PortRef Input(std::string name, Size size = 1, std::string unit = "") {
@@ -240,10 +250,16 @@ class Spec {
     d["version"] = version_;
     d["summary"] = summary_;
     json ins = json::array();
-    for (auto& p : inputs_) ins.push_back({{"name", p.name}, {"size", p.size.ToJson()}, {"unit", p.unit}, {"doc", p.doc}});
+    auto port = [](const Port& p) {
+      json o = {{"name", p.name}, {"size", p.size.ToJson()}, {"unit", p.unit}, {"doc", p.doc}};
+      if (!p.elements.empty()) o["elements"] = p.elements;
+      if (!p.element_units.empty()) o["element_units"] = p.element_units;
+      return o;
+    };
+    for (auto& p : inputs_) ins.push_back(port(p));
     json outs = json::array();
     for (auto& p : outputs_) {
-      json o = {{"name", p.name}, {"size", p.size.ToJson()}, {"unit", p.unit}, {"doc", p.doc}};
+      json o = port(p);
       if (p.has_depends) o["depends_on"] = p.depends_on;
       if (p.has_range) o["safe_range"] = {p.lo, p.hi};
       outs.push_back(o);
@@ -274,6 +290,7 @@ class Spec {
     }
     if (sample_param_.empty()) d["sample_time"] = sample_time_; else d["sample_time"] = sample_param_;
     if (!integrator_.empty()) d["integrator"] = integrator_;
+    if (!time_unit_.empty()) d["time_unit"] = time_unit_;
     d["sequential_only"] = sequential_only_;
     d["max_batch"] = max_batch_;
     return d;
@@ -287,7 +304,7 @@ class Spec {
     return ParamRef(&params_, params_.size() - 1);
   }
 
-  std::string summary_, version_ = "1.0.0", integrator_, sample_param_;
+  std::string summary_, version_ = "1.0.0", integrator_, sample_param_, time_unit_;
   std::vector<Port> inputs_, outputs_;
   std::vector<Param> params_;
   std::vector<ModelSlotDecl> slots_;

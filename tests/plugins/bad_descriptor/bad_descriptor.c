@@ -23,6 +23,7 @@
 #define NEGATIVE_COUNT 13       /* n_blocks = -1 */
 #define SHAPE_WITHOUT_ENTRY 14  /* "shape": "configured" in a table without configured_descriptor */
 #define UNKNOWN_SHAPE 15        /* "shape": "dynamic" */
+#define ELEMENTS_MISMATCH 16    /* 2 element names for an output of 3 elements */
 
 #define FAULT BAD_DESCRIPTOR
 
@@ -50,6 +51,8 @@ static const char* Describe(void) {
   return "{\"kind\":\"plant\",\"name\":\"broken\",\"shape\":\"configured\",\"opens\":[\".x\"]}";
 #elif FAULT == UNKNOWN_SHAPE
   return "{\"kind\":\"plant\",\"name\":\"broken\",\"shape\":\"dynamic\"}";
+#elif FAULT == ELEMENTS_MISMATCH
+  return "{\"kind\":\"plant\",\"name\":\"broken\",\"outputs\":[{\"name\":\"y\",\"size\":3,\"elements\":[\"a\",\"b\"]}]}";
 #else
   return "{\"kind\":\"plant\",\"name\":\"broken\",\"outputs\":[{\"name\":\"y\"}]}";
 #endif

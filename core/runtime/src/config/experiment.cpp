@@ -863,7 +863,7 @@ StagedRun StageExperiment(const Experiment& e, const std::string& out_dir, const
       m["fitness"] = EvaluateCandidate(e, g, nullptr).fitness;
     }
     if (!r.linear_solver.empty()) m["linear_solver"] = r.linear_solver;
-    WriteRecorded(folder, r, m);
+    WriteRecorded(folder, e, r, m);
   }
   m["total_wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const Json provenance = RunProvenance(e);  // what produced the run (provenance.hpp)

@@ -481,7 +481,10 @@ static void LayOutSignals(Plan& plan) {
     int o = off;
     for (size_t i = 0; i < outs.size(); ++i) {
       std::string n = b.name + "." + outs[i].name;
-      plan.signals[n] = SignalRef{o, b.output_sizes[i], outs[i].unit};
+      SignalRef ref{o, b.output_sizes[i], outs[i].unit, {}, {}};
+      if (outs[i].elements.size() == static_cast<size_t>(ref.size))
+        ref.elements = outs[i].elements, ref.element_units = outs[i].element_units;
+      plan.signals[n] = std::move(ref);
       plan.signal_names.push_back(n);
       if (outs[i].has_safe_range)
         b.ranges.push_back(SafeRangeCheck{o, b.output_sizes[i], outs[i].safe_lo, outs[i].safe_hi, n});
@@ -496,7 +499,7 @@ static void LayOutSignals(Plan& plan) {
       m.rmse_signal = off++;
       for (const char* what : {"centres", "rmse"}) {
         const std::string n = b.name + "." + m.slot + "." + what;
-        plan.signals[n] = SignalRef{m.centres_signal + (what[0] == 'r'), 1, ""};
+        plan.signals[n] = SignalRef{m.centres_signal + (what[0] == 'r'), 1, "", {}, {}};
         plan.signal_names.push_back(n);
       }
     }
@@ -504,6 +507,22 @@ static void LayOutSignals(Plan& plan) {
   int xo = 0;
   for (auto& b : plan.blocks) b.x_offset = xo, xo += b.nx;
   plan.n_states = xo;
+}
+
+// Time in the graph is one number for every block, so the blocks that declare a unit for it must
+// agree: a plant in days with a controller in seconds would be wrong by a factor, silently.
+void GraphBuilder::BuildTimeUnit(Plan& plan) {
+  std::string first;  // the block that set plan.time_unit
+  for (const PlannedBlock& b : plan.blocks) {
+    if (!b.factory || b.descriptor->time_unit.empty()) continue;
+    if (first.empty()) {
+      first = b.name, plan.time_unit = b.descriptor->time_unit;
+    } else if (b.descriptor->time_unit != plan.time_unit) {
+      Error(PointerJoin("/components", b.name), "component '" + b.name + "' counts time in " +
+                                                    b.descriptor->time_unit + ", but '" + first + "' in " +
+                                                    plan.time_unit + ": one graph has one time unit");
+    }
+  }
 }
 
 static int BlockIndex(const Plan& plan, const std::string& name) {
@@ -1030,6 +1049,7 @@ Plan GraphBuilder::Build() {
   plan.name = ca.String("", root, "name", boost::filesystem::path(doc_.file()).stem().string());
   ca.String("", root, "description", "");
   BuildComponents(plan);
+  BuildTimeUnit(plan);
   BuildConnections(plan);
   if (errors_.empty()) BuildOrder(plan);
   BuildSimulation(plan);

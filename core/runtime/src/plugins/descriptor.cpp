@@ -17,6 +17,8 @@ PortInfo ReadPort(const Json& j, bool output) {
   p.name = j.at("name").get<std::string>();
   if (j.contains("size")) ReadSize(j.at("size"), p.size, p.size_param);
   p.unit = j.value("unit", "");
+  p.elements = j.value("elements", std::vector<std::string>());
+  p.element_units = j.value("element_units", std::vector<std::string>());
   if (output && j.contains("depends_on")) p.depends_on = j.at("depends_on").get<std::vector<std::string>>();
   if (output && j.contains("safe_range")) {
     p.has_safe_range = true;
@@ -50,6 +52,7 @@ Descriptor Descriptor::FromJson(const std::string& text) {
   d.version = j.value("version", "");
   d.summary = j.value("summary", "");
   d.integrator = j.value("integrator", "");
+  d.time_unit = j.value("time_unit", "");
   for (auto& p : j.value("inputs", Json::array())) d.inputs.push_back(ReadPort(p, false));
   for (auto& p : j.value("outputs", Json::array())) d.outputs.push_back(ReadPort(p, true));
   for (auto& p : j.value("parameters", Json::array())) {

@@ -39,6 +39,25 @@ void CheckNames(const Ports& items, const std::string& who, const char* what) {
   }
 }
 
+// Element names and units: one per element of a port of numeric size, names unique; of a port
+// sized by a parameter the lengths are checked when the graph is built (the names are used only
+// when they match the size there).
+void CheckElements(const std::vector<PortInfo>& ports, const std::string& who) {
+  for (const PortInfo& p : ports) {
+    const std::string port = "port '" + p.name + "'";
+    if (!p.element_units.empty() && p.element_units.size() != p.elements.size())
+      Fault(who, port + ": " + std::to_string(p.element_units.size()) + " element units for " +
+                     std::to_string(p.elements.size()) + " element names");
+    if (p.elements.empty()) continue;
+    if (p.size_param.empty() && p.elements.size() != static_cast<size_t>(p.size))
+      Fault(who, port + ": " + std::to_string(p.elements.size()) + " element names for " + std::to_string(p.size) +
+                     " elements");
+    std::set<std::string> seen;
+    for (const std::string& e : p.elements)
+      if (e.empty() || !seen.insert(e).second) Fault(who, port + ": element name '" + e + "' is empty or declared twice");
+  }
+}
+
 // Each number of a default (a scalar, or every element of a vector's) within [lo, hi].
 void CheckDefault(const ParamInfo& p, const std::string& who) {
   const Json& v = p.default_value;
@@ -83,6 +102,8 @@ void CheckDescriptor(const Descriptor& d, const char* table_name) {
   if (d.name != table_name) Fault(who, "its descriptor is named '" + d.name + "'");
   CheckNames(d.inputs, who, "input");
   CheckNames(d.outputs, who, "output");
+  CheckElements(d.inputs, who);
+  CheckElements(d.outputs, who);
   CheckNames(d.model_slots, who, "model slot");
   CheckNames(d.parameters, who, "parameter");
   for (const ParamInfo& p : d.parameters) {

@@ -1,5 +1,6 @@
 #include "cicada/runtime/plots.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 
@@ -40,21 +41,52 @@ bool GnuplotAvailable() {
   return ok;
 }
 
-void PlotTimeSeries(RunFolder& folder, const std::string& csv, const std::vector<std::string>& headers,
-                    const std::vector<std::vector<int>>& panels, const std::string& png) {
-  if (panels.empty()) return;
+namespace {
+// A panel's y label: "label [unit]" for one column, else its columns' distinct units.
+std::string PanelYLabel(const TimeSeriesPlot& p, const std::vector<int>& panel) {
+  if (panel.size() == 1) {
+    const std::string& u = p.units[panel[0] - 1];
+    return p.labels[panel[0] - 1] + (u.empty() ? "" : " [" + u + "]");
+  }
+  std::vector<std::string> seen;
+  std::string shown;
+  for (int c : panel) {
+    const std::string& u = p.units[c - 1];
+    if (u.empty() || std::find(seen.begin(), seen.end(), u) != seen.end()) continue;
+    shown += (seen.empty() ? "" : ", ") + u;
+    seen.push_back(u);
+  }
+  return shown.empty() ? "" : "[" + shown + "]";
+}
+
+// One panel's plot command: its columns from p.csv, and with a start CSV each one's start line
+// dashed in the same colour.
+std::string PanelPlot(const TimeSeriesPlot& p, const std::vector<int>& panel) {
+  const bool both = !p.start_csv.empty();
+  std::string cmd = "plot ";
+  for (size_t i = 0; i < panel.size(); ++i) {
+    const int c = panel[i];
+    const std::string col = std::to_string(c), colour = std::to_string(i + 1);
+    const std::string& label = p.labels[c - 1];
+    cmd += (i ? ", " : "") + Quote(p.csv) + " using 1:" + col + " skip 1 with lines lc " + colour + " title " +
+           Quote(both ? p.name + ": " + label : label);
+    if (both)
+      cmd += ", " + Quote(p.start_csv) + " using 1:" + col + " skip 1 with lines lc " + colour + " dt 2 title " +
+             Quote(p.start_name + ": " + label);
+  }
+  return cmd + "\n";
+}
+}  // namespace
+
+void PlotTimeSeries(RunFolder& folder, const TimeSeriesPlot& p, const std::string& png) {
+  if (p.panels.empty()) return;
   std::string gp = "set datafile separator ','\nset terminal pngcairo size 1000," +
-                   std::to_string(260 * panels.size() + 60) + " noenhanced\nset output " + Quote(png) +
-                   "\nset multiplot layout " + std::to_string(panels.size()) + ",1\nset grid\nset key outside right\n";
-  for (size_t p = 0; p < panels.size(); ++p) {
-    if (p + 1 == panels.size()) gp += "set xlabel 't [s]'\n";
-    gp += "plot ";
-    for (size_t i = 0; i < panels[p].size(); ++i) {
-      int c = panels[p][i];
-      gp += (i ? ", " : "") + Quote(csv) + " using 1:" + std::to_string(c) + " skip 1 with lines title " +
-            Quote(headers[c - 1]);
-    }
-    gp += "\n";
+                   std::to_string(260 * p.panels.size() + 80) + " noenhanced\nset output " + Quote(png) +
+                   "\nset multiplot layout " + std::to_string(p.panels.size()) + ",1 title " + Quote(p.title) +
+                   "\nset grid\nset key outside right\n";
+  for (size_t i = 0; i < p.panels.size(); ++i) {
+    if (i + 1 == p.panels.size()) gp += "set xlabel " + Quote("t [" + p.time_unit + "]") + "\n";
+    gp += "set ylabel " + Quote(PanelYLabel(p, p.panels[i])) + "\n" + PanelPlot(p, p.panels[i]);
   }
   gp += "unset multiplot\n";
   std::string script = png.substr(0, png.rfind('.')) + ".gp";
@@ -120,15 +152,16 @@ void PlotPath3d(RunFolder& folder, const std::string& csv, const std::vector<int
 namespace cicada::runtime {
 
 void PlotTrackingError(RunFolder& folder, const std::string& csv, const std::vector<int>& rc,
-                       const std::vector<int>& yc, const std::vector<std::string>& titles, const std::string& png) {
+                       const std::vector<int>& yc, const std::vector<std::string>& titles,
+                       const std::string& time_unit, const std::string& png) {
   const size_t n = rc.size();
   std::string gp = "set datafile separator ','\nset terminal pngcairo size 900," + std::to_string(220 * n + 60) +
                    " noenhanced\nset output " + Quote(png) + "\nset grid\nset multiplot layout " +
                    std::to_string(n) + ",1\nset key top right\n";
   for (size_t i = 0; i < n; ++i) {
-    gp += std::string(i + 1 == n ? "set xlabel 't [s]'\n" : "unset xlabel\n") + "plot " + Quote(csv) + " using 1:($" +
-          std::to_string(rc[i]) + " - $" + std::to_string(yc[i]) + ") skip 1 with lines lw 2 title " +
-          Quote(titles[i]) + "\n";
+    gp += (i + 1 == n ? "set xlabel " + Quote("t [" + time_unit + "]") + "\n" : std::string("unset xlabel\n")) +
+          "plot " + Quote(csv) + " using 1:($" + std::to_string(rc[i]) + " - $" + std::to_string(yc[i]) +
+          ") skip 1 with lines lw 2 title " + Quote(titles[i]) + "\n";
   }
   gp += "unset multiplot\n";
   std::string script = png.substr(0, png.rfind('.')) + ".gp";

@@ -2,15 +2,14 @@
 
 #include <cstdio>
 
+#include "cicada/runtime/signal_columns.hpp"
+
 namespace cicada::runtime {
 
 BestSignals::BestSignals(const Plan& plan) {
-  for (const std::string& n : plan.logged) {
-    const SignalRef& r = plan.signals.at(n);
-    for (int i = 0; i < r.size; ++i) {
-      offsets_.push_back(r.offset + i);
-      columns_.push_back(r.size == 1 ? n : n + "[" + std::to_string(i) + "]");
-    }
+  for (SignalColumn& c : SignalColumns(plan, plan.logged)) {
+    offsets_.push_back(c.offset);
+    columns_.push_back(std::move(c.label));
   }
 }
 

@@ -13,7 +13,8 @@ namespace cicada::runtime {
 
 class BestSignals {
  public:
-  // The columns: plan.logged, a vector signal one column per element ("name[i]", as timeseries.csv).
+  // The columns: plan.logged, a vector signal one column per element, labelled as timeseries.csv
+  // labels them ("name[i]" or "name[ELEMENT]") but without units.
   explicit BestSignals(const Plan& plan);
   // The values of those columns as g's last Run left them.
   void Take(const GraphInstance& g, std::vector<double>& out) const;

@@ -29,10 +29,17 @@ std::vector<std::vector<int>> Panels(const TimeSeries& ts, const std::vector<Tra
   return panels;
 }
 
-std::vector<std::string> Headers(const TimeSeries& ts) {
-  std::vector<std::string> h = {"t"};
-  for (auto& c : ts.columns()) h.push_back(c);
-  return h;
+TimeSeriesPlot PlotOf(const Experiment& e, const TimeSeries& ts, const std::vector<TrackingPair>& pairs) {
+  TimeSeriesPlot p;
+  p.csv = "timeseries.csv";
+  p.title = e.plan.name + " (" + e.task.kind + ")";
+  p.time_unit = ts.time_unit();
+  p.labels = {"t"};
+  p.labels.insert(p.labels.end(), ts.labels().begin(), ts.labels().end());
+  p.units = {ts.time_unit()};
+  p.units.insert(p.units.end(), ts.units().begin(), ts.units().end());
+  p.panels = Panels(ts, pairs);
+  return p;
 }
 
 }  // namespace
@@ -80,13 +87,20 @@ RecordedRun Record(const Experiment& e, const std::vector<double>* tunables) {
   return r;
 }
 
-void WriteRecorded(RunFolder& folder, const RecordedRun& r, Json& metrics) {
+void WriteRecorded(RunFolder& folder, const Experiment& e, const RecordedRun& r, Json& metrics,
+                   const RecordedRun* start) {
   folder.Write("timeseries.csv", r.series->ToCsv());
   Json tr = Json::array();
   std::vector<TrackingPair> pairs;
   for (auto& m : r.metrics) tr.push_back(m->ToJson()), pairs.push_back(m->pair());
   metrics["tracking"] = tr;
-  PlotTimeSeries(folder, "timeseries.csv", Headers(*r.series), Panels(*r.series, pairs), "timeseries.png");
+  TimeSeriesPlot plot = PlotOf(e, *r.series, pairs);
+  if (start) {
+    folder.Write("start_timeseries.csv", start->series->ToCsv());
+    metrics["start_timeseries_file"] = "start_timeseries.csv";
+    plot.start_csv = "start_timeseries.csv";
+  }
+  PlotTimeSeries(folder, plot, "timeseries.png");
   // A 3-D path and the per-axis error for every three-element tracking pair that was logged (a
   // flight against its reference): flight.png and error.png, flight_2.png and error_2.png, ...
   int n3 = 0;
@@ -108,13 +122,9 @@ void WriteRecorded(RunFolder& folder, const RecordedRun& r, Json& metrics) {
     for (int i = 0; i < 3; ++i)
       titles.push_back(p.reference + "[" + std::to_string(i) + "] - " + p.output + "[" + std::to_string(i) + "]");
     PlotTrackingError(folder, "timeseries.csv", {rc, rc + 1, rc + 2}, {yc, yc + 1, yc + 2}, titles,
-                      "error" + suffix + ".png");
+                      r.series->time_unit(), "error" + suffix + ".png");
   }
 }
-
-
-
-
 
 bool WriteSwarmHistories(RunFolder& folder, const std::vector<const Json*>& reports,
                          const std::vector<std::string>& group_names, const std::string& stem) {

@@ -30,8 +30,10 @@ struct RecordedRun {
   std::string linear_solver;  // CVODE's: "dense" or "sparse"; "" for other integrators
 };
 RecordedRun Record(const Experiment& e, const std::vector<double>* tunables);
-// timeseries.csv, its plot, and metrics["tracking"].
-void WriteRecorded(RunFolder& folder, const RecordedRun& r, Json& metrics);
+// timeseries.csv, its plot (titled by e's name and task), and metrics["tracking"]; with `start`
+// (a tune's start point flown) start_timeseries.csv too, drawn beside the best in the plot.
+void WriteRecorded(RunFolder& folder, const Experiment& e, const RecordedRun& r, Json& metrics,
+                   const RecordedRun* start = nullptr);
 
 // A cooperative optimizer's per-swarm histories (report["swarms"][q]["history"][g]["best"]): the
 // mean over `reports` of each swarm's best per generation, written as <stem>.csv and plotted as

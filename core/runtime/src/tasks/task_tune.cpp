@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <optional>
 
 #include "cicada/runtime/distribution.hpp"
 #include "tasks/best_signals.hpp"
@@ -73,8 +74,9 @@ Json TuneMetrics(const Experiment& e, const DriverResult& r, int ranks, int thre
 }
 
 // The start point: the components' own values of the tunables, flown once when every one lies in
-// its bounds, so the tuned result can be judged against where the search began.
-void RecordStart(const Experiment& e, GraphInstance& g, Json& m) {
+// its bounds, so the tuned result can be judged against where the search began. Returns the start
+// point when it was flown (empty when some value lies outside its bounds).
+std::vector<double> RecordStart(const Experiment& e, GraphInstance& g, Json& m) {
   std::vector<double> x;
   Json outside = Json::array();
   for (const Tunable& t : e.plan.tunables) {
@@ -85,9 +87,10 @@ void RecordStart(const Experiment& e, GraphInstance& g, Json& m) {
   if (!outside.empty()) {
     m["start_fitness"] = nullptr;
     m["start_outside_bounds"] = outside;
-    return;
+    return {};
   }
   m["start_fitness"] = EvaluateCandidate(e, g, x.data()).fitness;
+  return x;
 }
 
 // Best parameters within 0.1 % of their range from a bound: named in metrics.json and a warning,
@@ -199,6 +202,7 @@ Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro, Check
   dopt.seed = t.seed;
   dopt.max_evaluations = t.max_evaluations;
   dopt.progress = !ro.quiet;
+  dopt.on_progress = ro.progress;
   dopt.label = plan.name;
   const std::optional<TuneState> saved = SetUpCheckpoint(t, checkpoint, ro, dopt, recorded ? &*recorded : nullptr);
   dopt.resume_from = saved ? &*saved : nullptr;
@@ -221,7 +225,7 @@ Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro, Check
   folder.Write("tuned.json", TunedConfig(e, plan, r.best_x, plan.name + "_tuned", RunProvenance(e)).dump(2) + "\n");
   m["tuned_config"] = "tuned.json";
 
-  RecordStart(e, *workers.graphs.front(), m);
+  const std::vector<double> start_x = RecordStart(e, *workers.graphs.front(), m);
   RecordAtBound(e, r.best_x, m);
 
   // Fly the best candidate once more and record it.
@@ -232,7 +236,10 @@ Json RunTune(const Experiment& e, RunFolder& folder, const RunOptions& ro, Check
   if (m["all_diverged"].get<bool>())
     std::fprintf(stderr, "warning: %s: all %ld candidates diverged; the best fitness %.6g is the divergence penalty (best: %s)\n",
                  plan.name.c_str(), r.evaluations, r.best_fitness, best.outcome.message.c_str());
-  WriteRecorded(folder, best, m);
+  // The start point's flight beside the best's, in the plot (none without a start fitness).
+  std::optional<RecordedRun> start;
+  if (!start_x.empty() && !plan.tunables.empty()) start.emplace(Record(e, &start_x));
+  WriteRecorded(folder, e, best, m, start ? &*start : nullptr);
   return m;
 }
 

@@ -20,6 +20,9 @@ struct PortInfo {
   std::optional<std::vector<std::string>> depends_on;  // outputs: feedthrough inputs
   bool has_safe_range = false;
   double safe_lo = 0, safe_hi = 0;
+  // Optional names and units of a vector port's elements (descriptor keys "elements" and
+  // "element_units", which hosts before them ignore); empty when not declared.
+  std::vector<std::string> elements, element_units;
 };
 
 struct ParamInfo {
@@ -49,6 +52,7 @@ struct ModelSlotInfo {
 
 struct Descriptor {
   std::string kind, name, version, summary, integrator;
+  std::string time_unit;  // "time_unit": the unit of t and of the sample time; "" = not declared (s)
   std::vector<PortInfo> inputs, outputs;
   std::vector<ParamInfo> parameters;
   std::vector<ModelSlotInfo> model_slots;

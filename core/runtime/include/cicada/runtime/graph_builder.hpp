@@ -40,6 +40,7 @@ class GraphBuilder {
   const BlockFactory* ModelType(const std::string& tptr, const std::string& type, const std::string& for_slot,
                                 const std::vector<std::string>& model_types);
   void BuildConnections(Plan& plan);
+  void BuildTimeUnit(Plan& plan);  // the components' declared time unit (one for all of them)
   bool ReadConnection(const std::string& ptr, const Json& entry, std::string& from_s, std::string& to_s);
   void Connect(Plan& plan, const std::string& ptr, const std::string& from_s, const std::string& to_s,
                std::map<std::pair<int, int>, std::string>& connected);

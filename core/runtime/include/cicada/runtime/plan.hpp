@@ -16,6 +16,8 @@ struct SignalRef {
   int offset = 0;  // into the global signal vector
   int size = 1;
   std::string unit;
+  // The port's element names and units, when declared for exactly `size` elements (else empty).
+  std::vector<std::string> elements, element_units;
 };
 
 struct InputCopy {  // signals[src .. src+len) -> u[dst .. dst+len)
@@ -88,6 +90,7 @@ struct Plan {
   std::vector<std::string> signal_names;     // in signal-vector order
 
   double t0 = 0, dt = 1, t_end = 1;
+  std::string time_unit = "s";    // of t, t0, dt, t_end: the one the components declare (BSM1: "d")
   long steps = 1;                 // major steps: t_k = t0 + k dt, k = 0..steps
   std::string integrator = "rk4"; // resolved: cvode | arkode | rk4
   std::string linear_solver = "auto";  // cvode: auto | dense | sparse (docs/experiments.md)

@@ -9,10 +9,21 @@
 
 namespace cicada::runtime {
 
-// Time series: one panel per group of columns (e.g. each reference with its output).
-// `panels` lists, per panel, the CSV column numbers (1-based, column 1 is t) to draw.
-void PlotTimeSeries(RunFolder& folder, const std::string& csv, const std::vector<std::string>& headers,
-                    const std::vector<std::vector<int>>& panels, const std::string& png);
+// A time-series plot: one panel per group of columns (e.g. each reference with its output), the
+// title above them, t with its unit under the last, each panel's y axis labelled with its units.
+struct TimeSeriesPlot {
+  std::string csv;    // timeseries.csv
+  std::string title;  // the experiment and its task: "quick_start (tune)"
+  std::string time_unit;
+  // Per CSV column c (1-based, column 1 is t): labels[c - 1] and units[c - 1].
+  std::vector<std::string> labels, units;
+  // Per panel, the CSV column numbers to draw.
+  std::vector<std::vector<int>> panels;
+  // Optional: a CSV with the same columns (a tune's start point flown), each of its lines drawn
+  // dashed beside csv's; the lines then read "<start_name>: label" and "<name>: label".
+  std::string start_csv, start_name = "start", name = "best";
+};
+void PlotTimeSeries(RunFolder& folder, const TimeSeriesPlot& plot, const std::string& png);
 // Best fitness against evaluations (log scale when positive).
 void PlotConvergence(RunFolder& folder, const std::string& csv, const std::string& png);
 bool GnuplotAvailable();
@@ -36,6 +47,8 @@ void PlotPath3d(RunFolder& folder, const std::string& csv, const std::vector<int
 namespace cicada::runtime {
 // The tracking error per element, reference column minus output column against t, one panel per
 // element (the thesis's per-axis error figures, e.g. Figs. 15 and 17). rc, yc: 1-based columns.
+// time_unit labels the t axis.
 void PlotTrackingError(RunFolder& folder, const std::string& csv, const std::vector<int>& rc,
-                       const std::vector<int>& yc, const std::vector<std::string>& titles, const std::string& png);
+                       const std::vector<int>& yc, const std::vector<std::string>& titles,
+                       const std::string& time_unit, const std::string& png);
 }  // namespace cicada::runtime
