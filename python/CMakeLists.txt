@@ -46,7 +46,7 @@ message(STATUS "Python module: built for ${Python3_EXECUTABLE} (${Python3_VERSIO
 set(CICADA_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} PARENT_SCOPE)  # the interpreter tests/python runs
 
 # NO_EXTRAS: no LTO and no stripping, as the rest of the build.
-pybind11_add_module(cicada_python MODULE NO_EXTRAS cicada_module.cpp)
+pybind11_add_module(cicada_python MODULE NO_EXTRAS cicada_module.cpp watched_run.cpp)
 set_target_properties(cicada_python PROPERTIES OUTPUT_NAME cicada
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/python)
 target_link_libraries(cicada_python PRIVATE cicada::runtime Boost::filesystem Boost::headers ${CMAKE_DL_LIBS})

@@ -19,6 +19,7 @@
 #include "cicada/runtime/experiment.hpp"
 #include "cicada/runtime/interrupt.hpp"
 #include "cicada/runtime/whole_number.hpp"
+#include "watched_run.hpp"
 
 namespace py = pybind11;
 namespace fs = boost::filesystem;
@@ -107,20 +108,48 @@ std::pair<std::string, std::string> SplitUnit(const std::string& header) {
   return {header.substr(0, open), header.substr(open + 2, header.size() - open - 3)};
 }
 
-// A CSV of the results folder as {column: numpy array}, and its units; None when the task wrote none.
+// Whether numpy can be imported: columns are numpy arrays then, lists of floats otherwise.
+bool NumpyPresent() {
+  try {
+    py::module_::import("numpy");
+    return true;
+  } catch (py::error_already_set& e) {
+    if (!e.matches(PyExc_ImportError)) throw;
+    return false;
+  }
+}
+
+py::object ColumnValues(const CsvTable& table, size_t c, bool numpy) {
+  const auto n = static_cast<py::ssize_t>(table.rows.size());
+  if (!numpy) {
+    py::list l(n);
+    for (py::ssize_t r = 0; r < n; ++r) l[static_cast<size_t>(r)] = py::float_(table.rows[static_cast<size_t>(r)][c]);
+    return l;
+  }
+  py::array_t<double> a(n);
+  auto v = a.mutable_unchecked<1>();
+  for (py::ssize_t r = 0; r < n; ++r) v(r) = table.rows[static_cast<size_t>(r)][c];
+  return a;
+}
+
+// A CSV of the results folder as {column: numpy array (a list without numpy)}, and its units.
+py::dict Columns(const CsvTable& table, py::dict* units) {
+  const bool numpy = NumpyPresent();
+  py::dict columns;
+  for (size_t c = 0; c < table.header.size(); ++c) {
+    auto [name, unit] = SplitUnit(table.header[c]);
+    columns[py::str(name)] = ColumnValues(table, c, numpy);
+    if (units) (*units)[py::str(name)] = unit;
+  }
+  return columns;
+}
+
+// result[key] = the table's columns, or None when the task wrote no such file.
 void AddColumns(py::dict& result, const char* key, const char* units_key, const std::optional<CsvTable>& table) {
   result[key] = py::none();
   if (!table) return;
-  py::dict columns, units;
-  for (size_t c = 0; c < table->header.size(); ++c) {
-    py::array_t<double> a(static_cast<py::ssize_t>(table->rows.size()));
-    auto v = a.mutable_unchecked<1>();
-    for (size_t r = 0; r < table->rows.size(); ++r) v(static_cast<py::ssize_t>(r)) = table->rows[r][c];
-    auto [name, unit] = SplitUnit(table->header[c]);
-    columns[py::str(name)] = a;
-    units[py::str(name)] = unit;
-  }
-  result[key] = columns;
+  py::dict units;
+  result[key] = Columns(*table, units_key ? &units : nullptr);
   if (units_key) result[units_key] = units;
 }
 
@@ -132,8 +161,23 @@ std::optional<CsvTable> ReadIfPresent(const std::string& dir, const std::string&
 
 struct RunResult {
   Json metrics;
-  std::optional<CsvTable> timeseries, history;
+  std::optional<CsvTable> timeseries, start_timeseries, history;
+  // The swarm histories (tune: swarms.csv; compare: each of metrics' swarm_histories), by file name.
+  std::vector<std::pair<std::string, CsvTable>> swarms;
 };
+
+// The swarm-history files the metrics name, read while the folder exists (out=None removes it).
+std::vector<std::pair<std::string, CsvTable>> ReadSwarms(const std::string& dir, const Json& metrics) {
+  std::vector<std::string> files;
+  if (metrics.contains("swarms_file") && metrics["swarms_file"].is_string()) files.push_back(metrics["swarms_file"]);
+  if (metrics.contains("swarm_histories") && metrics["swarm_histories"].is_array())
+    for (const Json& f : metrics["swarm_histories"])
+      if (f.is_string()) files.push_back(f);
+  std::vector<std::pair<std::string, CsvTable>> out;
+  for (const std::string& f : files)
+    if (std::optional<CsvTable> t = ReadIfPresent(dir, f)) out.emplace_back(f, std::move(*t));
+  return out;
+}
 
 // What `cicada run` does, without the summary line; runs without the GIL.
 // config: a file's path, or (config_text set) the text of a dict, named config in messages.
@@ -154,7 +198,9 @@ RunResult RunInFolder(const std::string& config, const std::optional<std::string
   // into the same out= cannot replace it in between.
   r.metrics = staged.metrics();
   r.timeseries = ReadIfPresent(staged.target(), "timeseries.csv");
+  r.start_timeseries = ReadIfPresent(staged.target(), "start_timeseries.csv");
   r.history = ReadIfPresent(staged.target(), "history.csv");
+  r.swarms = ReadSwarms(staged.target(), r.metrics);
   return r;
 }
 
@@ -169,7 +215,9 @@ std::string NumberText(const py::object& v, const char* name) {
 }
 
 py::dict Run(const py::object& config, const py::object& set, const py::object& threads, const py::object& seed,
-             const py::object& out, bool quiet, bool resume, bool isolate) {
+             const py::object& out, bool quiet, bool resume, bool isolate, const py::object& progress) {
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+    throw py::type_error("progress: a callable f(evaluations, budget, best), or None");
   RunOptions ro;
   ro.overrides = Overrides(set);
   if (!threads.is_none()) {
@@ -198,13 +246,25 @@ py::dict Run(const py::object& config, const py::object& set, const py::object& 
   if (!out.is_none()) out_dir = PathText(out);
   if (resume && !out_dir) throw py::value_error("resume: needs out, the folder of the run to continue");
   RunResult r;
-  {
-    py::gil_scoped_release nogil;  // worker threads and plugins never call into Python
-    r = RunInFolder(config_path, config_text, ro, out_dir);
-  }
+  // On a thread of its own, so that Ctrl-C and the progress callback are seen (watched_run.hpp).
+  cicada::python::RunWatched(
+      [&](const cicada::python::ProgressFn& report) {
+        RunOptions mine = ro;
+        if (!progress.is_none()) mine.progress = report;
+        r = RunInFolder(config_path, config_text, mine, out_dir);
+      },
+      progress);
   py::dict result = FromJson(r.metrics);
   AddColumns(result, "timeseries", "units", r.timeseries);
+  if (r.start_timeseries) AddColumns(result, "start_timeseries", nullptr, r.start_timeseries);
   AddColumns(result, "history", nullptr, r.history);
+  result["swarms"] = py::none();
+  if (!r.swarms.empty()) {
+    py::dict swarms;
+    for (const auto& [file, table] : r.swarms) swarms[py::str(file)] = Columns(table, nullptr);
+    // A tune has one: its columns directly; a compare one per cooperative method, by file name.
+    result["swarms"] = r.metrics.contains("swarms_file") ? swarms[py::str(r.swarms.front().first)] : py::object(swarms);
+  }
   return result;
 }
 
@@ -280,14 +340,17 @@ PYBIND11_MODULE(cicada, m) {
 
   m.def("run", &Run, py::arg("config"), py::kw_only(), py::arg("set") = py::none(), py::arg("threads") = py::none(),
         py::arg("seed") = py::none(), py::arg("out") = py::none(), py::arg("quiet") = true, py::arg("resume") = false,
-        py::arg("isolate") = false,
+        py::arg("isolate") = false, py::arg("progress") = py::none(),
         "Run an experiment as `cicada run` does and return metrics.json as a dict, with the time series\n"
         "(timeseries.csv) and the tuning history (history.csv) as {signal: numpy array} under 'timeseries'\n"
         "and 'history' (None when the task writes none), and the time series' units under 'units'. set: {config path: value} (--set); threads,\n"
         "seed: as --threads, --seed; out: the results folder (--out), None for a temporary one that is\n"
         "removed after reading; quiet=False prints the CLI's progress on stderr; resume: --resume;\n"
         "isolate: --isolate (tune and compare: candidates evaluated in child processes, so that a plugin\n"
-        "that crashes or hangs costs a candidate, not the run).");
+        "that crashes or hangs costs a candidate, not the run); progress: f(evaluations, budget, best)\n"
+        "called every 2 s and at the end (tune, compare). Ctrl-C stops the run at its next safe point and\n"
+        "raises KeyboardInterrupt, leaving no results folder. 'swarms': a cooperative optimizer's swarm\n"
+        "histories (swarms.csv; a compare: {file: columns}); columns are lists when numpy is missing.");
   m.def("plugins", &Plugins, "Every component of every plugin found, as `cicada plugins --json` lists them.");
   m.def("describe", &Describe, py::arg("name"),
         "A component's descriptor, as `cicada describe NAME` prints it; NAME may be a file a component opens (tank.fmu).");

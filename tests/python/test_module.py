@@ -419,5 +419,122 @@ class ConfigDict(unittest.TestCase):
         self.assertIn("config: a value of type object has no JSON form", str(caught.exception))
 
 
+# A child that runs a tune far too long to finish and says "running" at the first progress report
+# (2 s in), so that the parent's SIGINT lands while the tune is busy; then a short run in the same
+# process, which must be unaffected by the stop.
+INTERRUPTED_CHILD = r"""
+import signal, sys, cicada
+signal.signal(signal.SIGINT, signal.default_int_handler)  # as an interactive session (ctest may start us ignoring it)
+config, out = sys.argv[1], sys.argv[2]
+said = []
+def progress(done, budget, best):
+    if not said:
+        said.append(1)
+        print("running", flush=True)
+try:
+    cicada.run(config, out=out, progress=progress,
+               set={"task.max_evaluations": 10**9, "task.optimizer.params.generations": 10**8})
+    print("finished", flush=True)
+except KeyboardInterrupt:
+    print("KeyboardInterrupt", flush=True)
+r = cicada.run(config, set={"task.max_evaluations": 60})
+print("then", r["evaluations"], flush=True)
+"""
+
+# A cooperative PSO on a grouped function: the swarm histories of a tune.
+CPSO_TUNE = {
+    "name": "cpso_swarms",
+    "components": {"f": {"type": "grouped_function", "params": {"dim": 10, "group_size": 5, "base": "elliptic", "seed": 3}}},
+    "simulation": {"t_end": 1.0, "dt": 1.0, "log": ["f.f"]},
+    "task": {"kind": "tune", "objective": {"signal": "f.f"},
+             "optimizer": {"type": "cpso", "params": {"swarm_size": 5, "generations": 6}},
+             "max_evaluations": 60, "seed": 2},
+}
+COMPARE = os.path.join(SOURCE, "configs", "compare_grouped_cpso_pso_ga.json")
+
+
+class NotebookUse(unittest.TestCase):
+    """Issue 25 item 7: Ctrl-C, a progress callback, swarm histories as arrays."""
+
+    def test_ctrl_c_stops_the_run_and_raises_keyboard_interrupt_leaving_no_folder(self):
+        import signal
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "out")
+            child = subprocess.Popen([sys.executable, "-c", INTERRUPTED_CHILD, QUICKSTART, out],
+                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            try:
+                self.assertEqual(child.stdout.readline().strip(), "running")
+                child.send_signal(signal.SIGINT)
+                # Without the stop the tune would run for hours: a timeout here is the failure.
+                rest, err = child.communicate(timeout=120)
+            finally:
+                if child.poll() is None:
+                    child.kill()
+                    child.wait()
+            self.assertEqual(child.returncode, 0, err)
+            self.assertEqual(rest.split("\n")[:2], ["KeyboardInterrupt", "then 60"], err)
+            self.assertFalse(os.path.exists(out))
+            self.assertEqual([n for n in os.listdir(tmp) if ".partial-" in n], [])  # no staging folder left
+
+    def test_progress_is_called_with_evaluations_budget_and_best(self):
+        calls = []
+        r = cicada.run(QUICKSTART, set={"task.max_evaluations": 120}, progress=lambda *a: calls.append(a))
+        self.assertTrue(calls)
+        self.assertEqual(calls[-1], (120, 120, r["best_fitness"]))
+        done = [c[0] for c in calls]
+        self.assertEqual(done, sorted(done))
+        self.assertTrue(all(c[1] == 120 for c in calls))
+
+    def test_an_exception_in_progress_stops_the_run_and_is_raised(self):
+        def refuse(done, budget, best):
+            raise ValueError(f"enough at {done}")
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "out")
+            with self.assertRaisesRegex(ValueError, "enough at 60"):
+                cicada.run(QUICKSTART, set=BUDGET, out=out, progress=refuse)
+        with self.assertRaisesRegex(TypeError, "progress: a callable"):
+            cicada.run(QUICKSTART, set=BUDGET, progress=3)
+
+    def test_a_compare_reports_the_evaluations_of_its_finished_runs(self):
+        calls = []
+        r = cicada.run(COMPARE, set={"task.runs": 2, "task.max_evaluations": 100}, progress=lambda *a: calls.append(a))
+        done, budget, best = calls[-1]
+        self.assertEqual((done, budget), (4 * 2 * 100, 4 * 2 * 100))
+        self.assertNotEqual(best, best)  # NaN: the methods have no common best
+        # Swarm histories of the two cooperative methods, by file name, as arrays.
+        self.assertEqual(sorted(r["swarms"]), ["swarms_cpso.csv", "swarms_rpcpso.csv"])
+        cpso = r["swarms"]["swarms_cpso.csv"]
+        self.assertEqual(sorted(cpso), ["generation", "swarm0", "swarm1", "swarm2", "swarm3"])
+        self.assertIsInstance(cpso["swarm0"], np.ndarray)
+
+    def test_a_tunes_swarm_histories_are_arrays_of_its_swarms_csv(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "out")
+            r = cicada.run(CPSO_TUNE, out=out)
+            self.assertEqual(r["swarms_file"], "swarms.csv")
+            on_disk = read_csv(os.path.join(out, "swarms.csv"))
+        self.assertEqual(sorted(r["swarms"]), sorted(on_disk))
+        for name, column in on_disk.items():
+            np.testing.assert_array_equal(r["swarms"][name], column)
+        self.assertIsNone(cicada.run(QUICKSTART, set=BUDGET)["swarms"])  # PSO: one swarm, no histories
+
+    def test_without_numpy_the_columns_are_lists(self):
+        code = ("import sys; sys.modules['numpy'] = None\n"
+                "import cicada, json\n"
+                "r = cicada.run(json.loads(sys.argv[1]))\n"
+                "ts, sw = r['timeseries'], r['swarms']\n"
+                "print(type(ts['f.f']).__name__, type(sw['swarm0']).__name__, len(ts['t']), type(ts['t'][0]).__name__)\n")
+        p = subprocess.run([sys.executable, "-c", code, json.dumps(CPSO_TUNE)], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(p.stdout.strip(), "list list 2 float")
+
+    def test_a_tunes_start_point_flight_is_returned_beside_the_best(self):
+        r = cicada.run(QUICKSTART, set=BUDGET)
+        start = r["start_timeseries"]
+        self.assertEqual(sorted(start), sorted(r["timeseries"]))
+        e = np.abs(start["reference.r"][1:] - start["plant.y"][1:])
+        self.assertAlmostEqual(e.sum(), r["start_fitness"], delta=1e-9 * r["start_fitness"])
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)

@@ -169,6 +169,16 @@ void EvaluateBatch(int n, CandidateBatch& buf, BatchScorer& scorer, const Driver
 }
 
 // The optimizer's own recommendation (its report; the host's best is authoritative: it saw every fitness).
+// The CLI's status line: "[name] 120 evaluations of 400, best 0.0123, 3.1 s, about 7 s left".
+void PrintProgress(const DriverOptions& opt, const DriverResult& r, long evaluations_before, double wall_before,
+                   double t) {
+  const std::string left = TimeLeftText(double(r.evaluations - evaluations_before),
+                                        double(opt.max_evaluations - evaluations_before), t - wall_before);
+  std::fprintf(stderr, "[%s] %ld evaluations%s, best %.6g, %.1f s%s\n", opt.label.c_str(), r.evaluations,
+               opt.max_evaluations > 0 ? (" of " + std::to_string(opt.max_evaluations)).c_str() : "", r.best_fitness,
+               t, opt.max_evaluations > 0 ? left.c_str() : "");
+}
+
 Json Report(const OptimizerHandle& o) {
   const char* rep = o.api->report(o.h);
   try {
@@ -240,16 +250,13 @@ DriverResult RunOptimizer(const OptimizerFactory& factory, const Json& params, c
     r.history.emplace_back(r.evaluations, r.best_fitness);
     saver.AfterBatch(r, elapsed());
     auto now = Clock::now();
-    if (opt.progress && now - last_print > std::chrono::seconds(2)) {
+    if ((opt.progress || opt.on_progress) && now - last_print > std::chrono::seconds(2)) {
       last_print = now;
-      const double t = elapsed();
-      const std::string left = TimeLeftText(double(r.evaluations - evaluations_before),
-                                            double(opt.max_evaluations - evaluations_before), t - wall_before);
-      std::fprintf(stderr, "[%s] %ld evaluations%s, best %.6g, %.1f s%s\n", opt.label.c_str(), r.evaluations,
-                   opt.max_evaluations > 0 ? (" of " + std::to_string(opt.max_evaluations)).c_str() : "",
-                   r.best_fitness, t, opt.max_evaluations > 0 ? left.c_str() : "");
+      if (opt.on_progress) opt.on_progress(r.evaluations, opt.max_evaluations, r.best_fitness);
+      if (opt.progress) PrintProgress(opt, r, evaluations_before, wall_before, elapsed());
     }
   }
+  if (opt.on_progress) opt.on_progress(r.evaluations, opt.max_evaluations, r.best_fitness);
   r.report = Report(o);
   r.wall_seconds = elapsed();
   r.candidate_rows = static_cast<int>(buf.x.size());

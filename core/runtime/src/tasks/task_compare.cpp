@@ -476,18 +476,24 @@ RunRecord RunOne(const TaskSpec& t, const SearchSpace& space, int k, int r, Comp
   return rec;
 }
 
-// "[name] i of n runs done" on stderr, at most every 2 s and once at the end.
+// "[name] i of n runs done" on stderr, at most every 2 s and once at the end; and the same for
+// RunOptions::progress, with the evaluations of the finished runs.
 class RunProgress {
  public:
-  RunProgress(std::string name, int total, int finished, bool quiet)
-      : name_(std::move(name)), total_(total), finished_(finished), resumed_(finished), quiet_(quiet),
-        start_(std::chrono::steady_clock::now()), last_(start_) {}
-  void Tick() {
+  using Callback = std::function<void(long, long, double)>;
+  RunProgress(std::string name, int total, int finished, long evaluations, long budget, bool quiet, Callback callback)
+      : name_(std::move(name)), total_(total), finished_(finished), resumed_(finished), evaluations_(evaluations),
+        budget_(budget), quiet_(quiet), callback_(std::move(callback)), start_(std::chrono::steady_clock::now()),
+        last_(start_) {}
+  void Tick(long evaluations) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++finished_;
+    evaluations_ += evaluations;
     const auto now = std::chrono::steady_clock::now();
-    if (quiet_ || (now - last_ <= std::chrono::seconds(2) && finished_ != total_)) return;
+    if (now - last_ <= std::chrono::seconds(2) && finished_ != total_) return;
     last_ = now;
+    if (callback_) callback_(evaluations_, budget_, std::numeric_limits<double>::quiet_NaN());
+    if (quiet_) return;
     const double t = std::chrono::duration<double>(now - start_).count();
     std::fprintf(stderr, "[%s] %d of %d runs done, %.1f s%s\n", name_.c_str(), finished_, total_, t,
                  TimeLeftText(finished_ - resumed_, total_ - resumed_, t).c_str());
@@ -496,7 +502,9 @@ class RunProgress {
  private:
   std::string name_;
   int total_, finished_, resumed_;  // resumed_: those the checkpoint held, not timed here
+  long evaluations_, budget_;
   bool quiet_;
+  Callback callback_;
   std::chrono::steady_clock::time_point start_, last_;
   std::mutex mutex_;
 };
@@ -516,7 +524,9 @@ void RunOnPool(WorkerPool& pool, const std::vector<int>& jobs, const std::functi
 // Every (method, run), spread over the pool (and the ranks of a distributed run); each finished
 // one is checkpointed, and a resumed compare runs only those its checkpoint lacks.
 std::vector<RunRecord> RunAll(const TaskSpec& t, const std::string& name, WorkerPool& pool, CompareGraphs& graphs,
-                              Checkpoint& checkpoint, bool quiet, Distribution* dist, Isolation* iso) {
+                              Checkpoint& checkpoint, const RunOptions& ro, Isolation* iso) {
+  const bool quiet = ro.quiet;
+  Distribution* const dist = ro.distribution;
   const int K = static_cast<int>(t.methods.size()), R = t.runs;
   const std::vector<SearchSpace> spaces = MethodSpaces(t);
   std::vector<RunRecord> runs(static_cast<size_t>(K) * R);
@@ -524,14 +534,18 @@ std::vector<RunRecord> RunAll(const TaskSpec& t, const std::string& name, Worker
   const int n_recorded = static_cast<int>(std::count(recorded.begin(), recorded.end(), true));
   if (checkpoint.resumed() && !quiet)
     std::fprintf(stderr, "note: resuming: %d of %d runs from %s\n", n_recorded, K * R, checkpoint.folder().c_str());
-  RunProgress progress(name, K * R, n_recorded, quiet);
+  long recorded_evaluations = 0;
+  for (int j = 0; j < K * R; ++j)
+    if (recorded[j]) recorded_evaluations += runs[j].result.evaluations;
+  RunProgress progress(name, K * R, n_recorded, recorded_evaluations, static_cast<long>(K) * R * t.max_evaluations,
+                       quiet, ro.progress);
   std::vector<int> todo;
   for (int j = 0; j < K * R; ++j)
     if (!recorded[j]) todo.push_back(j);
   auto run_one = [&](int worker, int j) {
     runs[j] = RunOne(t, spaces[j / R], j / R, j % R, graphs, worker, iso);
     checkpoint.Save(EntryName(j / R, j % R), CompareRunStandsFor(t, j / R, j % R), RecordJson(runs[j]));
-    progress.Tick();
+    progress.Tick(runs[j].result.evaluations);
   };
   if (!dist) {
     RunOnPool(pool, todo, run_one);
@@ -540,7 +554,7 @@ std::vector<RunRecord> RunAll(const TaskSpec& t, const std::string& name, Worker
                   [&](int j, const Json& record) {
                     runs[j] = RecordFromJson(record);
                     checkpoint.Save(EntryName(j / R, j % R), CompareRunStandsFor(t, j / R, j % R), record);
-                    progress.Tick();
+                    progress.Tick(runs[j].result.evaluations);
                   });
   }
   for (auto& r : runs) {
@@ -924,7 +938,7 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro, Ch
   WorkerPool pool(t.threads);
   CompareGraphs graphs(t, pool.size(), ro.quiet);
   const std::unique_ptr<Isolation> iso = Isolate(t, graphs, pool.size(), name, ro.quiet);
-  const std::vector<RunRecord> runs = RunAll(t, name, pool, graphs, checkpoint, ro.quiet, ro.distribution, iso.get());
+  const std::vector<RunRecord> runs = RunAll(t, name, pool, graphs, checkpoint, ro, iso.get());
   const int ranks = ro.distribution ? ro.distribution->size() : 1;
   const std::vector<Flight> baseline_flights = FlyBaselines(t.baselines, t.divergence_penalty);
 

@@ -127,6 +127,12 @@ struct RunOptions {
   bool resume = false;
   // --isolate: as task.isolate = true (evaluations in child processes).
   bool isolate = false;
+  // Optional (the Python module's progress=): called from the thread that runs the task, at the
+  // rate of the CLI's progress lines (every 2 s) and once at the end, quiet or not, with
+  // (evaluations done, budget, best so far). A tune: its evaluations, max_evaluations (0 = the
+  // optimizer's own rules) and best fitness; a compare: the evaluations of its finished runs,
+  // K x R x max_evaluations and NaN (its methods have no common best). Never called by simulate/fit.
+  std::function<void(long, long, double)> progress;
   // A distributed run (cicada-mpi): the ranks to spread tune batches and compare runs over;
   // null = this process alone (distribution.hpp).
   Distribution* distribution = nullptr;

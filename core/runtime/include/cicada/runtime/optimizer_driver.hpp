@@ -104,6 +104,9 @@ struct DriverOptions {
   uint64_t seed = 1;
   int64_t max_evaluations = 0;  // 0 = the optimizer's own stopping rules
   bool progress = true;         // a status line on stderr now and then
+  // Optional: called with (evaluations done, max_evaluations, best so far) when a status line is
+  // due (whether or not progress prints it) and once at the end (RunOptions::progress).
+  std::function<void(long, long, double)> on_progress;
   std::string label = "tune";
   // Checkpointing (optional). resume_from: continue that saved run (its optimizer's load_state;
   // ConfigError if the optimizer refuses the state). save: called between batches with the state
