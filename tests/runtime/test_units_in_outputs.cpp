@@ -89,7 +89,7 @@ TEST_CASE("units: components that declare different time units are refused, nami
       "influent": {"type": "step", "params": {"initial": 1, "final": 1}}},
     "connections": [],
     "simulation": {"t_end": 1, "dt": 0.5}})");
-  CHECK(message.find("/components/reactor") != std::string::npos);
+  CHECK(message.find("test.json:2:") != std::string::npos);  // at the component
   CHECK(message.find("component 'reactor' counts time in s, but 'plant' in d: one graph has one time unit") !=
         std::string::npos);
 }
@@ -143,7 +143,7 @@ TEST_CASE("units: a tune's plot shows the start point's flight beside the best's
 TEST_CASE("units: a start point outside the bounds has no start flight, and the plot draws the best alone") {
   const std::string out = TempDir("units-nostart") + "/out";
   CommandResult r = Cli("run configs/quickstart_narx_pid_pso.json --quiet --out '" + out +
-                            "' --set task.max_evaluations=30 --set 'task.tunables.bounds.controller.kp=[1, 5]'",
+                            "' --set task.max_evaluations=30 --set components.controller.params.kp=6",
                         kSource);
   REQUIRE_MESSAGE(r.status == 0, r.output);
   const Json m = Json::parse(Read(out + "/metrics.json"));
