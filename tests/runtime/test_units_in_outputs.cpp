@@ -122,7 +122,7 @@ TEST_CASE("units: a tune's plot shows the start point's flight beside the best's
   REQUIRE_MESSAGE(r.status == 0, r.output);
   const Json m = Json::parse(Read(out + "/metrics.json"));
   REQUIRE(m["start_fitness"].is_number());
-  CHECK(m["start_timeseries_file"] == "start_timeseries.csv");
+  CHECK(m.value("start_timeseries_file", "") == "start_timeseries.csv");
   const std::string start = Read(out + "/start_timeseries.csv");
   CHECK(FirstLine(start) == FirstLine(Read(out + "/timeseries.csv")));
   // The file is the start point's flight: its SAE (k >= 1, as metrics.hpp sums) is the start fitness.
