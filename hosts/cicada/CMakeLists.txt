@@ -14,7 +14,7 @@ add_custom_command(OUTPUT ${scaffold_cpp}
   COMMENT "Embedding the cicada new templates"
   VERBATIM)
 
-add_executable(cicada main.cpp run_command.cpp run_list.cpp scaffold.cpp ${scaffold_cpp})
+add_executable(cicada main.cpp run_command.cpp scaffold.cpp ${scaffold_cpp})
 target_include_directories(cicada PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(cicada PRIVATE CICADA_VERSION="${PROJECT_VERSION}"
                                           CICADA_INSTALL_CMAKEDIR="${CMAKE_INSTALL_LIBDIR}/cmake/cicada")

@@ -4,6 +4,7 @@
 //   cicada validate CONFIG.json [--set path=value]...
 //   cicada plugins [--json]
 //   cicada runs [DIR] [--json]   (DIR: default runs/)
+//   cicada report DIR            (a run folder: DIR/report.html; a folder of runs: DIR/index.html)
 //   cicada describe NAME | FILE   (FILE: one a component opens, e.g. tank.fmu)
 //   cicada simulate-plant NAME --input u.csv --out y.csv [--params JSON] [--dt S] [--t-end S]
 //                         [--integrator I] [--rtol R] [--atol A]
@@ -13,6 +14,7 @@
 // Exit status: 0 success, 1 a run failed, 2 bad input (config, plugin, command line, --out),
 // 128 + signal when stopped by SIGHUP (129), SIGINT (130) or SIGTERM (143).
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -21,9 +23,10 @@
 #include "cicada/runtime/experiment.hpp"
 #include "cicada/runtime/interrupt.hpp"
 #include "cicada/runtime/provenance.hpp"
+#include "cicada/runtime/report.hpp"
+#include "cicada/runtime/run_list.hpp"
 #include "cicada/runtime/simulate_plant.hpp"
 #include "run_command.hpp"
-#include "run_list.hpp"
 #include "scaffold.hpp"
 
 using namespace cicada::runtime;
@@ -121,6 +124,10 @@ int main(int argc, char** argv) {
   runs->add_option("dir", runs_dir, "folder of runs (default runs/)");
   runs->add_flag("--json", as_json, "machine-readable output");
 
+  std::string report_dir;
+  auto* report = app.add_subcommand("report", "write DIR/report.html from a run folder's files, or DIR/index.html for a folder of runs");
+  report->add_option("dir", report_dir, "a run folder, or a folder of runs (runs/)")->required();
+
   std::string name;
   auto* describe = app.add_subcommand("describe", "print a component's descriptor");
   describe->add_option("name", name, "component name, or a file a component opens (e.g. tank.fmu)")->required();
@@ -194,8 +201,14 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*runs) {
-      const Json rows = cicada::host::ListRuns(runs_dir);  // reads folders only: no plugin is loaded
-      std::cout << (as_json ? rows.dump(2) + "\n" : cicada::host::RunTable(rows));
+      const Json rows = ListRuns(runs_dir);  // reads folders only: no plugin is loaded
+      std::cout << (as_json ? rows.dump(2) + "\n" : RunTable(rows));
+      return 0;
+    }
+    if (*report) {  // from the files alone: no plugin is loaded
+      const bool run_folder = std::filesystem::is_regular_file(std::filesystem::path(report_dir) / "metrics.json");
+      const std::string file = run_folder ? WriteReport(report_dir) : WriteRunIndex(report_dir);
+      std::fprintf(stderr, "wrote %s\n", file.c_str());
       return 0;
     }
     registry.LoadDefault();

@@ -1,5 +1,7 @@
 #include "run_command.hpp"
 
+#include "cicada/runtime/report.hpp"
+
 #include <cstdio>
 #include <new>
 
@@ -7,6 +9,7 @@
 #include "cicada/runtime/interrupt.hpp"
 #include "cicada/runtime/message_text.hpp"
 #include "cicada/runtime/own_rule_budget.hpp"
+#include "cicada/runtime/report.hpp"
 #include "cicada/runtime/whole_number.hpp"
 
 namespace cicada::host {
@@ -60,6 +63,9 @@ CLI::App* AddRunCommand(CLI::App& app, RunCommand& rc) {
       },
       "0..2^64-1");
   rc.seed_opt = run->add_option("--seed", rc.seed, "master seed (overrides task.seed)")->transform(seed_range);
+  run->add_option("--plots", rc.plots,
+                  "html: report.html (the default); png: gnuplot's .png and .gp files; all: both; none: neither")
+      ->check(CLI::IsMember({"html", "png", "all", "none"}));
   run->add_flag("--quiet", rc.ro.quiet, "no progress on stderr");
   run->add_flag("--resume", rc.ro.resume, "continue a killed tune or compare run from its checkpoint");
   run->add_flag("--isolate", rc.ro.isolate,
@@ -71,6 +77,7 @@ CLI::App* AddRunCommand(CLI::App& app, RunCommand& rc) {
 void ApplyRunCommand(RunCommand& rc) {
   if (*rc.threads_opt) rc.ro.threads = rc.threads;
   if (*rc.seed_opt) rc.ro.seed = rc.seed;
+  rc.ro.plots = ParsePlotSelection(rc.plots, "--plots");
 }
 
 void SayDone(const Experiment& e, const Json& m, const RunCommand& rc) {

@@ -19,15 +19,16 @@ constexpr int kBadInput = 2;
 struct RunCommand {
   runtime::RunOptions ro;
   std::string config, out_dir;
+  std::string plots = "html";  // --plots: into ro.plots by ApplyRunCommand
   int threads = 0;
   uint64_t seed = 0;
   CLI::Option* threads_opt = nullptr;
   CLI::Option* seed_opt = nullptr;
 };
 
-// Adds `run CONFIG [--out DIR] [--set k=v]... [--threads N] [--seed S] [--quiet] [--resume]`.
+// Adds `run CONFIG [--out DIR] [--set k=v]... [--threads N] [--seed S] [--plots P] [--quiet] [--resume]`.
 CLI::App* AddRunCommand(CLI::App& app, RunCommand& rc);
-// After parsing: --threads and --seed into rc.ro (only when given).
+// After parsing: --threads and --seed into rc.ro (only when given), and --plots.
 void ApplyRunCommand(RunCommand& rc);
 // The one-line summary of a finished run on stderr (unless quiet), and the unspent-budget note.
 void SayDone(const runtime::Experiment& e, const runtime::Json& m, const RunCommand& rc);

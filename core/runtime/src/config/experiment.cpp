@@ -845,6 +845,7 @@ StagedRun StageExperiment(const Experiment& e, const std::string& out_dir, const
   // discarded meanwhile; never inside a folder holding something the run reads.
   auto staged = std::make_unique<RunFolder>(out_dir, InputsOf(e));
   RunFolder& folder = *staged;
+  folder.set_png_plots(ro.plots.png);
   std::unique_ptr<Checkpoint> checkpoint = OpenCheckpoint(e, folder.target(), ro);
   Json m;
   if (e.task.kind == "fit") {
@@ -872,6 +873,8 @@ StagedRun StageExperiment(const Experiment& e, const std::string& out_dir, const
   resolved["provenance"] = provenance;
   folder.Write("config.resolved.json", resolved.dump(2) + "\n");
   folder.Write("metrics.json", m.dump(2) + "\n");
+  // Last, from the files just written: `cicada report` on the folder makes the same page.
+  if (ro.plots.html) folder.Write("report.html", ReportHtml(folder.staging()));
   return StagedRun(std::move(checkpoint), std::move(staged), std::move(m));
 }
 

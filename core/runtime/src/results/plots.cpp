@@ -42,6 +42,7 @@ bool GnuplotAvailable() {
 
 void PlotTimeSeries(RunFolder& folder, const std::string& csv, const std::vector<std::string>& headers,
                     const std::vector<std::vector<int>>& panels, const std::string& png) {
+  if (!folder.png_plots()) return;  // --plots html or none: no script, no gnuplot
   if (panels.empty()) return;
   std::string gp = "set datafile separator ','\nset terminal pngcairo size 1000," +
                    std::to_string(260 * panels.size() + 60) + " noenhanced\nset output " + Quote(png) +
@@ -63,6 +64,7 @@ void PlotTimeSeries(RunFolder& folder, const std::string& csv, const std::vector
 }
 
 void PlotConvergence(RunFolder& folder, const std::string& csv, const std::string& png) {
+  if (!folder.png_plots()) return;  // --plots html or none: no script, no gnuplot
   std::string gp = "set datafile separator ','\nset terminal pngcairo size 900,500 noenhanced\nset output " + Quote(png) +
                    "\nset grid\nset xlabel 'evaluations'\nset ylabel 'best fitness'\n"
                    "stats " + Quote(csv) + " using 2 skip 1 nooutput\n"
@@ -79,6 +81,7 @@ namespace cicada::runtime {
 
 void PlotColumns(RunFolder& folder, const std::string& csv, const std::vector<std::string>& titles,
                  const std::string& xlabel, const std::string& ylabel, const std::string& png) {
+  if (!folder.png_plots()) return;  // --plots html or none: no script, no gnuplot
   std::string gp = "set datafile separator ','\nset terminal pngcairo size 900,500 noenhanced\nset output " + Quote(png) +
                    "\nset grid\nset key outside right\nset xlabel " + Quote(xlabel) + "\nset ylabel " + Quote(ylabel) + "\n";
   std::string stats;
@@ -102,6 +105,7 @@ namespace cicada::runtime {
 
 void PlotPath3d(RunFolder& folder, const std::string& csv, const std::vector<int>& rc, const std::vector<int>& yc,
                 const std::string& reference_title, const std::string& output_title, const std::string& png) {
+  if (!folder.png_plots()) return;  // --plots html or none: no script, no gnuplot
   auto using_ = [](const std::vector<int>& c) {
     return std::to_string(c[0]) + ":" + std::to_string(c[1]) + ":" + std::to_string(c[2]);
   };
@@ -121,6 +125,7 @@ namespace cicada::runtime {
 
 void PlotTrackingError(RunFolder& folder, const std::string& csv, const std::vector<int>& rc,
                        const std::vector<int>& yc, const std::vector<std::string>& titles, const std::string& png) {
+  if (!folder.png_plots()) return;  // --plots html or none: no script, no gnuplot
   const size_t n = rc.size();
   std::string gp = "set datafile separator ','\nset terminal pngcairo size 900," + std::to_string(220 * n + 60) +
                    " noenhanced\nset output " + Quote(png) + "\nset grid\nset multiplot layout " +

@@ -647,28 +647,31 @@ Json MethodJson(const TaskSpec& t, int k, int ref, const std::vector<RunRecord>&
   return mj;
 }
 
-// convergence.csv (and its plot): mean best-so-far over runs on a grid of 100 evaluation counts.
+// convergence.csv (and its plot): mean best-so-far over runs on a grid of 100 evaluation counts;
+// convergence_range.csv: the min and max over runs there (the band in report.html).
 void WriteConvergence(RunFolder& folder, const TaskSpec& t, const std::vector<RunRecord>& runs) {
   const int K = static_cast<int>(t.methods.size()), R = t.runs, G = 100;
-  std::string conv = "evaluations";
+  std::string conv = "evaluations", range = "evaluations";  // range: report.html's band
   std::vector<std::string> titles;
-  for (auto& m : t.methods) conv += "," + m.name, titles.push_back(m.name);
-  conv += "\n";
+  for (auto& m : t.methods) conv += "," + m.name, range += "," + m.name + " min," + m.name + " max", titles.push_back(m.name);
+  conv += "\n", range += "\n";
   for (int g = 1; g <= G; ++g) {
     long evals = static_cast<long>(std::llround(double(t.max_evaluations) * g / G));
-    conv += std::to_string(evals);
+    conv += std::to_string(evals), range += std::to_string(evals);
     for (int k = 0; k < K; ++k) {
-      double sum = 0;
+      double sum = 0, lo = INFINITY, hi = -INFINITY;
       int n = 0;
       for (int r = 0; r < R; ++r) {
         double v = BestAt(runs[k * R + r].result.history, evals);
-        if (std::isfinite(v)) sum += v, ++n;
+        if (std::isfinite(v)) sum += v, ++n, lo = std::min(lo, v), hi = std::max(hi, v);
       }
       conv += "," + (n ? Num(sum / n) : std::string(""));
+      range += n ? "," + Num(lo) + "," + Num(hi) : std::string(",,");
     }
-    conv += "\n";
+    conv += "\n", range += "\n";
   }
   folder.Write("convergence.csv", conv);
+  folder.Write("convergence_range.csv", range);
   PlotColumns(folder, "convergence.csv", titles, "evaluations", "mean best fitness over runs", "convergence.png");
 }
 

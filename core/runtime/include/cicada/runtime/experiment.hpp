@@ -27,6 +27,7 @@
 #include "cicada/numerics/fuzzy_means.hpp"
 #include "cicada/runtime/graph_builder.hpp"
 #include "cicada/runtime/metrics.hpp"
+#include "cicada/runtime/report.hpp"
 
 namespace cicada::runtime {
 
@@ -122,6 +123,8 @@ struct RunOptions {
   std::optional<int> threads;
   std::optional<uint64_t> seed;
   bool quiet = false;
+  // --plots: report.html (html, the default) and/or gnuplot's PNGs with their .gp scripts (png).
+  PlotSelection plots;
   // --resume: a tune or compare task continues from the checkpoint a killed run left beside its
   // results folder (docs/experiments.md, "Checkpoint and resume"); without one it starts afresh.
   bool resume = false;

@@ -34,6 +34,9 @@ class RunFolder {
   const std::string& staging() const { return staging_; }
   const std::string& target() const { return target_; }
   void Commit();  // throws RunError, Interrupted (a stop requested before the rename)
+  // Whether the plots write gnuplot scripts and PNGs here (--plots png or all; plots.hpp).
+  bool png_plots() const { return png_plots_; }
+  void set_png_plots(bool on) { png_plots_ = on; }
 
  private:
   std::string target_;  // resolved: where a symbolic link points
@@ -41,6 +44,7 @@ class RunFolder {
   TargetLock lock_;     // after target_ and inputs_: made from them
   std::string staging_;
   bool made_ = false, committed_ = false;
+  bool png_plots_ = true;
   int stop_slot_ = -1;  // RegisterStopFolder's slot for the staging folder
 };
 

@@ -1,4 +1,4 @@
-#include "run_list.hpp"
+#include "cicada/runtime/run_list.hpp"
 
 #include <signal.h>
 
@@ -13,11 +13,11 @@
 
 #include "cicada/runtime/diagnostics.hpp"
 
-namespace cicada::host {
+namespace cicada::runtime {
 namespace {
 
 namespace fs = std::filesystem;
-using runtime::Json;
+
 
 bool AllDigits(const std::string& s) {
   return !s.empty() && s.size() <= 10 && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
@@ -99,11 +99,11 @@ Json HiddenRow(const fs::path& p) {
 Json ListRuns(const std::string& dir) {
   std::error_code ec;
   const fs::file_status st = fs::status(dir, ec);
-  if (!fs::exists(st)) throw runtime::ConfigError({runtime::Diagnostic{dir, 0, 0, "no such folder (cicada runs [DIR]; the default is runs/)"}});
-  if (!fs::is_directory(st)) throw runtime::ConfigError({runtime::Diagnostic{dir, 0, 0, "not a folder"}});
+  if (!fs::exists(st)) throw ConfigError({Diagnostic{dir, 0, 0, "no such folder (cicada runs [DIR]; the default is runs/)"}});
+  if (!fs::is_directory(st)) throw ConfigError({Diagnostic{dir, 0, 0, "not a folder"}});
   Json rows = Json::array();
   fs::directory_iterator it(dir, ec), end;
-  if (ec) throw runtime::ConfigError({runtime::Diagnostic{dir, 0, 0, "cannot read the folder"}});
+  if (ec) throw ConfigError({Diagnostic{dir, 0, 0, "cannot read the folder"}});
   for (; !ec && it != end; it.increment(ec)) {
     const fs::path& p = it->path();
     std::error_code kind_ec;  // apart from ec, which ends the loop
@@ -135,4 +135,4 @@ std::string RunTable(const Json& rows) {
   return out;
 }
 
-}  // namespace cicada::host
+}  // namespace cicada::runtime

@@ -6,14 +6,14 @@
 
 #include "cicada/runtime/json_document.hpp"
 
-namespace cicada::host {
+namespace cicada::runtime {
 
 // One row per run under dir: {name, date, task, result, status}, sorted by name then status.
 // status: "complete" (a committed folder with metrics.json), "resumable" (a .NAME.checkpoint),
 // "stale partial" (a .NAME.partial-<pid>-<n> whose pid is dead), "running" (its pid is alive).
 // A dir that does not exist, or is not a folder: a ConfigError naming it (exit 2).
-runtime::Json ListRuns(const std::string& dir);
+Json ListRuns(const std::string& dir);
 // The rows as a plain-text table, a header line first.
-std::string RunTable(const runtime::Json& rows);
+std::string RunTable(const Json& rows);
 
-}  // namespace cicada::host
+}  // namespace cicada::runtime
