@@ -36,8 +36,11 @@ TEST_CASE("cli: the quick start runs end to end and writes every result file") {
   std::string out = TempDir("qs") + "/run";
   CommandResult r = Cli("run '" + Config("quickstart_narx_pid_pso.json") + "' --out '" + out + "' --quiet");
   CHECK_MESSAGE(r.status == 0, r.output);
-  for (const char* f : {"config.resolved.json", "metrics.json", "timeseries.csv", "history.csv", "timeseries.gp"})
+  for (const char* f : {"config.resolved.json", "metrics.json", "timeseries.csv", "history.csv", "report.html"})
     CHECK_MESSAGE(Exists(out + "/" + f), f);
+  // --plots html (the default): the report, and no gnuplot script or picture
+  CHECK_FALSE(Exists(out + "/timeseries.gp"));
+  CHECK_FALSE(Exists(out + "/timeseries.png"));
   Json m = Json::parse(Read(out + "/metrics.json"));
   CHECK(m["evaluations"] == 1800);
   CHECK(m["best_parameters"].contains("pid"));
@@ -208,7 +211,7 @@ TEST_CASE("cli: simulate-plant restarts the integrator where the input table jum
 TEST_CASE("cli: a three-element tracking pair gets a 3-D flight plot") {
   std::string out = TempDir("flight") + "/run";
   CommandResult r = Cli("run '" + Config("quadrotor_pid_cascade_spiral.json") + "' --out '" + out +
-                        "' --set simulation.t_end=2 --quiet");
+                        "' --set simulation.t_end=2 --quiet --plots png");
   REQUIRE_MESSAGE(r.status == 0, r.output);
   CHECK(Exists(out + "/flight.gp"));
   CHECK(Exists(out + "/timeseries.gp"));

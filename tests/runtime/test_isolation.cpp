@@ -33,7 +33,7 @@ Json Untimed(Json j) {
 }
 
 // Every file of two run folders alike, metrics.json apart from its timing fields; `skip`: files
-// whose text holds a wall time (comparison tables), and plots.
+// whose text holds a wall time (comparison tables), and plots (report.html shows wall times too).
 void CheckSameFolders(const std::string& a, const std::string& b, const std::set<std::string>& skip = {}) {
   std::set<std::string> names_a, names_b;
   for (auto& e : fs::directory_iterator(a)) names_a.insert(e.path().filename().string());
@@ -41,7 +41,7 @@ void CheckSameFolders(const std::string& a, const std::string& b, const std::set
   CHECK(names_a == names_b);
   for (const std::string& n : names_a) {
     CAPTURE(n);
-    if (skip.count(n) || fs::path(n).extension() == ".png") continue;
+    if (skip.count(n) || fs::path(n).extension() == ".png" || n == "report.html") continue;  // it shows wall times
     const std::string ta = ReadText(a + "/" + n), tb = ReadText(b + "/" + n);
     if (n == "metrics.json")
       CHECK(Untimed(Json::parse(ta)).dump() == Untimed(Json::parse(tb)).dump());

@@ -133,7 +133,7 @@ TEST_CASE("a cooperative tuning of mpc_pid writes each swarm's history by group 
   const std::string out = TempDir("mpc-tune");
   CommandResult r = Cli("run '" + std::string(CICADA_SOURCE_DIR) + "/configs/quadrotor_mpc_pid_spiral_tune_cpso.json'"
                         " --set task.optimizer.params.generations=2 --set task.max_evaluations=100"
-                        " --set simulation.t_end=10 --out '" + out + "/run'");
+                        " --set simulation.t_end=10 --plots png --out '" + out + "/run'");
   REQUIRE_MESSAGE(r.status == 0, r.output);
   std::ifstream swarms(out + "/run/swarms.csv");
   std::string header, row;

@@ -52,7 +52,7 @@ std::vector<std::string> ShortSimulate(const std::string& dir, const std::string
   const std::string from = "\"kind\": \"tune\"";
   cfg.replace(cfg.find(from), from.size(), "\"kind\": \"simulate\"");
   WriteFile(dir + "/cfg.json", cfg);
-  return {"run", dir + "/cfg.json", "--out", out, "--quiet"};
+  return {"run", dir + "/cfg.json", "--out", out, "--quiet", "--plots", "png"};  // png: gnuplot runs
 }
 
 long ReadPid(const std::string& file) {
@@ -154,6 +154,20 @@ TEST_CASE("signals: a missing or failing gnuplot is a warning, not a failure") {
   r = RunCli(ShortSimulate(dir, dir + "/out2"), dir, {path});
   CHECK(r.status == 0);
   CHECK(r.output.find("gnuplot failed on timeseries.gp (exit code 3)") != std::string::npos);
+}
+
+TEST_CASE("signals: with --plots html (the default) no gnuplot process starts") {
+  const std::string dir = TempDir("sig-html-only");
+  const std::string path = FakeGnuplot(dir, "touch '" + dir + "/gnuplot-ran'");
+  std::vector<std::string> args = ShortSimulate(dir, dir + "/out");
+  args.resize(args.size() - 2);  // without ShortSimulate's --plots png
+  Finished r = RunCli(args, dir, {path});
+  CHECK(r.status == 0);
+  CHECK(Exists(dir + "/out/report.html"));
+  CHECK_FALSE(Exists(dir + "/gnuplot-ran"));
+  r = RunCli(ShortSimulate(dir, dir + "/out2"), dir, {path});  // the stand-in does run when asked for
+  CHECK(r.status == 0);
+  CHECK(Exists(dir + "/gnuplot-ran"));
 }
 
 TEST_CASE("signals: after a stop request the worker pool hands out no more work") {

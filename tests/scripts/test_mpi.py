@@ -74,7 +74,7 @@ class MpiCase(unittest.TestCase):
         """Every file of a run folder but the plots, as text (metrics and resolved config stripped)."""
         out = {}
         for name in sorted(os.listdir(folder)):
-            if name.endswith(".png"):
+            if name.endswith(".png") or name == "report.html":  # the report shows wall times
                 continue
             with open(os.path.join(folder, name)) as f:
                 text = f.read()

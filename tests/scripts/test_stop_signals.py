@@ -72,7 +72,7 @@ class StopSignals(unittest.TestCase):
 
     def start(self, config_path, env=None):
         log = open(os.path.join(self.dir, "log"), "w")
-        p = subprocess.Popen([CLI, "run", config_path, "--out", os.path.join(self.dir, "out"), "--quiet"],
+        p = subprocess.Popen([CLI, "run", config_path, "--out", os.path.join(self.dir, "out"), "--quiet", "--plots", "png"],
                              cwd=self.dir, stdout=log, stderr=subprocess.STDOUT, env=env)
         log.close()
         self.children.append(p)
