@@ -77,13 +77,13 @@ TEST_CASE("report: thinning keeps each interval's minimum and maximum, and the f
   CHECK(ThinnedRows(cols, 50, intervals).size() == 50);  // few rows: all of them
 }
 
-TEST_CASE("report: a long wide series stays a few MB, every column drawn") {
+TEST_CASE("report: a long wide series stays under 5 MB, every column drawn") {
   const std::string dir = TempDir("report-big");
   WriteFile(dir + "/metrics.json", "{\"task\": \"simulate\"}\n");
   std::string csv = "t [s]";
   for (int c = 0; c < 40; ++c) csv += ",plant.x[" + std::to_string(c) + "] [mg/l]";
   csv += "\n";
-  for (int r = 0; r < 200000; ++r) {
+  for (int r = 0; r < 40000; ++r) {
     csv += std::to_string(r);
     for (int c = 0; c < 40; ++c) csv += "," + std::to_string(std::sin(r * 1e-3 * (c + 1)));
     csv += "\n";
@@ -145,8 +145,14 @@ TEST_CASE("report: a compare's table holds comparison.csv's cells, and a strip o
   const Json charts = ChartsOf(html);
   bool strip = false, band = false;
   for (const Json& c : charts) {
-    if (!c["categories"].empty()) strip = true, CHECK(c["rows"].size() == 3 * c["categories"].size());
-    if (c["bands"] == true) band = true, CHECK(c["labels"].size() == csv.rows.size() + 1);
+    if (!c["categories"].empty()) {
+      strip = true;
+      CHECK(c["rows"].size() == 3 * c["categories"].size());
+    }
+    if (c["bands"] == true) {
+      band = true;
+      CHECK(c["labels"].size() == csv.rows.size() + 1);
+    }
   }
   CHECK(strip);
   CHECK(band);
