@@ -66,7 +66,7 @@ TEST_CASE("cli: a mistyped command suggests the nearest one and exits 2") {
   CHECK_MESSAGE(Has(r.output, "(did you mean 'validate'?)"), r.output);
   r = Cli("frobnicate");  // nothing near: the list of commands
   CHECK(r.status == 2);
-  CHECK_MESSAGE(Has(r.output, "the commands are run, validate, plugins, runs, describe, simulate-plant, new"), r.output);
+  CHECK_MESSAGE(Has(r.output, "the commands are run, validate, plugins, runs, report, describe, simulate-plant, new"), r.output);
   CHECK_FALSE(Has(r.output, "did you mean"));
 }
 

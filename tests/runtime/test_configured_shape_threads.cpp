@@ -25,7 +25,7 @@ std::map<std::string, std::string> Files(const std::string& dir) {
   std::map<std::string, std::string> out;
   for (const auto& e : boost::filesystem::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (name != "metrics.json" && name != "config.resolved.json" && boost::filesystem::is_regular_file(e.path()))
+    if (name != "metrics.json" && name != "config.resolved.json" && name != "report.html" && boost::filesystem::is_regular_file(e.path()))
       out[name] = ReadAll(e.path().string());
   }
   return out;

@@ -27,7 +27,7 @@ std::map<std::string, std::string> RunFiles(const std::string& dir) {
   std::map<std::string, std::string> out;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (name != "metrics.json" && name != "config.resolved.json" && e.is_regular_file()) out[name] = Slurp(e.path().string());
+    if (name != "metrics.json" && name != "config.resolved.json" && name != "report.html" && e.is_regular_file()) out[name] = Slurp(e.path().string());
   }
   return out;
 }
