@@ -150,12 +150,12 @@ TEST_CASE("data_fit: the reduced BSM1 identification config fits its committed d
     std::ifstream in(std::string(CICADA_SOURCE_DIR) + "/configs/bsm1_identify_reduced.json");
     cfg.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
+  // Paths are relative to the config's folder (configs/); 0.125 d (12 steps, 13 rows) at the nominal values.
+  for (const std::string rel : {"data/bsm1/dryinfluent.csv", "data/bsm1/identify_reduced_data.csv"})
+    cfg.replace(cfg.find("\"" + rel), rel.size() + 1, "\"" + std::string(CICADA_SOURCE_DIR) + "/configs/" + rel);
   Compiled c = Compile(cfg);
   CHECK(c.plan.tunables.size() == 4);
   CHECK(c.plan.group_names.size() == 2);  // heterotrophic, autotrophic: two CPSO swarms
-  // Paths are relative to the repository root; 0.125 d (12 steps, 13 rows) at the nominal values.
-  for (const std::string rel : {"configs/data/bsm1/dryinfluent.csv", "configs/data/bsm1/identify_reduced_data.csv"})
-    cfg.replace(cfg.find(rel), rel.size(), std::string(CICADA_SOURCE_DIR) + "/" + rel);
   cfg.replace(cfg.find("\"t_end\": 1"), 10, "\"t_end\": 0.125");
   Ran r = Simulate(cfg);
   REQUIRE(r.outcome.reason == Outcome::Completed);

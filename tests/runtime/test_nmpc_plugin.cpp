@@ -95,7 +95,8 @@ TEST_CASE("nmpc plugin: --set swaps the true CSTR model for the offline networks
   REQUIRE(r.status == 0);
   const Json resolved = JsonDocument::Load(dir + "/off/config.resolved.json").root();
   CHECK(resolved["components"]["ctrl"]["models"]["m0"]["type"] == "rbf_model");
-  CHECK(resolved["components"]["ctrl"]["models"]["m1"]["params"]["file"] == "configs/models/nmpc/cstr_t.json");
+  // Resolved against the config's folder, recorded absolute (docs/experiments.md, "Relative paths").
+  CHECK(resolved["components"]["ctrl"]["models"]["m1"]["params"]["file"] == Repo() + "/configs/models/nmpc/cstr_t.json");
   CommandResult t = Cli("run configs/nmpc_cstr_true.json --out '" + dir + "/true' --quiet --set simulation.t_end=5", Repo());
   REQUIRE(t.status == 0);
   CHECK(ReadFile(dir + "/off/timeseries.csv") != ReadFile(dir + "/true/timeseries.csv"));
@@ -189,14 +190,14 @@ TEST_CASE("nmpc plugin: PSO tunes the NMPC's horizons and weights (group nmpc), 
 namespace {
 
 // A CSTR NMPC config for t_end seconds, its model files' paths made absolute (the configs name
-// them from the repository root).
+// them from their own folder, configs/).
 Json CstrRun(const std::string& name, double t_end) {
   Json j = Load(name);
   j["simulation"]["t_end"] = t_end;
   for (const char* m : {"m0", "m1"}) {
     Json& p = j["components"]["ctrl"]["models"][m]["params"];
     for (const char* key : {"initial_model", "initial_data", "file"})
-      if (p.contains(key)) p[key] = Repo() + "/" + p[key].get<std::string>();
+      if (p.contains(key)) p[key] = Repo() + "/configs/" + p[key].get<std::string>();
   }
   return j;
 }

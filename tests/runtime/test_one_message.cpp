@@ -71,7 +71,7 @@ TEST_CASE("one message: a folder given as a file says it is a folder, whichever 
   const Case cases[] = {
       {"rbf_model", R"({"components": {"s": {"type": "step"}, "m": {"type": "rbf_model", "params": {"file": ")" + folder +
                         R"("}}}, "connections": ["s.r -> m.x"], )" + sim + "}",
-       "is a folder, not a model file"},
+       ": is a folder, not a file"},
       {"data_fit", R"({"components": {"s": {"type": "step"}, "f": {"type": "data_fit", "params": {"file": ")" + folder +
                        R"("}}}, "connections": ["s.r -> f.y"], )" + sim + "}",
        ": is a folder, not a file"},

@@ -45,7 +45,7 @@ const std::string kSource = CICADA_SOURCE_DIR;
 
 TEST_CASE("units: BSM1's days head t, its effluent columns carry component names and units, the plot says both") {
   const std::string out = TempDir("units-bsm1") + "/out";
-  CommandResult r = Cli("run configs/bsm1_open_loop_dry.json --quiet --out '" + out +
+  CommandResult r = Cli("run configs/bsm1_open_loop_dry.json --quiet --plots png --out '" + out +
                             "' --set simulation.t_end=0.03125 --set 'simulation.log=[\"plant.effluent\", \"plant.sensors\"]'",
                         kSource);
   REQUIRE_MESSAGE(r.status == 0, r.output);
@@ -73,7 +73,7 @@ TEST_CASE("units: the CSTR's seconds head t, its y port names cA and T with thei
                    "plant": {"type": "cstr"}},
     "connections": ["jacket.r -> plant.Tj"],
     "simulation": {"t_end": 1, "dt": 0.5, "integrator": "cvode", "log": ["plant.y", "jacket.r"]}})");
-  CommandResult r = Cli("run '" + dir + "/cstr.json' --quiet --out '" + out + "'");
+  CommandResult r = Cli("run '" + dir + "/cstr.json' --quiet --plots png --out '" + out + "'");
   REQUIRE_MESSAGE(r.status == 0, r.output);
   CHECK(FirstLine(Read(out + "/timeseries.csv")) == "t [s],plant.y[cA] [mol/l],plant.y[T] [K],jacket.r []");
   const std::string gp = Read(out + "/timeseries.gp");
@@ -116,7 +116,7 @@ TEST_CASE("units: the descriptor carries time_unit and the element names and uni
 
 TEST_CASE("units: a tune's plot shows the start point's flight beside the best's, from start_timeseries.csv") {
   const std::string out = TempDir("units-start") + "/out";
-  CommandResult r = Cli("run configs/quickstart_narx_pid_pso.json --quiet --out '" + out +
+  CommandResult r = Cli("run configs/quickstart_narx_pid_pso.json --quiet --plots png --out '" + out +
                             "' --set task.max_evaluations=60",
                         kSource);
   REQUIRE_MESSAGE(r.status == 0, r.output);
@@ -142,7 +142,7 @@ TEST_CASE("units: a tune's plot shows the start point's flight beside the best's
 
 TEST_CASE("units: a start point outside the bounds has no start flight, and the plot draws the best alone") {
   const std::string out = TempDir("units-nostart") + "/out";
-  CommandResult r = Cli("run configs/quickstart_narx_pid_pso.json --quiet --out '" + out +
+  CommandResult r = Cli("run configs/quickstart_narx_pid_pso.json --quiet --plots png --out '" + out +
                             "' --set task.max_evaluations=30 --set components.controller.params.kp=6",
                         kSource);
   REQUIRE_MESSAGE(r.status == 0, r.output);

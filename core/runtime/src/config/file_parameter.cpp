@@ -21,6 +21,11 @@ std::string ResolvePath(const std::string& value, const std::string& kind, const
   const fs::path p = fs::absolute(fs::path(value), base).lexically_normal();
   const bool there = kind == "folder" ? fs::is_directory(p, ec) : fs::is_regular_file(p, ec);
   if (there) return p.string();
+  // There, but the other kind: say which (one message for every reader, test_one_message.cpp).
+  if (kind == "folder" ? fs::exists(p, ec) : fs::is_directory(p, ec)) {
+    why = what + ": " + p.string() + (kind == "folder" ? ": is a file, not a folder" : ": is a folder, not a file");
+    return "";
+  }
   const char* from = folder.empty() ? " (relative to the working directory)" : " (relative to the config's folder)";
   why = what + ": no " + (kind == "folder" ? "folder " : "file ") + p.string() +
         (fs::path(value).is_relative() ? from : "");
