@@ -536,5 +536,42 @@ class NotebookUse(unittest.TestCase):
         self.assertAlmostEqual(e.sum(), r["start_fitness"], delta=1e-9 * r["start_fitness"])
 
 
+class FmuPlant(unittest.TestCase):
+    """An FMU as a plant from Python (issue 24): the CSTR FMU that the build makes (tests/fmus)."""
+
+    FMU = os.path.join(os.path.dirname(os.environ.get("CICADA_TEST_PLUGIN_DIR", "")), "fmus", "cstr.fmu")
+    CONFIG = os.path.join(SOURCE, "configs", "fmu_cstr_pid_cpso.json")
+
+    def setUp(self):
+        if not os.path.isfile(self.FMU):
+            self.skipTest("no cstr.fmu in the build (cicada_fmi not built)")
+        self.tmp = tempfile.TemporaryDirectory()
+        os.environ["XDG_CACHE_HOME"] = os.path.join(self.tmp.name, "cache")  # not the user's FMU cache
+
+    def tearDown(self):
+        del os.environ["XDG_CACHE_HOME"]
+        self.tmp.cleanup()
+
+    def test_a_tune_on_an_fmu_plant_gives_the_clis_best_and_flight(self):
+        overrides = {"components.plant.params.file": self.FMU, "task.max_evaluations": 60}
+        r = cicada.run(self.CONFIG, set=overrides, threads=2)
+        out = os.path.join(self.tmp.name, "cli")
+        p = cli("run", self.CONFIG, "--set", "components.plant.params.file=" + self.FMU,
+                "--set", "task.max_evaluations=60", "--quiet", "--out", out)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(os.path.join(out, "metrics.json")) as f:
+            self.assertEqual(r["best_fitness"], json.load(f)["best_fitness"])
+        want = read_csv(os.path.join(out, "timeseries.csv"))
+        self.assertTrue(np.array_equal(r["timeseries"]["plant.T"], want["plant.T"]))
+        self.assertGreater(len(want["plant.T"]), 500)
+
+    def test_describe_an_fmu_as_the_cli_does(self):
+        d = cicada.describe(self.FMU)
+        c = cli("describe", self.FMU)
+        self.assertEqual(c.returncode, 0, c.stderr)
+        self.assertEqual(d, json.loads(c.stdout))
+        self.assertEqual(sorted(p["name"] for p in d["outputs"]), ["T", "cA"])
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)
