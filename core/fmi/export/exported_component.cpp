@@ -10,13 +10,13 @@
 
 namespace cicada::fmi_export {
 
-namespace {
-
 std::string Number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
+
+namespace {
 
 // The plugin's table for `component`, or nullptr with the reason in *why.
 const cicada_block_api* FindBlock(void* library, const cicada_host_info& host, const std::string& component,

@@ -14,6 +14,9 @@
 
 namespace cicada::fmi_export {
 
+// A number as messages print it: %.17g, so the value an importer sent is shown exactly.
+std::string Number(double v);
+
 class ExportedComponent {
  public:
   // nullptr (with the reason logged through `callbacks`) when the resources or the GUID are wrong.

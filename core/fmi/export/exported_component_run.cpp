@@ -4,19 +4,11 @@
 // the importer set; a parameter set after that in initialisation mode starts it again.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "exported_component.hpp"
 
 namespace cicada::fmi_export {
 
-namespace {
-std::string Number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-}  // namespace
 
 // Every declared parameter as the export wrote it, with the FMI parameters' current values.
 std::string ExportedComponent::configured_params() const {

@@ -2,18 +2,12 @@
 // the FMI type of its cicada type (real: Real, integer: Integer, boolean: Boolean) and, being
 // fixed, is set only before exitInitializationMode.
 #include <cmath>
-#include <cstdio>
 
 #include "exported_component.hpp"
 
 namespace cicada::fmi_export {
 
 namespace {
-std::string Number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 std::string FmiType(const std::string& cicada_type) {
   return cicada_type == "integer" ? "Integer" : cicada_type == "boolean" ? "Boolean" : "Real";
 }
