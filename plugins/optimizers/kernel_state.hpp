@@ -1,6 +1,6 @@
 // save_state / load_state for the optimizer plugins that adapt a numerics kernel through a
 // BatchLedger (pso, cpso, ga): the state is a tag line, the ledger line, then the kernel's own
-// state (cicada/numerics/state_io.hpp), all text in the "C" locale, doubles as hex floats.
+// state (cicada/numerics/io/state_io.hpp), all text in the "C" locale, doubles as hex floats.
 #pragma once
 
 #include <locale>
@@ -11,7 +11,7 @@
 
 #include <cicada/batch_ledger.hpp>
 #include <cicada/component.hpp>
-#include <cicada/numerics/state_io.hpp>
+#include <cicada/numerics/io/state_io.hpp>
 
 namespace cicada_plugins {
 

@@ -21,8 +21,8 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
-#include "cicada/numerics/bsm1_plant.hpp"
-#include "cicada/numerics/table.hpp"
+#include "cicada/numerics/systems/wastewater/bsm1_plant.hpp"
+#include "cicada/numerics/io/table.hpp"
 
 namespace num = cicada::numerics;
 using Clock = std::chrono::steady_clock;

@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "cicada/numerics/asfm.hpp"
-#include "cicada/numerics/fuzzy_means.hpp"
+#include "cicada/numerics/learning/asfm.hpp"
+#include "cicada/numerics/learning/fuzzy_means.hpp"
 
 namespace cn = cicada::numerics;
 using Clock = std::chrono::steady_clock;

@@ -14,7 +14,7 @@
 #include <random>
 #include <vector>
 
-#include "cicada/numerics/orpf.hpp"
+#include "cicada/numerics/systems/grid/orpf.hpp"
 #include "cicada/runtime/graph_builder.hpp"
 #include "cicada/runtime/graph_instance.hpp"
 

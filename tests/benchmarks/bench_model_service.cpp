@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "cicada/numerics/rbf_network.hpp"
+#include "cicada/numerics/learning/rbf_network.hpp"
 #include "cicada/runtime/plugin_registry.hpp"
 
 using Clock = std::chrono::steady_clock;

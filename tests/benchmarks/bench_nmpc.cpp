@@ -19,12 +19,12 @@
 #include <random>
 #include <vector>
 
-#include "cicada/numerics/asfm.hpp"
-#include "cicada/numerics/cstr.hpp"
-#include "cicada/numerics/cstr_steady_state.hpp"
-#include "cicada/numerics/nmpc.hpp"
-#include "cicada/numerics/rbf_evaluate.hpp"
-#include "cicada/numerics/rbf_prediction_model.hpp"
+#include "cicada/numerics/learning/asfm.hpp"
+#include "cicada/numerics/systems/cstr/cstr.hpp"
+#include "cicada/numerics/systems/cstr/cstr_steady_state.hpp"
+#include "cicada/numerics/control/nmpc.hpp"
+#include "cicada/numerics/learning/rbf_evaluate.hpp"
+#include "cicada/numerics/learning/rbf_prediction_model.hpp"
 
 namespace cn = cicada::numerics;
 using Clock = std::chrono::steady_clock;

@@ -44,8 +44,8 @@
 #include <pagmo/problem.hpp>
 #include <pagmo/types.hpp>
 
-#include "cicada/numerics/statistics.hpp"
-#include "cicada/numerics/test_functions.hpp"
+#include "cicada/numerics/optimization/statistics.hpp"
+#include "cicada/numerics/optimization/test_functions.hpp"
 #include "cicada/runtime/experiment.hpp"
 
 using namespace cicada::runtime;

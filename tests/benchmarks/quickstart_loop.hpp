@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "cicada/numerics/pid_velocity.hpp"
+#include "cicada/numerics/control/pid_velocity.hpp"
 #include "cicada/runtime/graph_builder.hpp"
 #include "cicada/runtime/graph_instance.hpp"
 #include "cicada/runtime/loop_kernel.hpp"

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "cicada/numerics/rbf_network.hpp"
+#include "cicada/numerics/learning/rbf_network.hpp"
 
 using cicada::numerics::RbfNetwork;
 

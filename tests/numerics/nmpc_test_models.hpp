@@ -6,10 +6,10 @@
 #include <cmath>
 #include <limits>
 
-#include "cicada/numerics/cstr.hpp"
-#include "cicada/numerics/prediction_model.hpp"
-#include "cicada/numerics/nmpc.hpp"
-#include "cicada/numerics/regressor_layout.hpp"
+#include "cicada/numerics/systems/cstr/cstr.hpp"
+#include "cicada/numerics/learning/prediction_model.hpp"
+#include "cicada/numerics/control/nmpc.hpp"
+#include "cicada/numerics/learning/regressor_layout.hpp"
 
 namespace nmpc_test {
 

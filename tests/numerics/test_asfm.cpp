@@ -10,8 +10,8 @@
 #include <random>
 #include <vector>
 
-#include "cicada/numerics/asfm.hpp"
-#include "cicada/numerics/fuzzy_means.hpp"
+#include "cicada/numerics/learning/asfm.hpp"
+#include "cicada/numerics/learning/fuzzy_means.hpp"
 
 namespace cn = cicada::numerics;
 

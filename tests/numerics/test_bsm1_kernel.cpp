@@ -8,7 +8,7 @@
 
 #include <doctest/doctest.h>
 
-#include "cicada/numerics/bsm1_plant.hpp"
+#include "cicada/numerics/systems/wastewater/bsm1_plant.hpp"
 
 using namespace cicada::numerics;
 

@@ -15,8 +15,8 @@
 
 #include <Eigen/Core>
 
-#include "cicada/numerics/cpso.hpp"
-#include "cicada/numerics/pso.hpp"
+#include "cicada/numerics/optimization/cpso.hpp"
+#include "cicada/numerics/optimization/pso.hpp"
 
 using cicada::numerics::AdaptiveInertia;
 using cicada::numerics::CooperativeSwarm;

@@ -11,8 +11,8 @@
 
 #include <boost/numeric/odeint.hpp>
 
-#include "cicada/numerics/cstr.hpp"
-#include "cicada/numerics/cstr_steady_state.hpp"
+#include "cicada/numerics/systems/cstr/cstr.hpp"
+#include "cicada/numerics/systems/cstr/cstr_steady_state.hpp"
 
 namespace n = cicada::numerics;
 

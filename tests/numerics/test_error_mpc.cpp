@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "cicada/numerics/error_mpc.hpp"
+#include "cicada/numerics/control/error_mpc.hpp"
 
 using cicada::numerics::ErrorMpc;
 using cicada::numerics::ErrorMpcWeights;

@@ -8,8 +8,8 @@
 
 #include <doctest/doctest.h>
 
-#include "cicada/numerics/feeder_zones.hpp"
-#include "cicada/numerics/orpf.hpp"
+#include "cicada/numerics/systems/grid/feeder_zones.hpp"
+#include "cicada/numerics/systems/grid/orpf.hpp"
 
 using namespace cicada::numerics;
 

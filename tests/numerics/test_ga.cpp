@@ -11,8 +11,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "cicada/numerics/genetic_algorithm.hpp"
-#include "cicada/numerics/test_functions.hpp"
+#include "cicada/numerics/optimization/genetic_algorithm.hpp"
+#include "cicada/numerics/optimization/test_functions.hpp"
 
 using cicada::numerics::GaOptions;
 using cicada::numerics::GaSelection;

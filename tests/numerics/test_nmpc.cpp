@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "cicada/numerics/cstr_steady_state.hpp"
-#include "cicada/numerics/nmpc.hpp"
+#include "cicada/numerics/systems/cstr/cstr_steady_state.hpp"
+#include "cicada/numerics/control/nmpc.hpp"
 #include "nmpc_test_models.hpp"
 
 namespace cn = cicada::numerics;

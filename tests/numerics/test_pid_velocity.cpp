@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "cicada/numerics/pid_velocity.hpp"
+#include "cicada/numerics/control/pid_velocity.hpp"
 
 using cicada::numerics::PidGains;
 using cicada::numerics::PidVelocity;

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "cicada/numerics/pso.hpp"
+#include "cicada/numerics/optimization/pso.hpp"
 
 using cicada::numerics::CoefficientDraw;
 using cicada::numerics::InertiaSchedule;

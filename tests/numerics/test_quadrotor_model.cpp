@@ -14,7 +14,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
-#include "cicada/numerics/quadrotor_model.hpp"
+#include "cicada/numerics/systems/quadrotor/quadrotor_model.hpp"
 
 namespace q = cicada::numerics::quadrotor;
 

@@ -12,8 +12,8 @@
 #include <doctest/doctest.h>
 #include <unistd.h>
 
-#include "cicada/numerics/feeder_data.hpp"
-#include "cicada/numerics/radial_power_flow.hpp"
+#include "cicada/numerics/systems/grid/feeder_data.hpp"
+#include "cicada/numerics/systems/grid/radial_power_flow.hpp"
 
 using namespace cicada::numerics;
 namespace fs = std::filesystem;

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <random>
 
-#include "cicada/numerics/asfm.hpp"
-#include "cicada/numerics/narx_benchmark.hpp"
-#include "cicada/numerics/rbf_evaluate.hpp"
-#include "cicada/numerics/rbf_network.hpp"
+#include "cicada/numerics/learning/asfm.hpp"
+#include "cicada/numerics/systems/narx/narx_benchmark.hpp"
+#include "cicada/numerics/learning/rbf_evaluate.hpp"
+#include "cicada/numerics/learning/rbf_network.hpp"
 
 namespace cn = cicada::numerics;
 

@@ -11,7 +11,7 @@
 
 #include <filesystem>
 
-#include "cicada/numerics/rbf_network.hpp"
+#include "cicada/numerics/learning/rbf_network.hpp"
 
 using cicada::numerics::RbfNetwork;
 

@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "cicada/numerics/rbf_prediction_model.hpp"
+#include "cicada/numerics/learning/rbf_prediction_model.hpp"
 
 namespace cn = cicada::numerics;
 

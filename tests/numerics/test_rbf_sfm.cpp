@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "cicada/numerics/fuzzy_means.hpp"
-#include "cicada/numerics/rbf_network.hpp"
+#include "cicada/numerics/learning/fuzzy_means.hpp"
+#include "cicada/numerics/learning/rbf_network.hpp"
 
 namespace cn = cicada::numerics;
 

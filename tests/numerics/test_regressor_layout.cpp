@@ -4,8 +4,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "cicada/numerics/regressor_layout.hpp"
-#include "cicada/numerics/signal_history.hpp"
+#include "cicada/numerics/learning/regressor_layout.hpp"
+#include "cicada/numerics/learning/signal_history.hpp"
 
 namespace cn = cicada::numerics;
 

@@ -10,10 +10,10 @@
 #include <doctest/doctest.h>
 #include <unistd.h>
 
-#include "cicada/numerics/feeder_data.hpp"
-#include "cicada/numerics/feeder_zones.hpp"
-#include "cicada/numerics/radial_power_flow.hpp"
-#include "cicada/numerics/rbf_network.hpp"
+#include "cicada/numerics/systems/grid/feeder_data.hpp"
+#include "cicada/numerics/systems/grid/feeder_zones.hpp"
+#include "cicada/numerics/systems/grid/radial_power_flow.hpp"
+#include "cicada/numerics/learning/rbf_network.hpp"
 
 using namespace cicada::numerics;
 namespace fs = std::filesystem;

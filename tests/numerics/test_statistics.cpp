@@ -5,7 +5,7 @@
 
 #include <doctest/doctest.h>
 
-#include "cicada/numerics/statistics.hpp"
+#include "cicada/numerics/optimization/statistics.hpp"
 
 using namespace cicada::numerics;
 

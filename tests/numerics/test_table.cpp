@@ -7,7 +7,7 @@
 
 #include <doctest/doctest.h>
 
-#include "cicada/numerics/table.hpp"
+#include "cicada/numerics/io/table.hpp"
 
 using namespace cicada::numerics;
 

@@ -9,7 +9,7 @@
 
 #include <Eigen/LU>
 
-#include "cicada/numerics/test_functions.hpp"
+#include "cicada/numerics/optimization/test_functions.hpp"
 
 using cicada::numerics::Ackley;
 using cicada::numerics::Elliptic;

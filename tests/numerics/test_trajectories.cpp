@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "cicada/numerics/trajectories.hpp"
+#include "cicada/numerics/systems/quadrotor/trajectories.hpp"
 
 namespace nm = cicada::numerics;
 using nm::CompositeYOffset;

@@ -7,7 +7,7 @@
 
 #include <doctest/doctest.h>
 
-#include "cicada/numerics/statistics.hpp"
+#include "cicada/numerics/optimization/statistics.hpp"
 #include "support.hpp"
 
 using namespace test;

@@ -10,7 +10,7 @@
 
 #include <doctest/doctest.h>
 
-#include "cicada/numerics/seed.hpp"
+#include "cicada/numerics/optimization/seed.hpp"
 #include "support.hpp"
 
 using namespace test;

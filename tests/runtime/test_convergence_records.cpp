@@ -7,7 +7,7 @@
 
 #include <doctest/doctest.h>
 
-#include "cicada/numerics/seed.hpp"
+#include "cicada/numerics/optimization/seed.hpp"
 #include "cicada/runtime/optimizer_driver.hpp"
 #include "support.hpp"
 

@@ -6,7 +6,7 @@
 
 #include <doctest/doctest.h>
 
-#include "cicada/numerics/rbf_network.hpp"
+#include "cicada/numerics/learning/rbf_network.hpp"
 #include "support.hpp"
 
 using namespace test;

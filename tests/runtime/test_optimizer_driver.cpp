@@ -10,7 +10,7 @@
 
 #include <doctest/doctest.h>
 
-#include "cicada/numerics/pso.hpp"
+#include "cicada/numerics/optimization/pso.hpp"
 #include "cicada/runtime/optimizer_driver.hpp"
 #include "support.hpp"
 

@@ -9,8 +9,8 @@
 
 #include <doctest/doctest.h>
 
-#include "cicada/numerics/backstepping_law.hpp"
-#include "cicada/numerics/rbf_network.hpp"
+#include "cicada/numerics/control/backstepping_law.hpp"
+#include "cicada/numerics/learning/rbf_network.hpp"
 #include "cicada/runtime/diagnostics.hpp"
 #include "support.hpp"
 

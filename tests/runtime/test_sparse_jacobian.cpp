@@ -9,7 +9,7 @@
 
 #include <doctest/doctest.h>
 
-#include "cicada/numerics/bsm1_plant.hpp"
+#include "cicada/numerics/systems/wastewater/bsm1_plant.hpp"
 #include "support.hpp"
 
 namespace num = cicada::numerics;

@@ -1,6 +1,6 @@
 // The block side of the quadrotor backstepping controllers: the ports, gains, model parameters
 // and limits they all declare, and the sample-by-sample driving of the shared law
-// (cicada/numerics/backstepping_law.hpp). `backstepping` uses it as is (h = 0); a variant that
+// (cicada/numerics/control/backstepping_law.hpp). `backstepping` uses it as is (h = 0); a variant that
 // estimates the uncertainty h (e.g. `rbf_backstepping`, plugins/controllers/rbf_backstepping/)
 // derives from it, declares its own extra parameters after DeclareLaw and overrides Estimate.
 // docs/backstepping.md, docs/rbf-backstepping.md.
@@ -13,8 +13,8 @@
 #include <cicada/block.hpp>
 #include <cicada/spec.hpp>
 
-#include "cicada/numerics/backstepping_law.hpp"
-#include "cicada/numerics/quadrotor_model.hpp"
+#include "cicada/numerics/control/backstepping_law.hpp"
+#include "cicada/numerics/systems/quadrotor/quadrotor_model.hpp"
 #include "common/quadrotor_controller.hpp"
 
 namespace cicada_backstepping {

@@ -20,8 +20,8 @@
 #include <cmath>
 #include <string>
 
-#include <cicada/numerics/error_mpc.hpp>
-#include <cicada/numerics/pid_velocity.hpp>
+#include <cicada/numerics/control/error_mpc.hpp>
+#include <cicada/numerics/control/pid_velocity.hpp>
 #include <cicada/plugin.hpp>
 
 #include "common/quadrotor_controller.hpp"

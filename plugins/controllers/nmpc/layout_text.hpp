@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "cicada/numerics/regressor_layout.hpp"
+#include "cicada/numerics/learning/regressor_layout.hpp"
 
 namespace cicada::nmpc_plugin {
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "cicada/numerics/nmpc.hpp"
+#include "cicada/numerics/control/nmpc.hpp"
 #include "layout_text.hpp"
 
 namespace num = cicada::numerics;

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <cicada/numerics/pid_velocity.hpp>
+#include <cicada/numerics/control/pid_velocity.hpp>
 #include <cicada/plugin.hpp>
 
 namespace {

@@ -19,7 +19,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <cicada/numerics/pid_velocity.hpp>
+#include <cicada/numerics/control/pid_velocity.hpp>
 #include <cicada/plugin.hpp>
 
 #include "common/quadrotor_controller.hpp"

@@ -1,5 +1,5 @@
 // RBF-backstepping for the quadrotor (thesis section 5.1.2 with the networks of 5.1.3.2): the
-// backstepping law of `backstepping` (cicada/numerics/backstepping_law.hpp, eq. 97 corrected per
+// backstepping law of `backstepping` (cicada/numerics/control/backstepping_law.hpp, eq. 97 corrected per
 // ERRATA B1-B3, Q8, Q14) with the uncertainty h = [h_x h_y h_z h_phi h_theta h_psi] of eqs. (77),
 // (98) estimated at every sample by six symmetric-fuzzy-means RBF networks, each from the two
 // states of its own axis, and subtracted in the law as an acceleration (ERRATA B3):
@@ -15,7 +15,7 @@
 #include <cicada/plugin.hpp>
 
 #include "backstepping_block.hpp"
-#include "cicada/numerics/rbf_network.hpp"
+#include "cicada/numerics/learning/rbf_network.hpp"
 #include "models/common/model_file.hpp"
 
 namespace q = cicada::numerics::quadrotor;

@@ -4,9 +4,9 @@
 // whose learn() is one ASFM update per sample.
 #include <cicada/plugin.hpp>
 
-#include "cicada/numerics/asfm.hpp"
-#include "cicada/numerics/rbf_evaluate.hpp"
-#include "cicada/numerics/table.hpp"
+#include "cicada/numerics/learning/asfm.hpp"
+#include "cicada/numerics/learning/rbf_evaluate.hpp"
+#include "cicada/numerics/io/table.hpp"
 #include "common/clip_to_box.hpp"
 #include "common/model_file.hpp"
 

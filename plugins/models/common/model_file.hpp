@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "cicada/numerics/rbf_network.hpp"
+#include "cicada/numerics/learning/rbf_network.hpp"
 
 namespace cicada_models {
 

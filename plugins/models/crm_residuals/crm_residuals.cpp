@@ -12,7 +12,7 @@
 // plant. Protocol: docs/rbf-backstepping-data.md.
 #include <cicada/plugin.hpp>
 
-#include "cicada/numerics/quadrotor_model.hpp"
+#include "cicada/numerics/systems/quadrotor/quadrotor_model.hpp"
 
 namespace q = cicada::numerics::quadrotor;
 

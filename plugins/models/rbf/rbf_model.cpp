@@ -2,8 +2,8 @@
 // model service (ABI 1.4, docs/model-services.md): an offline model with an analytic Jacobian.
 #include <cicada/plugin.hpp>
 
-#include "cicada/numerics/rbf_evaluate.hpp"
-#include "cicada/numerics/rbf_network.hpp"
+#include "cicada/numerics/learning/rbf_evaluate.hpp"
+#include "cicada/numerics/learning/rbf_network.hpp"
 #include "common/clip_to_box.hpp"
 #include "common/model_file.hpp"
 

@@ -13,7 +13,7 @@
 
 #include <cicada/plugin.hpp>
 
-#include "cicada/numerics/table.hpp"
+#include "cicada/numerics/io/table.hpp"
 #include "shared_fit_data.hpp"
 
 namespace num = cicada::numerics;

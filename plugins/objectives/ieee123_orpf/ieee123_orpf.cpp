@@ -4,7 +4,7 @@
 // RPLM plus the voltage-limit penalty) of one power flow.
 //
 // The tunables' groups are computed at configure by Girvan-Newman on the feeder's voltage
-// coupling (cicada/numerics/feeder_zones.hpp), so cpso forms one swarm per voltage zone with no
+// coupling (cicada/numerics/systems/grid/feeder_zones.hpp), so cpso forms one swarm per voltage zone with no
 // grouping in the config. docs/ieee123.md.
 #include <algorithm>
 #include <cmath>
@@ -15,8 +15,8 @@
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <cicada/plugin.hpp>
 
-#include "cicada/numerics/feeder_zones.hpp"
-#include "cicada/numerics/orpf.hpp"
+#include "cicada/numerics/systems/grid/feeder_zones.hpp"
+#include "cicada/numerics/systems/grid/orpf.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 // gets the true partition; the classic ones put every element in group "x".
 #include <cicada/plugin.hpp>
 
-#include "cicada/numerics/test_functions.hpp"
+#include "cicada/numerics/optimization/test_functions.hpp"
 
 namespace {
 

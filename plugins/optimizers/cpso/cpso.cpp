@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include <cicada/numerics/cpso.hpp>
-#include <cicada/numerics/seed.hpp>
+#include <cicada/numerics/optimization/cpso.hpp>
+#include <cicada/numerics/optimization/seed.hpp>
 #include <cicada/batch_ledger.hpp>
 #include <cicada/plugin.hpp>
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include <cicada/numerics/genetic_algorithm.hpp>
+#include <cicada/numerics/optimization/genetic_algorithm.hpp>
 #include <cicada/batch_ledger.hpp>
 #include <cicada/plugin.hpp>
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include <cicada/numerics/pso.hpp>
+#include <cicada/numerics/optimization/pso.hpp>
 #include <cicada/batch_ledger.hpp>
 #include <cicada/plugin.hpp>
 

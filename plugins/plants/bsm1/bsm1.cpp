@@ -11,7 +11,7 @@
 
 #include <cicada/plugin.hpp>
 
-#include "cicada/numerics/bsm1_plant.hpp"
+#include "cicada/numerics/systems/wastewater/bsm1_plant.hpp"
 
 namespace num = cicada::numerics;
 

@@ -8,9 +8,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "cicada/numerics/cstr.hpp"
-#include "cicada/numerics/cstr_steady_state.hpp"
-#include "cicada/numerics/number_text.hpp"
+#include "cicada/numerics/systems/cstr/cstr.hpp"
+#include "cicada/numerics/systems/cstr/cstr_steady_state.hpp"
+#include "cicada/numerics/io/number_text.hpp"
 
 namespace num = cicada::numerics;
 using num::NumberText;

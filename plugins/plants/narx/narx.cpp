@@ -7,7 +7,7 @@
 // that predicts with the true plant.
 #include <cicada/plugin.hpp>
 
-#include "cicada/numerics/narx_benchmark.hpp"
+#include "cicada/numerics/systems/narx/narx_benchmark.hpp"
 
 namespace {
 

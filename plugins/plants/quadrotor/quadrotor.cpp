@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "cicada/numerics/quadrotor_model.hpp"
+#include "cicada/numerics/systems/quadrotor/quadrotor_model.hpp"
 
 namespace q = cicada::numerics::quadrotor;
 

@@ -12,7 +12,7 @@
 
 #include <cicada/plugin.hpp>
 
-#include "cicada/numerics/trajectories.hpp"
+#include "cicada/numerics/systems/quadrotor/trajectories.hpp"
 
 namespace {
 

@@ -15,7 +15,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "cicada/numerics/seed.hpp"
+#include "cicada/numerics/optimization/seed.hpp"
 
 class RandomHold : public cicada::Trajectory {
  public:

@@ -26,7 +26,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "cicada/numerics/seed.hpp"
+#include "cicada/numerics/optimization/seed.hpp"
 
 class RandomExcitation : public cicada::Controller {
  public:

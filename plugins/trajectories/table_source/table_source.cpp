@@ -5,7 +5,7 @@
 
 #include <cicada/plugin.hpp>
 
-#include "cicada/numerics/table.hpp"
+#include "cicada/numerics/io/table.hpp"
 
 namespace num = cicada::numerics;
 

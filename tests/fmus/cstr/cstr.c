@@ -1,7 +1,7 @@
 /* A test FMU, FMI 2.0, model exchange and co-simulation: the exothermic CSTR of
  * plugins/plants/cstr (thesis eqs. 179-180, Table 19), with the same state [cA mol/l, T K], input
  * Tj [K], parameters, units and domain checks, written as the native plugin computes them
- * (core/numerics/src/cstr.cpp) so that both give the same numbers to rounding:
+ * (core/numerics/src/systems/cstr/cstr.cpp) so that both give the same numbers to rounding:
  *   dcA/dt = q (cA_in - cA) - 2 r,   dT/dt = q (T_in - T) + 2 beta r - gamma (T - Tj)
  *   r = k0 exp(-E / (R T)) cA^2,  q = F/V,  beta = dH/(rho cp),  gamma = UA/(V rho cp).
  * steady_start (default true): start at the steady state with concentration cA0, T0 from the mass

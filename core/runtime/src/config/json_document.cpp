@@ -1,5 +1,5 @@
 #include "cicada/runtime/json_document.hpp"
-#include "cicada/numerics/input_path.hpp"
+#include "cicada/numerics/io/input_path.hpp"
 
 #include <deque>
 #include <fstream>

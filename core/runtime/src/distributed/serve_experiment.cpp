@@ -2,7 +2,7 @@
 // spread (simulate, fit) run on rank 0 alone; the other ranks only wait for the stop.
 #include "cicada/runtime/distribution.hpp"
 #include "cicada/runtime/experiment.hpp"
-#include "tasks/task_support.hpp"
+#include "tasks/tasks.hpp"
 
 namespace cicada::runtime {
 

@@ -1,10 +1,10 @@
 #include "cicada/runtime/csv.hpp"
-#include "cicada/numerics/input_path.hpp"
+#include "cicada/numerics/io/input_path.hpp"
 
 #include <cstdlib>
 #include <fstream>
 
-#include "cicada/numerics/table.hpp"
+#include "cicada/numerics/io/table.hpp"
 #include "cicada/runtime/diagnostics.hpp"
 
 namespace cicada::runtime {

@@ -1,6 +1,6 @@
 #include <stdexcept>
 
-#include "cicada/numerics/number_text.hpp"
+#include "cicada/numerics/io/number_text.hpp"
 #include "simulation/integrators.hpp"
 
 namespace cicada::runtime {

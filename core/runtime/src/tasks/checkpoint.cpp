@@ -14,7 +14,7 @@
 
 #include <boost/filesystem.hpp>
 
-#include "cicada/numerics/seed.hpp"
+#include "cicada/numerics/optimization/seed.hpp"
 #include "cicada/runtime/diagnostics.hpp"
 #include "cicada/runtime/file_writing.hpp"
 

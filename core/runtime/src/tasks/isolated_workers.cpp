@@ -18,7 +18,7 @@
 #include "cicada/runtime/diagnostics.hpp"
 #include "cicada/runtime/interrupt.hpp"
 #include "tasks/checkpoint.hpp"
-#include "tasks/task_support.hpp"
+#include "tasks/search_space.hpp"
 
 namespace cicada::runtime {
 

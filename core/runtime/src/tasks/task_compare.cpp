@@ -16,8 +16,8 @@
 
 #include <unistd.h>
 
-#include "cicada/numerics/seed.hpp"
-#include "cicada/numerics/statistics.hpp"
+#include "cicada/numerics/optimization/seed.hpp"
+#include "cicada/numerics/optimization/statistics.hpp"
 #include "cicada/runtime/distribution.hpp"
 #include "tasks/best_signals.hpp"
 #include "tasks/checkpoint.hpp"
@@ -25,7 +25,12 @@
 #include "cicada/runtime/plots.hpp"
 #include "cicada/runtime/provenance.hpp"
 #include "cicada/runtime/time_left.hpp"
-#include "tasks/task_support.hpp"
+#include "tasks/candidate_evaluation.hpp"
+#include "tasks/loop_kernel_choice.hpp"
+#include "tasks/recorded_run.hpp"
+#include "tasks/search_space.hpp"
+#include "tasks/swarm_histories.hpp"
+#include "tasks/tasks.hpp"
 #include "tasks/tuned_config.hpp"
 
 namespace cicada::runtime {

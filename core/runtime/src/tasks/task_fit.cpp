@@ -12,13 +12,14 @@
 
 #include <boost/filesystem.hpp>
 
-#include "cicada/numerics/fuzzy_means.hpp"
+#include "cicada/numerics/learning/fuzzy_means.hpp"
 #include "cicada/runtime/file_parameter.hpp"
 #include "cicada/runtime/csv.hpp"
 #include "cicada/runtime/plots.hpp"
 #include "cicada/runtime/whole_number.hpp"
 #include "config/config_access.hpp"
-#include "tasks/task_support.hpp"
+#include "tasks/tasks.hpp"
+#include "tasks/worker_threads.hpp"
 
 namespace cicada::runtime {
 

@@ -6,7 +6,12 @@
 #include "tasks/checkpoint.hpp"
 #include "tasks/isolated_workers.hpp"
 #include "cicada/runtime/plots.hpp"
-#include "tasks/task_support.hpp"
+#include "tasks/candidate_evaluation.hpp"
+#include "tasks/loop_kernel_choice.hpp"
+#include "tasks/recorded_run.hpp"
+#include "tasks/search_space.hpp"
+#include "tasks/swarm_histories.hpp"
+#include "tasks/tasks.hpp"
 #include "tasks/tuned_config.hpp"
 #include "cicada/runtime/provenance.hpp"
 

@@ -24,7 +24,7 @@
 
 #include <Eigen/Core>
 
-#include "cicada/numerics/fuzzy_means.hpp"
+#include "cicada/numerics/learning/fuzzy_means.hpp"
 #include "cicada/runtime/graph_builder.hpp"
 #include "cicada/runtime/metrics.hpp"
 #include "cicada/runtime/report.hpp"
