@@ -64,6 +64,8 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME scripts/ieee123_plots COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_ieee123_plots.py)
   add_test(NAME scripts/bsm1_scripts COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bsm1_scripts.py)
+  # The tree's shape (docs/architecture.md): numerics by domain, no grab-bag file names, the layering.
+  add_test(NAME scripts/source_layout COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_source_layout.py)
   # SIGTERM / SIGHUP through the CLI: a tiny-max_step run stops, a second signal ends at once, the refusal.
   add_test(NAME scripts/stop_signals COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_stop_signals.py)
   set_tests_properties(scripts/stop_signals PROPERTIES ENVIRONMENT
