@@ -110,6 +110,11 @@ Nmpc::Nmpc(RegressorLayout layout, NmpcSettings settings)
   if (!(s.terminal_tolerance > 0)) Bad("terminal_tolerance must be > 0");
   if (!(s.disturbance_filter >= 0 && s.disturbance_filter < 1)) Bad("disturbance_filter must lie in [0, 1)");
   d_.assign(ny_, 0.0);
+  rate_ = PerSignal(s.reference_rate, ny_, 0.0, "reference_rate");
+  for (int j = 0; j < ny_; ++j)
+    if (!(rate_[j] >= 0) || !std::isfinite(rate_[j])) Bad("reference_rate[" + std::to_string(j) + "] must be finite and >= 0");
+  if (!(s.reference_filter >= 0 && s.reference_filter < 1)) Bad("reference_filter must lie in [0, 1)");
+  rate_state_.assign(ny_, 0.0);
   BuildSources();
   plan_.assign(nz_, 0.0);
   yhat_.assign(hp_ * ny_, 0.0), sens_.assign(hp_ * ny_ * nz_, 0.0), useq_.assign(nz_, 0.0);
@@ -177,6 +182,7 @@ void Nmpc::Reset(const double* y0, const double* u0) {
   history_.Fill(y0, u0);
   std::fill(plan_.begin(), plan_.end(), 0.0);
   std::fill(d_.begin(), d_.end(), 0.0);
+  rate_started_ = false;
   cache_valid_ = false;
 }
 

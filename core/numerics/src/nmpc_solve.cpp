@@ -174,10 +174,38 @@ NmpcStatus Classify(int r, bool model_failed) {
 }
 }  // namespace
 
+// The reference the solve tracks: the given one, or (reference_rate, reference_filter) shaped from
+// the measured outputs so that a model that has not seen the target region is led there gradually.
+const double* Nmpc::ShapeReference(const double* reference) {
+  const bool rate = std::any_of(rate_.begin(), rate_.end(), [](double v) { return v > 0; });
+  const double alpha = settings_.reference_filter;
+  if (!rate && alpha == 0) return reference;
+  shaped_.assign(reference, reference + hp_ * ny_);
+  for (int t : tracked_) {
+    const double y = history_.output(t, 0);
+    if (rate_[t] > 0) {
+      if (!rate_started_) rate_state_[t] = y;
+      for (int i = 0; i < hp_; ++i) {
+        const double step = (i + 1) * rate_[t];
+        shaped_[i * ny_ + t] = rate_state_[t] + std::clamp(reference[i * ny_ + t] - rate_state_[t], -step, step);
+      }
+      rate_state_[t] = shaped_[t];
+    }
+    double a = 1;
+    for (int i = 0; alpha > 0 && i < hp_; ++i) {
+      a *= alpha;
+      double& r = shaped_[i * ny_ + t];
+      r -= a * (r - y);
+    }
+  }
+  rate_started_ = true;
+  return shaped_.data();
+}
+
 NmpcResult Nmpc::Solve(const double* reference, double* u) {
   for (PredictionModel* m : models_)
     if (!m) throw std::logic_error("nmpc: Solve before SetModels");
-  reference_ = reference;
+  reference_ = ShapeReference(reference);
   ++counters_.solves;
   NmpcResult res;
   const std::vector<double> warm = ShiftedPlan();

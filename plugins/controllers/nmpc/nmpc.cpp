@@ -132,6 +132,11 @@ class NmpcController : public cicada::Controller {
              "horizon, so a model error does not become a steady offset (docs/nmpc.md, \"Offset-free prediction\")");
     s.Real("disturbance_filter", &NmpcController::d_filter_, 0.0).Bounds(0, 0.999999)
         .Doc("alpha of d(k) = alpha d(k-1) + (1 - alpha) (y(k) - yhat(k|k-1)); 0 = the raw error");
+    s.RealVector("reference_rate", &NmpcController::ref_rate_, "outputs", 0.0).Bounds(0, 1e300)
+        .Doc("per output: the tracked reference moves from the first measurement toward r by at most this much "
+             "per sample (raw units; a rate-limited set point); 0 = off (docs/nmpc.md, \"Approaching the set point\")");
+    s.Real("reference_filter", &NmpcController::ref_alpha_, 0.0).Bounds(0, 0.999999)
+        .Doc("alpha of the reference trajectory r'(k+i) = r(k+i) - alpha^i (r(k+i) - y(k)); 0 = off");
     s.Boolean("learn", &NmpcController::learn_, true)
         .Doc("feed each new (regressor, measured) sample to the models (online models adapt; all are recorded)");
     s.RealVector("excitation_amplitude", &NmpcController::exc_amp_, "inputs", 0.0).Bounds(0, 1e300)
@@ -214,8 +219,8 @@ class NmpcController : public cicada::Controller {
   int nu_ = 1, ny_ = 1, nr_ = 1, in0_ = 1, out0_ = 1, in1_ = 1, out1_ = 1, hp_ = 10, hu_ = 8, max_eval_ = 100;
   int exc_n_ = 0, exc_hold_ = 1, exc_seed_ = 1;
   std::string layout_, mu_seq_, rho_seq_, nonfinite_;
-  double mu_ = 1, rho_ = 1, terminal_tol_ = 1e-6, dt_ = 1, d_filter_ = 0;
-  std::vector<double> du_min_, du_max_, u_min_, u_max_, u0_, w_, y_off_, y_range_, u_off_, u_range_, exc_amp_;
+  double mu_ = 1, rho_ = 1, terminal_tol_ = 1e-6, dt_ = 1, d_filter_ = 0, ref_alpha_ = 0;
+  std::vector<double> du_min_, du_max_, u_min_, u_max_, u0_, w_, y_off_, y_range_, u_off_, u_range_, exc_amp_, ref_rate_;
   bool terminal_ = false, check_jac_ = true, learn_ = true, offset_free_ = false;
 
  private:
@@ -234,6 +239,7 @@ class NmpcController : public cicada::Controller {
     st.nonfinite_trial = nonfinite_ == "backtrack" ? num::NonFiniteTrial::Backtrack : num::NonFiniteTrial::FailSolve;
     st.check_jacobians = check_jac_;
     st.offset_free = offset_free_, st.disturbance_filter = d_filter_;
+    st.reference_rate = ref_rate_, st.reference_filter = ref_alpha_;
     return st;
   }
 

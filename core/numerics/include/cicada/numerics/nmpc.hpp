@@ -76,6 +76,14 @@ struct NmpcSettings {
   bool offset_free = false;
   // d(k) = alpha d(k-1) + (1 - alpha) (y(k) - yhat(k|k-1)), alpha in [0, 1) (0: the raw error).
   double disturbance_filter = 0.0;
+  // Reference shaping (docs/nmpc.md, "Approaching the set point gradually"), both off by default
+  // (the given reference, bit for bit). reference_rate[j] > 0: the tracked reference of output j
+  // moves from the first measured y_j at most that much per sample (raw units), a rate-limited
+  // set point s(k), seen over the horizon as s(k-1) moved toward r(k+i) by at most i * rate.
+  // reference_filter alpha in [0, 1): the standard MPC reference trajectory
+  // r'(k+i) = r(k+i) - alpha^i (r(k+i) - y(k)), from the measured y(k).
+  std::vector<double> reference_rate;  // per output (empty or 0: no limit)
+  double reference_filter = 0.0;
 };
 
 enum class NmpcStatus {
@@ -145,6 +153,8 @@ class Nmpc {
   const std::vector<double>& plan() const { return plan_; }             // raw du, Hu x nu
   const std::vector<double>& predictions() const { return yhat_; }     // Hp x ny, of the last rollout (with d when offset_free)
   const std::vector<double>& disturbance() const { return d_; }        // d(k) per output (0 unless offset_free)
+  // The reference the last solve tracked, Hp x ny: the given one, or its shaped version.
+  const double* tracked_reference() const { return reference_; }
   const NmpcCounters& counters() const { return counters_; }
   const RegressorLayout& layout() const { return layout_; }
   const NmpcSettings& settings() const { return settings_; }
@@ -188,6 +198,10 @@ class Nmpc {
   std::vector<double> z_cached_;
   std::vector<double> d_;  // output disturbance estimate d(k), ny (offset_free)
   void EstimateDisturbance(const double* y);
+  // Reference shaping: rate_ per output (0: none), s(k-1) per output, shaped Hp x ny.
+  std::vector<double> rate_, rate_state_, shaped_;
+  bool rate_started_ = false;
+  const double* ShapeReference(const double* reference);
   bool cache_valid_ = false, cache_has_sens_ = false, model_failed_ = false;
   int run_evaluations_ = 0;  // objective evaluations in the current SLSQP run
   bool RejectTrial();        // a non-finite trial point: true = backtrack, false = stop the solve
