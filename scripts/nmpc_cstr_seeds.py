@@ -4,14 +4,15 @@
 For each seed S in 1..10 (fixed before any run was looked at): 50 pre-training samples
 (configs/cstr_pretrain_data.json with the coolant's seed S), the offline SFM networks fitted on
 them (configs/cstr_fit_ca.json, cstr_fit_t.json), and three NMPC runs of 300 s from cA = 0.1:
-  adaptive  configs/nmpc_cstr_asfm_adaptive.json (own universe, affine tail, offset-free)
+  adaptive  configs/nmpc_cstr_asfm_adaptive.json (own universe, affine tail, offset-free), or the
+            config given by --config (nmpc_cstr_asfm_gradual.json: the same with reference_filter)
   offline   configs/nmpc_cstr_offline.json with the seed's fitted networks
 plus the true-model NMPC once (configs/nmpc_cstr_true.json). A run succeeds when
 |cA - 0.4| <= 0.01 at every sample from 60 s to 300 s. MAE as cicada's metric: samples after t0
 (docs/experiments.md), over the first 100 s and 200 s.
 
     scripts/nmpc_cstr_seeds.py [--cicada build/bin/cicada] [--work runs/nmpc_cstr_seeds] [--seeds 1..10]
-        [--set KEY=VALUE ...]   (extra --set for the adaptive runs, for variants)
+        [--config configs/nmpc_cstr_asfm_adaptive.json] [--set KEY=VALUE ...]   (extra --set for the adaptive runs)
 Prints a markdown table (docs/results/tables_18_22_nmpc.md, "Issue 28"). Run from the repository root.
 """
 import argparse
@@ -64,6 +65,7 @@ def main():
     ap.add_argument("--cicada", default="build/bin/cicada")
     ap.add_argument("--work", default="runs/nmpc_cstr_seeds")
     ap.add_argument("--seeds", default="1..10")
+    ap.add_argument("--config", default="configs/nmpc_cstr_asfm_adaptive.json")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--skip-offline", action="store_true")
     a = ap.parse_args()
@@ -83,7 +85,7 @@ def main():
         cut(ts, reg + ["plant.T [K]"], f"{pre}/t.csv")
         models = "components.ctrl.models"
         ad = [f"{models}.m0.params.initial_data=\"{pre}/ca.csv\"", f"{models}.m1.params.initial_data=\"{pre}/t.csv\""]
-        run(a.cicada, "configs/nmpc_cstr_asfm_adaptive.json", f"{w}/adaptive_{seed}", ad + a.set)
+        run(a.cicada, a.config, f"{w}/adaptive_{seed}", ad + a.set)
         row = {"seed": seed, "adaptive": figures(f"{w}/adaptive_{seed}")}
         if not a.skip_offline:
             for out, cfg in (("ca", "cstr_fit_ca"), ("t", "cstr_fit_t")):

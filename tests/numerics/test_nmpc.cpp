@@ -631,3 +631,47 @@ TEST_CASE("nmpc: a disturbance_filter of 1 or more is refused") {
   s.offset_free = true, s.disturbance_filter = 1.0;
   CHECK_THROWS_WITH_AS(cn::Nmpc(nmpc_test::NarxLayout(), s), doctest::Contains("disturbance_filter"), std::invalid_argument);
 }
+
+// Issue 28, reference shaping: the reference each solve tracks, from y(k) = 0.1 toward r = 0.5.
+TEST_CASE("nmpc: reference_filter tracks r - alpha^i (r - y(k)); reference_rate a rate-limited set point") {
+  NarxModel narx;
+  const std::vector<double> ref(10, 0.5);
+  const auto first_solves = [&](cn::NmpcSettings s, std::vector<double>* second) {
+    cn::Nmpc c(nmpc_test::NarxLayout(), s);
+    c.SetModels({&narx});
+    const double zero = 0, y = 0.1, y_next = 0.3;
+    c.Reset(&zero, &zero);
+    double u = 0;
+    c.Observe(&y);
+    c.Solve(ref.data(), &u);
+    std::vector<double> r1(c.tracked_reference(), c.tracked_reference() + 10);
+    c.Observe(&y_next);
+    c.Solve(ref.data(), &u);
+    second->assign(c.tracked_reference(), c.tracked_reference() + 10);
+    return r1;
+  };
+  std::vector<double> second;
+  cn::NmpcSettings off = Table17();
+  CHECK(first_solves(off, &second) == ref);  // off: the reference as given
+  CHECK(second == ref);
+  cn::NmpcSettings filter = Table17();
+  filter.reference_filter = 0.8;
+  const auto r1 = first_solves(filter, &second);
+  for (int i = 0; i < 10; ++i) {
+    CHECK(r1[i] == doctest::Approx(0.5 - std::pow(0.8, i + 1) * 0.4).epsilon(1e-12));
+    CHECK(second[i] == doctest::Approx(0.5 - std::pow(0.8, i + 1) * 0.2).epsilon(1e-12));  // from y = 0.3
+  }
+  cn::NmpcSettings rate = Table17();
+  rate.reference_rate = {0.05};
+  const auto s1 = first_solves(rate, &second);
+  for (int i = 0; i < 10; ++i) {
+    CHECK(s1[i] == doctest::Approx(std::min(0.5, 0.1 + 0.05 * (i + 1))).epsilon(1e-12));
+    // the set point moved on from s(k) = 0.15, whatever was measured
+    CHECK(second[i] == doctest::Approx(std::min(0.5, 0.15 + 0.05 * (i + 1))).epsilon(1e-12));
+  }
+  cn::NmpcSettings bad = Table17();
+  bad.reference_filter = 1.0;
+  CHECK_THROWS_WITH_AS(cn::Nmpc(nmpc_test::NarxLayout(), bad), doctest::Contains("reference_filter"), std::invalid_argument);
+  bad = Table17(), bad.reference_rate = {-0.1};
+  CHECK_THROWS_WITH_AS(cn::Nmpc(nmpc_test::NarxLayout(), bad), doctest::Contains("reference_rate"), std::invalid_argument);
+}

@@ -226,3 +226,22 @@ TEST_CASE("nmpc plugin: the adaptive ASFM-NMPC with the issue 28 options leaves 
   const auto yhat = without.ts->Column("ctrl.yhat[0]"), ca_without = without.ts->Column("plant.cA");
   for (size_t k = 0; k < 8; ++k) CHECK(std::fabs(yhat[k] - ca_without[k + 1]) < 0.005);
 }
+
+// Issue 28, reference shaping: the adaptive config with the reference trajectory alpha = 0.97
+// (nmpc_cstr_asfm_gradual.json, pre-training seed 1) approaches cA = 0.4 without passing it and
+// is within 0.01 of it from 60 s (measured 0.391 at 60 s); without the filter the same NMPC
+// passes the set point and the reaction extinguishes (cA 0.84 at 30 s).
+TEST_CASE("nmpc plugin: the reference trajectory leads the adaptive ASFM-NMPC to the unstable 0.4 without extinction") {
+  const Ran gradual = Simulate(CstrRun("nmpc_cstr_asfm_gradual.json", 80).dump());
+  Json plain = CstrRun("nmpc_cstr_asfm_gradual.json", 40);
+  plain["components"]["ctrl"]["params"]["reference_filter"] = 0.0;
+  const Ran direct = Simulate(plain.dump());
+  REQUIRE(gradual.outcome.reason == Outcome::Completed);
+  REQUIRE(direct.outcome.reason == Outcome::Completed);
+  const auto t = gradual.ts->Column("t"), ca = gradual.ts->Column("plant.cA");
+  const auto ca_direct = direct.ts->Column("plant.cA");
+  CHECK(*std::max_element(ca_direct.begin(), ca_direct.end()) > 0.6);
+  CHECK(*std::max_element(ca.begin(), ca.end()) < 0.405);
+  for (size_t k = 0; k < t.size(); ++k)
+    if (t[k] >= 60.0) CHECK(std::fabs(ca[k] - 0.4) <= 0.01);
+}
