@@ -13,6 +13,7 @@ plus the true-model NMPC once (configs/nmpc_cstr_true.json). A run succeeds when
 
     scripts/nmpc_cstr_seeds.py [--cicada build/bin/cicada] [--work runs/nmpc_cstr_seeds] [--seeds 1..10]
         [--config configs/nmpc_cstr_asfm_adaptive.json] [--set KEY=VALUE ...]   (extra --set for the adaptive runs)
+        [--compare-set KEY=VALUE ...]   (extra --set for the true and offline runs, e.g. the same reference_rate)
 Prints a markdown table (docs/results/tables_18_22_nmpc.md, "Issue 28"). Run from the repository root.
 """
 import argparse
@@ -67,13 +68,14 @@ def main():
     ap.add_argument("--seeds", default="1..10")
     ap.add_argument("--config", default="configs/nmpc_cstr_asfm_adaptive.json")
     ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--compare-set", action="append", default=[])
     ap.add_argument("--skip-offline", action="store_true")
     a = ap.parse_args()
     lo, hi = (int(v) for v in a.seeds.split(".."))
     w = os.path.abspath(a.work)
     os.makedirs(w, exist_ok=True)
     t300 = "simulation.t_end=300"
-    run(a.cicada, "configs/nmpc_cstr_true.json", f"{w}/true", [t300])
+    run(a.cicada, "configs/nmpc_cstr_true.json", f"{w}/true", [t300] + a.compare_set)
     true = figures(f"{w}/true")
     reg = ["Tj_prev.y []", "cA_prev.y []", "T_prev.y []"]
     rows = []
@@ -92,7 +94,7 @@ def main():
                 run(a.cicada, f"configs/{cfg}.json", f"{w}/fit_{out}_{seed}", [f"task.data=\"{ts}\""])
             off = [f"{models}.m0.params.file=\"{w}/fit_ca_{seed}/model.json\"",
                    f"{models}.m1.params.file=\"{w}/fit_t_{seed}/model.json\"", t300]
-            run(a.cicada, "configs/nmpc_cstr_offline.json", f"{w}/offline_{seed}", off)
+            run(a.cicada, "configs/nmpc_cstr_offline.json", f"{w}/offline_{seed}", off + a.compare_set)
             row["offline"] = figures(f"{w}/offline_{seed}")
         rows.append(row)
         print(json.dumps(row), file=sys.stderr, flush=True)

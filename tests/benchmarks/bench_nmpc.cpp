@@ -117,7 +117,7 @@ struct Asfms {
   AsfmInPlace in_place[2];
 };
 
-bool g_issue28 = false;  // the issue 28 options: affine tail, offset-free, models evaluated in place
+bool g_issue28 = false;  // the issue 28 options: affine tail, offset-free, the ramp, models evaluated in place
 
 // Two empty ASFM networks over the box Tj [164, 350], cA [0, 1], T [250, 450], fed 50 samples of
 // random Tj from the lower steady state (all with cA < 0.2, as the thesis states).
@@ -191,6 +191,7 @@ LoopFigures ClosedLoop(const cn::CstrSteadyState& lower, bool use_asfm, bool sca
   TrueModel t0(0), t1(1);
   cn::NmpcSettings st = Table21(scaled, g, nf);
   st.offset_free = g_issue28;
+  if (g_issue28) st.reference_rate = {0.003, 0.0};  // nmpc_cstr_asfm_gradual.json's ramp
   cn::Nmpc c(Layout(), st);
   if (use_asfm) a = Pretrained(lower);
   if (use_asfm && g_issue28) {
@@ -299,7 +300,7 @@ int main(int argc, char** argv) {
   g_issue28 = true;
   std::vector<LoopFigures> opt;
   for (int r = 0; r < repeats; ++r) opt.push_back(ClosedLoop(lower, true, true, cn::GradientMode::ModelJacobians));
-  PrintLoop("(d) ASFM-NMPC with the issue 28 options (affine tail, offset_free), analytic gradient, backtrack", opt);
+  PrintLoop("(d) ASFM-NMPC with the issue 28 options (affine tail, offset_free, reference_rate 0.003), analytic gradient, backtrack", opt);
   g_issue28 = false;
   LocalGains(lower);
   PrintLoop("(c) true-model NMPC, scaled (docs/nmpc.md)", {ClosedLoop(lower, false, true, cn::GradientMode::ModelJacobians)});

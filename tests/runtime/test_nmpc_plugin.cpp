@@ -227,20 +227,25 @@ TEST_CASE("nmpc plugin: the adaptive ASFM-NMPC with the issue 28 options leaves 
   for (size_t k = 0; k < 8; ++k) CHECK(std::fabs(yhat[k] - ca_without[k + 1]) < 0.005);
 }
 
-// Issue 28, reference shaping: the adaptive config with the reference trajectory alpha = 0.97
-// (nmpc_cstr_asfm_gradual.json, pre-training seed 1) approaches cA = 0.4 without passing it and
-// is within 0.01 of it from 60 s (measured 0.391 at 60 s); without the filter the same NMPC
-// passes the set point and the reaction extinguishes (cA 0.84 at 30 s).
-TEST_CASE("nmpc plugin: the reference trajectory leads the adaptive ASFM-NMPC to the unstable 0.4 without extinction") {
+// Issue 28, reference shaping: the adaptive config with a rate-limited set point (0.003 mol/l per
+// sample; nmpc_cstr_asfm_gradual.json, pre-training seed 1) follows the ramp to cA = 0.4 without
+// passing it and is within 0.01 of it from 60 s (measured: from 48.5 s); without the limit the
+// same NMPC passes the set point and the reaction extinguishes (cA 0.84 at 30 s). The reference
+// trajectory alpha = 0.97 instead also stays below 0.405 (measured 0.400).
+TEST_CASE("nmpc plugin: a rate-limited set point leads the adaptive ASFM-NMPC to the unstable 0.4 without extinction") {
   const Ran gradual = Simulate(CstrRun("nmpc_cstr_asfm_gradual.json", 80).dump());
   Json plain = CstrRun("nmpc_cstr_asfm_gradual.json", 40);
-  plain["components"]["ctrl"]["params"]["reference_filter"] = 0.0;
+  plain["components"]["ctrl"]["params"]["reference_rate"] = Json::array({0.0, 0.0});
   const Ran direct = Simulate(plain.dump());
+  plain["components"]["ctrl"]["params"]["reference_filter"] = 0.97;
+  const Ran filtered = Simulate(plain.dump());
   REQUIRE(gradual.outcome.reason == Outcome::Completed);
   REQUIRE(direct.outcome.reason == Outcome::Completed);
+  REQUIRE(filtered.outcome.reason == Outcome::Completed);
   const auto t = gradual.ts->Column("t"), ca = gradual.ts->Column("plant.cA");
-  const auto ca_direct = direct.ts->Column("plant.cA");
+  const auto ca_direct = direct.ts->Column("plant.cA"), ca_filtered = filtered.ts->Column("plant.cA");
   CHECK(*std::max_element(ca_direct.begin(), ca_direct.end()) > 0.6);
+  CHECK(*std::max_element(ca_filtered.begin(), ca_filtered.end()) < 0.405);
   CHECK(*std::max_element(ca.begin(), ca.end()) < 0.405);
   for (size_t k = 0; k < t.size(); ++k)
     if (t[k] >= 60.0) CHECK(std::fabs(ca[k] - 0.4) <= 0.01);
