@@ -153,7 +153,8 @@ class Nmpc {
   const std::vector<double>& plan() const { return plan_; }             // raw du, Hu x nu
   const std::vector<double>& predictions() const { return yhat_; }     // Hp x ny, of the last rollout (with d when offset_free)
   const std::vector<double>& disturbance() const { return d_; }        // d(k) per output (0 unless offset_free)
-  // The reference the last solve tracked, Hp x ny: the given one, or its shaped version.
+  // The reference the last solve tracked, Hp x ny: its shaped version (owned here), or the one given
+  // to Solve when no shaping is set (valid while that is). Cost uses its reference as given.
   const double* tracked_reference() const { return reference_; }
   const NmpcCounters& counters() const { return counters_; }
   const RegressorLayout& layout() const { return layout_; }
