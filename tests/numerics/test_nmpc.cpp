@@ -633,7 +633,7 @@ TEST_CASE("nmpc: a disturbance_filter of 1 or more is refused") {
 }
 
 // Issue 28, reference shaping: the reference each solve tracks, from y(k) = 0.1 toward r = 0.5.
-TEST_CASE("nmpc: reference_filter tracks r - alpha^i (r - y(k)); reference_rate a rate-limited set point") {
+TEST_CASE("nmpc: reference_filter tracks r - alpha^i (r - y(k)), reference_rate a rate-limited set point") {
   NarxModel narx;
   const std::vector<double> ref(10, 0.5);
   const auto first_solves = [&](cn::NmpcSettings s, std::vector<double>* second) {

@@ -134,7 +134,7 @@ class NmpcController : public cicada::Controller {
         .Doc("alpha of d(k) = alpha d(k-1) + (1 - alpha) (y(k) - yhat(k|k-1)); 0 = the raw error");
     s.RealVector("reference_rate", &NmpcController::ref_rate_, "outputs", 0.0).Bounds(0, 1e300)
         .Doc("per output: the tracked reference moves from the first measurement toward r by at most this much "
-             "per sample (raw units; a rate-limited set point); 0 = off (docs/nmpc.md, \"Approaching the set point\")");
+             "per sample (raw units; a rate-limited set point); 0 = off (docs/nmpc.md, \"Approaching the set point gradually\")");
     s.Real("reference_filter", &NmpcController::ref_alpha_, 0.0).Bounds(0, 0.999999)
         .Doc("alpha of the reference trajectory r'(k+i) = r(k+i) - alpha^i (r(k+i) - y(k)); 0 = off");
     s.Boolean("learn", &NmpcController::learn_, true)
