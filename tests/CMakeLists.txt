@@ -89,7 +89,7 @@ if(Python3_Interpreter_FOUND)
   endif()
   # report.html in headless Chromium (docs/report.md), label browser; skipped (77) with a note
   # where chromium is not installed (./.ci/setup --tests installs it). Screenshots: build/tests/.
-  foreach(_case Tune Compare Simulate)
+  foreach(_case Tune Compare Simulate Fit)
     add_test(NAME browser/report${_case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_report_browser.py ${_case})
     set_tests_properties(browser/report${_case} PROPERTIES LABELS browser SKIP_RETURN_CODE 77 ENVIRONMENT
       "CICADA_CLI=$<TARGET_FILE:cicada>;CICADA_SOURCE_DIR=${PROJECT_SOURCE_DIR};CICADA_SCREENSHOT_DIR=${CMAKE_CURRENT_BINARY_DIR}")

@@ -3,13 +3,16 @@
 // the folder alone, runs/index.html links the reports, and --plots chooses the files.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <set>
 
 #include "child.hpp"
+#include "cicada/runtime/method_files.hpp"
 #include "cicada/runtime/report.hpp"
 #include "results/report_folder.hpp"
+#include "results/report_sections.hpp"
 #include "support.hpp"
 
 using namespace test;
@@ -111,7 +114,8 @@ TEST_CASE("report: a simulate's report has a chart for every logged signal, and 
     for (size_t i = 1; i < c["labels"].size(); ++i) drawn.insert(c["labels"][i].get<std::string>());
   const cicada::runtime::TextTable ts = cicada::runtime::ReportFolder(dir + "/out").Csv("timeseries.csv");
   REQUIRE(ts.header.size() > 1);
-  for (size_t c = 1; c < ts.header.size(); ++c) CHECK_MESSAGE(drawn.count(ts.header[c]), ts.header[c]);
+  for (size_t c = 1; c < ts.header.size(); ++c)
+    CHECK_MESSAGE(drawn.count(cicada::runtime::LegendLabel(ts.header[c])), ts.header[c]);
   CHECK(html.find("Dygraph") != std::string::npos);  // the library, inlined
   CHECK(html.find("<script src") == std::string::npos);
 
@@ -156,6 +160,159 @@ TEST_CASE("report: a compare's table holds comparison.csv's cells, and a strip o
   }
   CHECK(strip);
   CHECK(band);
+
+  // The best run of each method overlaid: every method's file, every column of it in its panel.
+  const Json metrics = Json::parse(ReadText(dir + "/out/metrics.json"));
+  std::set<std::string> overlaid;
+  size_t overlay_charts = 0;
+  for (const Json& c : charts) {
+    if (c["xlabel"] != "t [s]" || !c["categories"].empty()) continue;
+    ++overlay_charts;
+    for (size_t i = 1; i < c["labels"].size(); ++i) overlaid.insert(c["labels"][i].get<std::string>());
+  }
+  CHECK(overlay_charts == 3);  // reference and output together, then the controller's u
+  REQUIRE(metrics["methods"].size() == 3);
+  for (const Json& m : metrics["methods"]) {
+    const std::string name = m["name"].get<std::string>(), file = "timeseries_" + cicada::runtime::MethodSlug(name) + ".csv";
+    CAPTURE(file);
+    REQUIRE(Exists(dir + "/out/" + file));
+    const cicada::runtime::TextTable ts = cicada::runtime::ReportFolder(dir + "/out").Csv(file);
+    REQUIRE(ts.header.size() == 4);
+    for (size_t c = 1; c < ts.header.size(); ++c) {
+      const std::string label = cicada::runtime::LegendLabel(ts.header[c]);
+      const bool shared = ts.header[c].rfind("reference.r", 0) == 0;  // the same reference for both
+      CHECK_MESSAGE(overlaid.count(shared ? label : name + ": " + label), ts.header[c]);
+    }
+  }
+  CHECK(overlaid.size() == 7);  // reference.r once, plant.y and controller.u per method
+
+  // Each file is the method's best run: its tuned-<method>.json flown gives the same series.
+  for (const Json& m : metrics["methods"]) {
+    const std::string slug = cicada::runtime::MethodSlug(m["name"].get<std::string>());
+    r = Cli("run '" + dir + "/out/tuned-" + slug + ".json' --out '" + dir + "/fly-" + slug + "' --quiet --plots none");
+    REQUIRE_MESSAGE(r.status == 0, r.output);
+    CHECK(ReadText(dir + "/fly-" + slug + "/timeseries.csv") == ReadText(dir + "/out/timeseries_" + slug + ".csv"));
+  }
+}
+
+TEST_CASE("report: the overlay of three methods' long wide series stays under 5 MB") {
+  const std::string dir = TempDir("report-overlay-big");
+  std::string metrics = "{\"task\": \"compare\", \"methods\": [";
+  for (int k = 0; k < 3; ++k) {
+    metrics += std::string(k ? "," : "") + "{\"name\": \"m" + std::to_string(k) + "\"}";
+    std::string csv = "t [d]";
+    for (int c = 0; c < 40; ++c) csv += ",plant.x[" + std::to_string(c) + "] [g/m3]";
+    csv += "\n";
+    for (int r = 0; r < 20000; ++r) {  // unthinned, the page would hold 2.4 M numbers (over 20 MB)
+      csv += std::to_string(r);
+      for (int c = 0; c < 40; ++c) csv += "," + std::to_string(std::sin(r * 1e-3 * (c + 1) + k));
+      csv += "\n";
+    }
+    WriteFile(dir + "/timeseries_m" + std::to_string(k) + ".csv", csv);
+  }
+  WriteFile(dir + "/metrics.json", metrics + "]}\n");
+  const std::string html = ReportHtml(dir);
+  CHECK(html.size() < 5u * 1024 * 1024);
+  const Json charts = ChartsOf(html);
+  REQUIRE(charts.size() == 2);  // the (empty) strip of final fitnesses, and one signal: 3 x 40 series
+  CHECK(charts[1]["labels"].size() == 121);
+  CHECK(charts[1]["labels"][1] == "m0: plant.x[0] [g/m3]");
+  CHECK(charts[1]["ylabel"] == "[g/m3]");
+  fs::remove_all(dir);  // 23 MB of CSV
+}
+
+TEST_CASE("report: a legend shows name [unit] as the CSV header has it, and a unitless signal by its plain name") {
+  const std::string dir = TempDir("report-units");
+  WriteFile(dir + "/metrics.json", "{\"task\": \"simulate\"}\n");
+  WriteFile(dir + "/timeseries.csv", "t [s],plant.y [],plant.u [V],plant.x[0] [],plant.x[1] []\n0,1,2,3,4\n1,2,3,4,5\n");
+  const Json charts = ChartsOf(ReportHtml(dir));
+  std::set<std::string> labels;
+  for (const Json& c : charts)
+    for (const Json& l : c["labels"]) labels.insert(l.get<std::string>());
+  CHECK(labels == std::set<std::string>{"t [s]", "plant.y", "plant.u [V]", "plant.x[0]", "plant.x[1]"});
+  for (const Json& c : charts) CHECK(c["ylabel"] != "[]");
+}
+
+TEST_CASE("report: a CPSO tune's swarm curves carry the names of the groups the swarms search") {
+  const std::string dir = TempDir("report-cpso");
+  Json cfg = Json::parse(ReadText(kQuickstart));
+  cfg["task"]["optimizer"] = {{"type", "cpso"}, {"params", {{"swarm_size", 6}, {"generations", 5}}}};
+  cfg["task"]["tunables"]["groups"] = {{"controller.kd", "derivative"}, {"controller.n", "derivative"}};
+  cfg["task"]["max_evaluations"] = 60;
+  WriteFile(dir + "/cpso.json", cfg.dump(2));
+  CommandResult r = Cli("run '" + dir + "/cpso.json' --out '" + dir + "/out' --quiet");
+  REQUIRE_MESSAGE(r.status == 0, r.output);
+  const Json config = Json::parse(ReadText(dir + "/out/config.resolved.json"));
+  std::set<std::string> groups;
+  for (const Json& tu : config["tunables_resolved"]) groups.insert(tu["group"].get<std::string>());
+  REQUIRE(groups.size() == 2);
+  REQUIRE(groups.count("derivative"));
+  bool found = false;
+  for (const Json& c : ChartsOf(ReadText(dir + "/out/report.html"))) {
+    if (c["xlabel"] != "generation") continue;
+    found = true;
+    std::set<std::string> labels;
+    for (size_t i = 1; i < c["labels"].size(); ++i) labels.insert(c["labels"][i].get<std::string>());
+    CHECK(labels == groups);
+  }
+  CHECK(found);
+}
+
+TEST_CASE("report: a fit's predicted-against-measured chart holds predictions.csv's validation rows, and the s search") {
+  const std::string dir = TempDir("report-fit");
+  std::string data = "x1,x2,y [m]\n";
+  for (int i = 0; i < 200; ++i) {
+    const double x1 = std::sin(0.37 * i), x2 = std::cos(0.11 * i);
+    data += std::to_string(x1) + "," + std::to_string(x2) + "," + std::to_string(x1 * x1 + 0.5 * x2) + "\n";
+  }
+  WriteFile(dir + "/data.csv", data);
+  WriteFile(dir + "/fit.json", R"({"name": "fit", "task": {"kind": "fit", "data": "data.csv", "inputs": ["x1", "x2"],
+    "outputs": ["y [m]"], "s_range": [4, 9], "split": {"train": 0.5, "validation": 0.25, "seed": 3}}})");
+  CommandResult r = Cli("run '" + dir + "/fit.json' --out '" + dir + "/out' --quiet");
+  REQUIRE_MESSAGE(r.status == 0, r.output);
+  const cicada::runtime::ReportFolder folder(dir + "/out");
+  const cicada::runtime::TextTable p = folder.Csv("predictions.csv");
+  REQUIRE(p.header == std::vector<std::string>{"sample", "split", "y [m]", "predicted y [m]"});
+  REQUIRE(p.rows.size() == 200);
+  // The validation rows give metrics.json's validation RMSE: they are the model's own predictions.
+  const Json m = Json::parse(ReadText(dir + "/out/metrics.json"));
+  double sum = 0;
+  std::vector<std::pair<double, double>> validation;
+  for (size_t i = 0; i < p.rows.size(); ++i) {
+    CHECK(p.rows[i][0] == std::to_string(i));
+    if (p.rows[i][1] != "validation") continue;
+    const double y = std::stod(p.rows[i][2]), yp = std::stod(p.rows[i][3]);
+    sum += (y - yp) * (y - yp), validation.push_back({y, yp});
+  }
+  REQUIRE(validation.size() == m["split"]["validation"].get<size_t>());
+  CHECK(std::sqrt(sum / validation.size()) == doctest::Approx(m["validation"]["rmse"][0].get<double>()).epsilon(1e-12));
+
+  const Json charts = ChartsOf(ReadText(dir + "/out/report.html"));
+  const Json* scatter = nullptr;
+  const Json* search = nullptr;
+  for (const Json& c : charts) {
+    if (c["points"].size() == 1) scatter = &c;
+    if (c["title"].get<std::string>().rfind("Validation criterion", 0) == 0) search = &c;
+  }
+  REQUIRE(scatter);
+  CHECK((*scatter)["labels"] == Json::array({"measured y [m]", "predicted (validation)", "predicted = measured"}));
+  REQUIRE((*scatter)["rows"].size() == validation.size());  // few rows: every one drawn
+  std::sort(validation.begin(), validation.end());
+  std::multiset<std::pair<double, double>> want, got;
+  for (auto& [y, yp] : validation) want.insert({cicada::runtime::Rounded(y), cicada::runtime::Rounded(yp)});
+  for (const Json& row : (*scatter)["rows"]) {
+    got.insert({row[0].get<double>(), row[1].get<double>()});
+    CHECK(row[2] == row[0]);  // the line where predicted equals measured
+  }
+  CHECK(got == want);
+  REQUIRE(search);
+  const cicada::runtime::TextTable sel = folder.Csv("selection.csv");
+  REQUIRE((*search)["rows"].size() == sel.rows.size());
+  CHECK((*search)["rows"].size() == 6);  // s = 4..9
+  for (size_t i = 0; i < sel.rows.size(); ++i) {
+    CHECK((*search)["rows"][i][0].get<double>() == std::stod(sel.rows[i][0]));
+    CHECK((*search)["rows"][i][1].get<double>() == cicada::runtime::Rounded(std::stod(sel.rows[i][2])));  // criterion
+  }
 }
 
 TEST_CASE("report: --plots chooses report.html, the gnuplot files, both or neither") {

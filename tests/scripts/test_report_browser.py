@@ -2,11 +2,14 @@
 message and no script error, every chart has drawn (a painted canvas with the series count the
 page's data holds), and a screenshot lands in CICADA_SCREENSHOT_DIR (docs/report.md).
 
-The runs are small (a tune of 300 evaluations, a compare of 2 x 3 runs, a simulate). Without
+The runs are small (a tune of 300 evaluations, a compare of 3 x 3 runs, a simulate, a fit of 200
+samples). The compare's page must hold the overlay of the methods' best runs, the fit's its s
+search and predicted-against-measured charts, with the expected series counts. Without
 chromium the tests are skipped (exit 77) with a note: `./.ci/setup --tests` installs it.
-Environment: CICADA_CLI, CICADA_SOURCE_DIR, CICADA_SCREENSHOT_DIR. Argument: Tune, Compare or Simulate.
+Environment: CICADA_CLI, CICADA_SOURCE_DIR, CICADA_SCREENSHOT_DIR. Argument: Tune, Compare, Simulate or Fit.
 """
 import json
+import math
 import os
 import re
 import shutil
@@ -56,7 +59,8 @@ class ReportInBrowser(unittest.TestCase):
     def tearDown(self):
         shutil.rmtree(self.dir, ignore_errors=True)
 
-    def check_report(self, name):
+    def check_report(self, name, expect=None):
+        """expect: {chart title: series count} that must be among the drawn charts."""
         report = os.path.join(self.dir, "out", "report.html")
         with open(report) as f:
             html = f.read()
@@ -75,6 +79,10 @@ class ReportInBrowser(unittest.TestCase):
         for want, got in zip(charts, drawn["charts"]):
             self.assertEqual(got["series"], len(want["labels"]) - 1, want["title"])
             self.assertTrue(got["painted"], want["title"] + ": nothing painted")
+        titles = {c["title"]: got["series"] for c, got in zip(charts, drawn["charts"])}
+        for title, series in (expect or {}).items():
+            self.assertIn(title, titles, "no chart " + title)
+            self.assertEqual(titles[title], series, title)
         shot = os.path.join(SHOTS, "report_" + name + ".png")
         browse(report, "--screenshot=" + shot, "--window-size=1200,2400", "--hide-scrollbars")
         self.assertTrue(os.path.getsize(shot) > 10000, "screenshot " + shot)
@@ -86,7 +94,24 @@ class ReportInBrowser(unittest.TestCase):
 
     def test_compare(self):
         run([COMPARE, "--out", "out", "--set", "task.runs=3"], self.dir)
-        self.check_report("compare")
+        # The best runs overlaid: the shared reference once, each of the 3 methods' plant.y and u.
+        self.check_report("compare", {"reference.r": 1, "plant.y": 3, "controller.u": 3})
+
+    def test_fit(self):
+        with open(os.path.join(self.dir, "data.csv"), "w") as f:
+            f.write("x1,x2,y [m]\n")
+            for i in range(200):
+                x1, x2 = math.sin(0.37 * i), math.cos(0.11 * i)
+                f.write("%.6f,%.6f,%.6f\n" % (x1, x2, x1 * x1 + 0.5 * x2))
+        config = {"name": "fit", "task": {"kind": "fit", "data": "data.csv", "inputs": ["x1", "x2"],
+                                          "outputs": ["y [m]"], "s_range": [4, 9]}}
+        with open(os.path.join(self.dir, "fit.json"), "w") as f:
+            json.dump(config, f)
+        run(["fit.json", "--out", "out"], self.dir)
+        # The s search (criterion and the output's validation RMSE), the centres, and the scatter
+        # of predicted against measured with its line.
+        self.check_report("fit", {"Validation criterion and errors against s": 2, "Centres against s": 1,
+                                  "y [m]: predicted against measured (validation split)": 2})
 
     def test_simulate(self):
         with open(QUICKSTART) as f:

@@ -15,11 +15,24 @@ bool LooksNumeric(const std::string& s) {
 }
 }  // namespace
 
+std::string SignalOf(const std::string& header) { return header.substr(0, header.find_first_of(" [(")); }
+
+std::string UnitOf(const std::string& header) {
+  const size_t open = header.rfind(" [");
+  if (open == std::string::npos || header.back() != ']') return "";
+  return header.substr(open + 2, header.size() - open - 3);
+}
+
+std::string LegendLabel(const std::string& header) {
+  const bool unitless = header.size() > 3 && header.compare(header.size() - 3, 3, " []") == 0;
+  return unitless ? header.substr(0, header.size() - 3) : header;
+}
+
 ReportChart ColumnsChart(const TextTable& table, const std::string& title, size_t intervals) {
   ReportChart c;
   c.title = title;
-  c.labels = table.header;
-  if (!table.header.empty()) c.xlabel = table.header[0];
+  for (const auto& h : table.header) c.labels.push_back(LegendLabel(h));
+  if (!table.header.empty()) c.xlabel = c.labels[0];
   const std::vector<double> x = table.Numbers(0);
   std::vector<std::vector<double>> ys;
   for (size_t k = 1; k < table.header.size(); ++k) ys.push_back(table.Numbers(k));

@@ -1,6 +1,7 @@
 // A compare's part of the report: the table with its p-values (comparison.csv's own cells), every
-// run's final best fitness per method (a strip plot), and each method's mean best-so-far against
-// evaluations, with the min-max band over runs where convergence_range.csv has it.
+// run's final best fitness per method (a strip plot), each method's mean best-so-far against
+// evaluations, with the min-max band over runs where convergence_range.csv has it, and the
+// methods' best runs overlaid (report_best_runs.cpp).
 #include <algorithm>
 #include <cmath>
 
@@ -84,16 +85,7 @@ void AddCompare(ReportPage& page, const ReportFolder& folder, const Json& m) {
       page.Chart(std::move(c));
     }
   }
-}
-
-void AddFit(ReportPage& page, const ReportFolder& folder, const Json& m) {
-  if (!folder.Has("selection.csv")) return;
-  page.Heading("Model selection (s search)");
-  page.Html("<p>Best s = " + HtmlEscaped(m.value("best_s", Json()).dump()) + ", " +
-            HtmlEscaped(m.value("centres", Json()).dump()) + " centres.</p>\n");
-  ReportChart c = ColumnsChart(folder.Csv("selection.csv"), "Centres and validation criterion against s", 600);
-  c.log_y = LogAxisSuits(c.rows);
-  page.Chart(std::move(c));
+  AddBestRunsOverlay(page, folder, m);
 }
 
 }  // namespace cicada::runtime

@@ -44,6 +44,19 @@ std::vector<double> TextTable::Numbers(size_t c) const {
   return v;
 }
 
+TextTable TextTable::Columns(const std::vector<size_t>& cols) const {
+  TextTable t;
+  for (size_t c : cols) t.header.push_back(c < header.size() ? header[c] : "");
+  t.rows.reserve(rows.size());
+  for (const auto& r : rows) {
+    std::vector<std::string> row;
+    row.reserve(cols.size());
+    for (size_t c : cols) row.push_back(c < r.size() ? r[c] : "");
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
 bool ReportFolder::Has(const std::string& name) const {
   std::error_code ec;
   return fs::is_regular_file(fs::path(path_) / name, ec);

@@ -14,6 +14,8 @@ struct TextTable {
   std::vector<std::vector<std::string>> rows;
   // Column c as numbers; an empty or non-numeric cell is NaN.
   std::vector<double> Numbers(size_t c) const;
+  // The table of columns `cols` (in that order); a missing cell is empty.
+  TextTable Columns(const std::vector<size_t>& cols) const;
 };
 
 class ReportFolder {

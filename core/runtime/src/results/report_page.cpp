@@ -44,6 +44,10 @@ constexpr const char* kDrawScript = R"(
                          axisLabelFormatter: function(x){ return Math.abs(x - Math.round(x)) < 1e-9 ? (cats[Math.round(x)] || '') : ''; },
                          ticker: function(){ return cats.map(function(n, k){ return {v: k, label: n}; }); }}};
       }
+      if (c.points.length) {
+        opts.series = {};
+        c.points.forEach(function(n){ opts.series[n] = {strokeWidth: 0, drawPoints: true, pointSize: 2}; });
+      }
       var g = new Dygraph(div, c.rows, opts);
       var canvas = div.querySelector('canvas');
       var painted = false;
@@ -117,7 +121,7 @@ void ReportPage::Chart(ReportChart c) {
   body_ += "<div class=\"chart\" id=\"chart-" + std::to_string(charts_.size()) + "\"></div>\n";
   charts_.push_back({{"title", c.title}, {"xlabel", c.xlabel}, {"ylabel", c.ylabel}, {"labels", c.labels},
                      {"rows", std::move(c.rows)}, {"log_y", c.log_y}, {"steps", c.steps}, {"bands", c.bands},
-                     {"categories", c.categories}});
+                     {"categories", c.categories}, {"points", c.points}});
 }
 
 std::string ReportPage::Finish(const std::string& title) const {

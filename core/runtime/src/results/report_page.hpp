@@ -11,13 +11,15 @@ namespace cicada::runtime {
 
 // One dygraphs chart: labels[0] names x; rows are [x, y1, y2, ...] (null: no point). With
 // `bands`, each y is [low, middle, high] (a mean with its min-max band). With `categories`, x
-// is an index into them (a strip plot: points only).
+// is an index into them (a strip plot: points only). Series named in `points` are drawn as
+// points only (a scatter), the others as lines.
 struct ReportChart {
   std::string title, xlabel, ylabel;
   std::vector<std::string> labels;
   Json rows = Json::array();
   bool log_y = false, steps = false, bands = false;
   std::vector<std::string> categories;
+  std::vector<std::string> points;
 };
 
 class ReportPage {

@@ -17,7 +17,16 @@ void AddResolvedConfig(ReportPage& page, const ReportFolder& folder);
 void AddSignals(ReportPage& page, const ReportFolder& folder, const Json& metrics, const std::string& file);
 void AddTune(ReportPage& page, const ReportFolder& folder, const Json& metrics, const Json& config);
 void AddCompare(ReportPage& page, const ReportFolder& folder, const Json& metrics);
+// A compare's best run of each method (timeseries_<method>.csv): each signal's panel overlays the
+// methods; a column the same in every method's file (a shared reference) is drawn once.
+void AddBestRunsOverlay(ReportPage& page, const ReportFolder& folder, const Json& metrics);
 void AddFit(ReportPage& page, const ReportFolder& folder, const Json& metrics);
+
+// A time-series CSV header cell as the report reads it: "plant.y[2] [m]" -> signal "plant.y",
+// unit "m". A legend shows a cell as the CSV has it, without the empty " []" of a unitless one.
+std::string SignalOf(const std::string& header);
+std::string UnitOf(const std::string& header);  // "" when there is none
+std::string LegendLabel(const std::string& header);
 
 // A CSV file's columns 2.. against its first, thinned for drawing; null cells are gaps.
 ReportChart ColumnsChart(const TextTable& table, const std::string& title, size_t intervals);

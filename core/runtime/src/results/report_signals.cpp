@@ -10,19 +10,6 @@ namespace cicada::runtime {
 
 namespace {
 
-// "plant.y[2] [m]" -> "plant.y": the signal a column belongs to.
-std::string SignalOf(const std::string& header) {
-  const size_t cut = header.find_first_of(" [(");
-  return header.substr(0, cut);
-}
-
-// "plant.y [m]" -> "m": the unit in the last brackets, when there is one.
-std::string UnitOf(const std::string& header) {
-  const size_t open = header.rfind(" [");
-  if (open == std::string::npos || header.back() != ']') return "";
-  return header.substr(open + 2, header.size() - open - 3);
-}
-
 // Columns per panel (indices into the table, 1-based as in the CSV after t).
 std::vector<std::vector<size_t>> Panels(const TextTable& t, const Json& metrics) {
   std::vector<std::vector<size_t>> panels;
@@ -57,15 +44,9 @@ void AddSignals(ReportPage& page, const ReportFolder& folder, const Json& metric
   page.Html("<p class=\"meta\">Drag to zoom, double-click to reset. Long series are thinned for drawing (each "
             "interval keeps its minimum and maximum); the CSV holds every sample.</p>\n");
   for (const auto& panel : Panels(t, metrics)) {
-    TextTable sub;
-    sub.header.push_back(t.header[0]);
-    for (size_t c : panel) sub.header.push_back(t.header[c]);
-    sub.rows.reserve(t.rows.size());
-    for (const auto& r : t.rows) {
-      std::vector<std::string> row = {r.empty() ? "" : r[0]};
-      for (size_t c : panel) row.push_back(c < r.size() ? r[c] : "");
-      sub.rows.push_back(std::move(row));
-    }
+    std::vector<size_t> cols = {0};
+    cols.insert(cols.end(), panel.begin(), panel.end());
+    const TextTable sub = t.Columns(cols);
     std::string title, unit = UnitOf(sub.header[1]);
     for (size_t k = 1; k < sub.header.size(); ++k) {
       const std::string s = SignalOf(sub.header[k]);

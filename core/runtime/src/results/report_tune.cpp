@@ -1,6 +1,9 @@
 // A tune's part of the report: best fitness against evaluations (and per swarm for a
 // cooperative optimizer), the start point against the best, the best parameters in their bounds.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 
 #include "results/report_sections.hpp"
 
@@ -8,7 +11,33 @@ namespace cicada::runtime {
 
 namespace {
 
-void AddConvergence(ReportPage& page, const ReportFolder& folder, const Json& m) {
+// swarms.csv's "swarm<q>" columns by the name of the group each swarm searches: the swarm's group
+// id (metrics.json's optimizer_report) indexes the groups in order of first appearance among the
+// resolved tunables, as the graph builder numbers them. A random partition mixes the groups.
+std::vector<std::string> SwarmLabels(const TextTable& swarms, const Json& m, const Json& config) {
+  std::vector<std::string> groups;
+  for (const Json& tu : config.is_object() ? config.value("tunables_resolved", Json::array()) : Json::array()) {
+    const std::string g = tu.value("group", "");
+    if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
+  }
+  const Json report = m.value("optimizer_report", Json::object());
+  const Json list = report.is_object() ? report.value("swarms", Json::array()) : Json::array();
+  const bool random = report.is_object() && report.value("partition", Json()) == "random";
+  std::vector<std::string> labels = {swarms.header.empty() ? "generation" : swarms.header[0]};
+  for (size_t c = 1; c < swarms.header.size(); ++c) {
+    const std::string q = swarms.header[c].rfind("swarm", 0) == 0 ? swarms.header[c].substr(5) : "";
+    std::string label = "swarm " + q;
+    const size_t i = q.empty() ? SIZE_MAX : std::strtoul(q.c_str(), nullptr, 10);
+    const Json g = list.is_array() && i < list.size() && list[i].is_object() ? list[i].value("group", Json()) : Json();
+    if (!random && g.is_number_unsigned() && g.get<size_t>() < groups.size()) label = groups[g.get<size_t>()];
+    if (random) label += " (random partition)";
+    if (std::find(labels.begin(), labels.end(), label) != labels.end()) label += " (swarm " + q + ")";
+    labels.push_back(label);
+  }
+  return labels;
+}
+
+void AddConvergence(ReportPage& page, const ReportFolder& folder, const Json& m, const Json& config) {
   if (!folder.Has("history.csv")) return;
   ReportChart c = ColumnsChart(folder.Csv("history.csv"), "Best fitness against evaluations", 600);
   c.steps = true;
@@ -27,7 +56,9 @@ void AddConvergence(ReportPage& page, const ReportFolder& folder, const Json& m)
     page.Html("<p class=\"meta\">The start point lies outside the bounds: not evaluated.</p>\n");
   page.Chart(std::move(c));
   if (folder.Has("swarms.csv")) {
-    ReportChart s = ColumnsChart(folder.Csv("swarms.csv"), "Best fitness of each swarm against generations", 600);
+    const TextTable swarms = folder.Csv("swarms.csv");
+    ReportChart s = ColumnsChart(swarms, "Best fitness of each swarm (its group) against generations", 600);
+    s.labels = SwarmLabels(swarms, m, config);
     s.ylabel = "swarm best fitness";
     s.log_y = LogAxisSuits(s.rows);
     page.Chart(std::move(s));
@@ -69,7 +100,7 @@ void AddParameters(ReportPage& page, const Json& m, const Json& config) {
 }  // namespace
 
 void AddTune(ReportPage& page, const ReportFolder& folder, const Json& m, const Json& config) {
-  AddConvergence(page, folder, m);
+  AddConvergence(page, folder, m, config);
   AddParameters(page, m, config);
 }
 

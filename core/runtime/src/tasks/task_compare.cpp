@@ -19,6 +19,7 @@
 #include "cicada/numerics/seed.hpp"
 #include "cicada/numerics/statistics.hpp"
 #include "cicada/runtime/distribution.hpp"
+#include "cicada/runtime/method_files.hpp"
 #include "tasks/best_signals.hpp"
 #include "tasks/checkpoint.hpp"
 #include "tasks/isolated_workers.hpp"
@@ -689,20 +690,13 @@ void WriteConvergence(RunFolder& folder, const TaskSpec& t, const std::vector<Ru
   PlotColumns(folder, "convergence.csv", titles, "evaluations", "mean best fitness over runs", "convergence.png");
 }
 
-// A method's name in a file name: lower case, anything but a letter or digit as '_'.
-std::string Slug(const std::string& name) {
-  std::string slug;
-  for (char c : name) slug += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
-  return slug;
-}
-
 // Cooperative optimizers report each swarm's history: the mean over runs of every swarm's best
 // per generation, one file and plot per such method (as the thesis's Fig. 28).
 Json WriteSwarmFiles(RunFolder& folder, const TaskSpec& t, const std::vector<RunRecord>& runs) {
   const int R = t.runs;
   Json files = Json::array();
   for (size_t k = 0; k < t.methods.size(); ++k) {
-    const std::string slug = Slug(t.methods[k].name);
+    const std::string slug = MethodSlug(t.methods[k].name);
     std::vector<const Json*> reports;
     for (int r = 0; r < R; ++r) reports.push_back(&runs[k * R + r].result.report);
     if (!WriteSwarmHistories(folder, reports, t.methods[k].graph.plan->group_names, "swarms_" + slug)) continue;
@@ -729,11 +723,27 @@ Json WriteBestSignals(RunFolder& folder, const TaskSpec& t, const std::vector<Ru
   for (size_t k = 0; k < t.methods.size(); ++k) {
     const int best = BestRun(t, runs, k);
     const RunRecord& rec = runs[k * R + best];
-    const std::string file = "best_signals_" + Slug(t.methods[k].name) + ".csv";
+    const std::string file = "best_signals_" + MethodSlug(t.methods[k].name) + ".csv";
     folder.Write(file, BestSignals(*t.methods[k].graph.plan).ToCsv(rec.result.improvements));
     out.push_back({{"file", file}, {"run", best}, {"seed", rec.seed}});
   }
   return out;
+}
+
+// timeseries_<slug>.csv per method: the logged signals of its best run (BestRun), flown once more
+// on a fresh instance of the method's graph, for report.html's overlay of the methods.
+void WriteBestTimeSeries(RunFolder& folder, const TaskSpec& t, const std::vector<RunRecord>& runs) {
+  for (size_t k = 0; k < t.methods.size(); ++k) {
+    const Plan& plan = *t.methods[k].graph.plan;
+    const RunRecord& rec = runs[k * t.runs + BestRun(t, runs, k)];
+    if (plan.logged.empty() || rec.result.best_x.size() != plan.tunables.size()) continue;
+    GraphInstance g(plan);
+    g.SetTunables(rec.result.best_x.data());
+    TimeSeries series(plan, plan.logged);
+    const Outcome o = g.Run(&series);
+    if (o.reason == Outcome::Failed) throw RunError(t.methods[k].name + ": its best run, flown again: " + o.message);
+    folder.Write(MethodTimeSeriesFile(t.methods[k].name), series.ToCsv());
+  }
 }
 
 // tuned-<slug>.json per method: its best run's parameters as an experiment to fly on the
@@ -744,7 +754,7 @@ std::vector<std::string> WriteTunedConfigs(RunFolder& folder, const Experiment& 
   std::vector<std::string> files;
   for (size_t k = 0; k < t.methods.size(); ++k) {
     const RunRecord& rec = runs[k * t.runs + BestRun(t, runs, k)];
-    const std::string slug = Slug(t.methods[k].name), file = "tuned-" + slug + ".json";
+    const std::string slug = MethodSlug(t.methods[k].name), file = "tuned-" + slug + ".json";
     const Json config = TunedConfig(e, *t.methods[k].graph.plan, rec.result.best_x,
                                     e.plan.name + "_" + slug + "_tuned", provenance);
     folder.Write(file, config.dump(2) + "\n");
@@ -962,6 +972,7 @@ Json RunCompare(const Experiment& e, RunFolder& folder, const RunOptions& ro, Ch
     baselines.push_back(BaselineJson(t.baselines[b], baseline_flights[b], main.rows[K + b]));
 
   WriteConvergence(folder, t, runs);
+  WriteBestTimeSeries(folder, t, runs);
   const Json swarm_files = WriteSwarmFiles(folder, t, runs);
   const Json provenance = RunProvenance(e);
   const std::vector<std::string> tuned = WriteTunedConfigs(folder, e, runs, provenance);

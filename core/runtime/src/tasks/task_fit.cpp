@@ -6,7 +6,8 @@
 //            "mode": "shuffled", "seed": 1}, "metric": "rmse"}
 //
 // Writes model.json (an artifact other components load), selection.csv (s, centres, validation
-// error per output), selection.png, and metrics.json (best s, centres, validation and test MAE
+// error per output), selection.png, predictions.csv (measured and predicted, per sample and
+// split), and metrics.json (best s, centres, validation and test MAE
 // and RMSE per output).
 #include <cstdio>
 
@@ -74,6 +75,38 @@ Json Vec(const Eigen::VectorXd& v) {
   Json j = Json::array();
   for (int i = 0; i < v.size(); ++i) j.push_back(v[i]);
   return j;
+}
+
+// predictions.csv: every sample in data order, its split, and per output the measured value and
+// the chosen model's prediction, to 17 digits. Each split is predicted on its own rows, as
+// SelectSfmModel scores it, so the validation rows give metrics.json's validation errors exactly.
+std::string PredictionsCsv(const FitSpec& f, const numerics::SelectionResult& r) {
+  const size_t n = static_cast<size_t>(f.x.rows());
+  std::vector<const char*> split_of(n, nullptr);
+  Eigen::MatrixXd predicted(f.x.rows(), f.y.cols());
+  const std::pair<const char*, const std::vector<int>*> splits[] = {
+      {"train", &r.split.train}, {"validation", &r.split.validation}, {"test", &r.split.test}};
+  for (const auto& [name, rows] : splits) {
+    if (rows->empty()) continue;
+    Eigen::MatrixXd x(rows->size(), f.x.cols());
+    for (size_t i = 0; i < rows->size(); ++i) x.row(i) = f.x.row((*rows)[i]);
+    const Eigen::MatrixXd p = r.model.PredictBatch(x);
+    for (size_t i = 0; i < rows->size(); ++i) split_of[(*rows)[i]] = name, predicted.row((*rows)[i]) = p.row(i);
+  }
+  std::string csv = "sample,split";
+  for (auto& name : f.output_names) csv += "," + name + ",predicted " + name;
+  csv += "\n";
+  char buf[64];
+  for (size_t i = 0; i < n; ++i) {
+    if (!split_of[i]) continue;
+    csv += std::to_string(i) + "," + split_of[i];
+    for (Eigen::Index o = 0; o < f.y.cols(); ++o) {
+      std::snprintf(buf, sizeof buf, ",%.17g,%.17g", f.y(i, o), predicted(i, o));
+      csv += buf;
+    }
+    csv += "\n";
+  }
+  return csv;
 }
 
 }  // namespace
@@ -179,6 +212,7 @@ Json RunFit(const Experiment& e, RunFolder& folder, const RunOptions& ro) {
   }
   folder.Write("selection.csv", csv);
   PlotColumns(folder, "selection.csv", {"centres", "validation criterion"}, "s (fuzzy sets per input)", "", "selection.png");
+  folder.Write("predictions.csv", PredictionsCsv(f, r));
   Json m;
   m["task"] = "fit";
   m["data"] = f.data;
