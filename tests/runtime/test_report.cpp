@@ -170,7 +170,7 @@ TEST_CASE("report: a compare's table holds comparison.csv's cells, and a strip o
     ++overlay_charts;
     for (size_t i = 1; i < c["labels"].size(); ++i) overlaid.insert(c["labels"][i].get<std::string>());
   }
-  CHECK(overlay_charts == 3);  // reference and output together, then the controller's u
+  CHECK(overlay_charts == 2);  // the objective's reference and output together, then the controller's u
   REQUIRE(metrics["methods"].size() == 3);
   for (const Json& m : metrics["methods"]) {
     const std::string name = m["name"].get<std::string>(), file = "timeseries_" + cicada::runtime::MethodSlug(name) + ".csv";

@@ -94,8 +94,9 @@ class ReportInBrowser(unittest.TestCase):
 
     def test_compare(self):
         run([COMPARE, "--out", "out", "--set", "task.runs=3"], self.dir)
-        # The best runs overlaid: the shared reference once, each of the 3 methods' plant.y and u.
-        self.check_report("compare", {"reference.r": 1, "plant.y": 3, "controller.u": 3})
+        # The best runs overlaid: the objective's pair (the shared reference once, each of the 3
+        # methods' plant.y), then each method's u.
+        self.check_report("compare", {"reference.r, plant.y": 4, "controller.u": 3})
 
     def test_fit(self):
         with open(os.path.join(self.dir, "data.csv"), "w") as f:

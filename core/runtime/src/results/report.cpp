@@ -26,7 +26,7 @@ std::string ReportHtml(const std::string& path) {
   AddHeader(page, folder, m, config);
   const std::string task = m.value("task", "simulate");
   if (task == "tune") AddTune(page, folder, m, config);
-  if (task == "compare") AddCompare(page, folder, m);
+  if (task == "compare") AddCompare(page, folder, m, config);
   if (task == "fit") AddFit(page, folder, m);
   AddSignals(page, folder, m, "timeseries.csv");
   page.Heading("Configuration");

@@ -1,6 +1,6 @@
 // A compare's best runs overlaid: each method's timeseries_<method>.csv (its best run's logged
-// signals), one panel per signal as a simulate's page groups them (each tracking pair together,
-// then every other signal alone), each method's columns in it as "<method>: <column>". A column
+// signals), one panel per signal as a simulate's page groups them (the objective's pair and each
+// tracking pair together, then every other signal alone), each method's columns in it as "<method>: <column>". A column
 // with the same cells in every method's file (the reference they all track) is drawn once.
 #include <algorithm>
 #include <cmath>
@@ -25,14 +25,20 @@ struct Series {
   std::string label;
 };
 
-// The panels, as lists of signal names: the tracking pairs of the first method's runs, then every
-// other signal in order of first appearance over the methods' files.
-std::vector<std::vector<std::string>> PanelSignals(const std::vector<MethodSeries>& ms, const Json& methods) {
+// The panels, as lists of signal names: the objective's pair (config.resolved.json's
+// task.objective) and the tracking pairs of the first method's runs, then every other signal in
+// order of first appearance over the methods' files.
+std::vector<std::vector<std::string>> PanelSignals(const std::vector<MethodSeries>& ms, const Json& methods,
+                                                   const Json& config) {
   std::vector<std::vector<std::string>> panels;
   std::vector<std::string> placed;
+  Json pairs = Json::array();
+  const Json task = config.is_object() ? config.value("task", Json::object()) : Json::object();
+  if (task.is_object() && task.contains("objective")) pairs.push_back(task["objective"]);
   const Json runs = methods[0].value("runs", Json::array());
-  const Json pairs = runs.is_array() && !runs.empty() ? runs[0].value("tracking", Json::array()) : Json::array();
-  for (const Json& p : pairs.is_array() ? pairs : Json::array()) {
+  if (runs.is_array() && !runs.empty() && runs[0].is_object())
+    for (const Json& p : runs[0].value("tracking", Json::array())) pairs.push_back(p);
+  for (const Json& p : pairs) {
     std::vector<std::string> panel;
     for (const char* k : {"reference", "output"}) {
       const std::string s = p.is_object() && p.contains(k) && p[k].is_string() ? p[k].get<std::string>() : "";
@@ -120,7 +126,7 @@ ReportChart PanelChart(const std::vector<MethodSeries>& ms, const std::vector<Se
 
 }  // namespace
 
-void AddBestRunsOverlay(ReportPage& page, const ReportFolder& folder, const Json& m) {
+void AddBestRunsOverlay(ReportPage& page, const ReportFolder& folder, const Json& m, const Json& config) {
   const Json methods = m.value("methods", Json::array());
   if (!methods.is_array()) return;
   std::vector<MethodSeries> ms;
@@ -135,7 +141,7 @@ void AddBestRunsOverlay(ReportPage& page, const ReportFolder& folder, const Json
   page.Heading("Best run of each method (timeseries_<method>.csv)");
   page.Html("<p class=\"meta\">Each method's best run (its lowest final best fitness) flown once more; a signal "
             "that is the same for every method is drawn once. Drag to zoom, double-click to reset.</p>\n");
-  for (const auto& signals : PanelSignals(ms, methods)) {
+  for (const auto& signals : PanelSignals(ms, methods, config)) {
     const std::vector<Series> series = PanelSeries(ms, signals);
     if (series.empty()) continue;
     std::string title;

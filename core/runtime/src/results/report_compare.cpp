@@ -62,7 +62,7 @@ ReportChart ConvergenceBands(const TextTable& mean, const TextTable& range) {
 
 }  // namespace
 
-void AddCompare(ReportPage& page, const ReportFolder& folder, const Json& m) {
+void AddCompare(ReportPage& page, const ReportFolder& folder, const Json& m, const Json& config) {
   if (folder.Has("comparison.csv")) {
     page.Heading("Comparison");
     page.Html("<p class=\"meta\">comparison.csv; p-values of Student's and Welch's t-tests against the reference method" +
@@ -85,7 +85,7 @@ void AddCompare(ReportPage& page, const ReportFolder& folder, const Json& m) {
       page.Chart(std::move(c));
     }
   }
-  AddBestRunsOverlay(page, folder, m);
+  AddBestRunsOverlay(page, folder, m, config);
 }
 
 }  // namespace cicada::runtime

@@ -16,10 +16,11 @@ void AddResolvedConfig(ReportPage& page, const ReportFolder& folder);
 // metrics.json in one panel, then every other signal (its elements together) in its own.
 void AddSignals(ReportPage& page, const ReportFolder& folder, const Json& metrics, const std::string& file);
 void AddTune(ReportPage& page, const ReportFolder& folder, const Json& metrics, const Json& config);
-void AddCompare(ReportPage& page, const ReportFolder& folder, const Json& metrics);
+void AddCompare(ReportPage& page, const ReportFolder& folder, const Json& metrics, const Json& config);
 // A compare's best run of each method (timeseries_<method>.csv): each signal's panel overlays the
-// methods; a column the same in every method's file (a shared reference) is drawn once.
-void AddBestRunsOverlay(ReportPage& page, const ReportFolder& folder, const Json& metrics);
+// methods (the objective's pair from `config`, config.resolved.json, in one panel); a column the
+// same in every method's file (a shared reference) is drawn once.
+void AddBestRunsOverlay(ReportPage& page, const ReportFolder& folder, const Json& metrics, const Json& config);
 void AddFit(ReportPage& page, const ReportFolder& folder, const Json& metrics);
 
 // A time-series CSV header cell as the report reads it: "plant.y[2] [m]" -> signal "plant.y",
