@@ -20,11 +20,14 @@ void AddSelection(ReportPage& page, const TextTable& sel) {
   ReportChart e = ColumnsChart(sel.Columns(errors), "Validation criterion and errors against s", 600);
   e.xlabel = "s (fuzzy sets per input)";
   e.log_y = LogAxisSuits(e.rows);
+  // One s (a fixed s_range) is one point per series, which a line alone does not show.
+  if (sel.rows.size() == 1) e.points.assign(e.labels.begin() + 1, e.labels.end());
   page.Chart(std::move(e));
   if (centres.empty()) return;
   centres.insert(centres.begin(), 0);
   ReportChart c = ColumnsChart(sel.Columns(centres), "Centres against s", 600);
   c.xlabel = "s (fuzzy sets per input)";
+  if (sel.rows.size() == 1) c.points.assign(c.labels.begin() + 1, c.labels.end());
   page.Chart(std::move(c));
 }
 
