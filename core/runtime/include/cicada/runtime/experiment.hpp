@@ -6,13 +6,15 @@
 //             or the final value of an objective block's signal: metrics.json (best fitness,
 //             best parameters by group, evaluations, wall time), history.csv, and the best
 //             candidate's timeseries.csv
-//   fit       an RBF network by symmetric fuzzy means from a CSV: model.json, selection.csv
+//   fit       an RBF network by symmetric fuzzy means from a CSV: model.json, selection.csv,
+//             predictions.csv (measured and predicted per sample and split)
 //   compare   K methods x R runs of the tune task at one equal evaluation budget: mean, std,
 //             best, evaluations to a threshold, Student and Welch p-values against a reference
 //             method; a method may change components and tunables of the graph; each run's best
 //             is re-flown for its tracking metrics; fixed-parameter baselines (one-sample
 //             p-values) and re-evaluation of the bests on other graphs (also_evaluate);
-//             comparison.md / .csv, comparison_<name>.md / .csv, convergence.csv / .png
+//             comparison.md / .csv, comparison_<name>.md / .csv, convergence.csv / .png,
+//             timeseries_<method>.csv (each method's best run, for report.html)
 #pragma once
 
 #include <cstdint>
