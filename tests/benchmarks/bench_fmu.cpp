@@ -7,11 +7,16 @@
 //      (fmi2FreeInstance + fmi2Instantiate + the same), through core/fmi; and the plugin's
 //      reset + init; against one 100 s CSTR run (RK4 at 0.01 s through the plugin, model exchange);
 //   4. a whole 100 s simulate-plant run under the runtime's CVODE (a recorded Tj table, dt 0.5 s),
-//      the FMU in model exchange against the native plant: the per-step cost the issue bounds.
-// Alternating A/B rounds, medians of 9. Run: build/bin/bench_fmu (from the build's folder).
+//      the FMU in model exchange against the native plant, opening, probing and the CSV included;
+//   5. the figure the issue bounds (<= 1.3x): the per-step cost of a CVODE run, the graph built
+//      once, then Run after Run with the same Tj sequence (no opening, probing or CSV), FMU and
+//      native alternating; medians and the spread of the paired per-round ratios, with CVODE's
+//      step and right-hand-side counts to show both runs do the same work.
+// Alternating A/B rounds, medians of 9 (5: of 21). Run: build/bin/bench_fmu (from the build's folder).
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -22,6 +27,8 @@
 
 #include "cicada/block.h"
 #include "cicada/fmi/instance.hpp"
+#include "cicada/runtime/graph_builder.hpp"
+#include "cicada/runtime/graph_instance.hpp"
 #include "cicada/runtime/plugin_registry.hpp"
 #include "cicada/runtime/simulate_plant.hpp"
 #include <fstream>
@@ -95,10 +102,86 @@ void Rk4(Running& r, double h, int n, double* x, double Tj) {
   }
 }
 
+// The recorded Tj sequence of item 4, as a function of the step: steps of +6 / -4 K every 10 s
+// with a ramp of 0.05 K per step inside each.
+double RecordedTj(long k) { return 218.778 + (k / 20 % 2 ? 6.0 : -4.0) + 0.05 * (k % 20); }
+
+class RecordedInputs : public cicada::runtime::InputProvider {
+ public:
+  void Inputs(long k, double, int, double* u, int) override { u[0] = RecordedTj(k); }
+};
+
+// A plant alone under CVODE with its input from RecordedInputs, built once: Run() is one 100 s run.
+struct CvodeRun {
+  cicada::runtime::Plan plan;
+  std::unique_ptr<cicada::runtime::GraphInstance> graph;
+  CvodeRun(cicada::runtime::PluginRegistry& registry, const std::string& type, const cicada::runtime::Json& params) {
+    using cicada::runtime::Json;
+    const Json cfg = {{"name", "bench"},
+                      {"components", {{"plant", {{"type", type}, {"params", params}}}}},
+                      {"simulation", {{"t0", 0.0}, {"t_end", 100.0}, {"dt", 0.5}, {"integrator", "cvode"},
+                                      {"rtol", 1e-8}, {"atol", 1e-10}}}};
+    cicada::runtime::BuildOptions bo;
+    bo.external_inputs = true;
+    plan = cicada::runtime::GraphBuilder(cicada::runtime::JsonDocument::Parse(cfg.dump(), "<bench " + type + ">"),
+                                         registry, bo).Build();
+    graph = std::make_unique<cicada::runtime::GraphInstance>(plan);
+  }
+  void Run() {
+    RecordedInputs in;
+    const cicada::runtime::Outcome out = graph->Run(nullptr, &in);
+    if (out.reason != cicada::runtime::Outcome::Completed) throw std::runtime_error("bench run: " + out.message);
+  }
+};
+
+// Item 5: n alternating rounds of `runs` runs each; per major step, medians, the quartiles of
+// each and of the paired ratios (a round's FMU time over the same round's native time).
+void CvodePerStep(CvodeRun& fmu, CvodeRun& native, int rounds, int runs) {
+  std::vector<double> ta, tb, ratio;
+  const double steps = static_cast<double>(fmu.plan.steps) * runs;
+  for (int r = 0; r < rounds; ++r) {
+    for (int which = 0; which < 2; ++which) {
+      CvodeRun& c = which ? native : fmu;
+      const auto s = Clock::now();
+      for (int i = 0; i < runs; ++i) c.Run();
+      (which ? tb : ta).push_back(std::chrono::duration<double, std::nano>(Clock::now() - s).count() / steps);
+    }
+    ratio.push_back(ta.back() / tb.back());
+  }
+  auto quartiles = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return std::vector<double>{v[n / 4], v[n / 2], v[(3 * n) / 4]};
+  };
+  const std::vector<double> a = quartiles(ta), b = quartiles(tb), q = quartiles(ratio);
+  std::printf("5. a CVODE run (100 s, dt 0.5, rtol 1e-8), per major step, built once, %d rounds of %d runs:\n", rounds, runs);
+  std::printf("   FMU    %8.1f ns  (quartiles %.1f .. %.1f)\n", a[1], a[0], a[2]);
+  std::printf("   native %8.1f ns  (quartiles %.1f .. %.1f)\n", b[1], b[0], b[2]);
+  std::printf("   ratio  %8.3f     (paired per round, quartiles %.3f .. %.3f)\n", q[1], q[0], q[2]);
+  for (CvodeRun* c : {&fmu, &native}) {
+    const cicada::runtime::IntegratorStatistics st = c->graph->integrator_statistics();
+    std::printf("   %-6s CVODE steps %ld, right-hand sides %ld, Jacobians %ld per run\n", c == &fmu ? "FMU" : "native",
+                st.steps, st.rhs, st.jacobians);
+  }
+}
+
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  // --cvode-only: item 5 alone (for callgrind: bench_fmu --cvode-only fmu|native ROUNDS)
   const std::string fmu_file = std::string(CICADA_TEST_FMU_DIR) + "/cstr.fmu";
+  if (argc >= 2 && std::string(argv[1]) == "--cvode-only") {
+    cicada::runtime::PluginRegistry registry;
+    registry.LoadFolder(CICADA_PLUGIN_DIR);
+    CvodeRun fmu_run(registry, "fmu", {{"file", fmu_file}}), native_run(registry, "cstr", cicada::runtime::Json::object());
+    if (argc >= 4) {  // one side only, `runs` runs: for instruction counts
+      CvodeRun& c = std::string(argv[2]) == "fmu" ? fmu_run : native_run;
+      for (int i = 0, n = std::atoi(argv[3]); i < n; ++i) c.Run();
+      return 0;
+    }
+    CvodePerStep(fmu_run, native_run, 21, 5);
+    return 0;
+  }
   const cicada_block_api* fmu = Load("fmu");
   const cicada_block_api* cstr = Load("cstr");
   Running me(fmu, "{\"file\": \"" + fmu_file + "\"}", 2, 1, 2);
@@ -177,5 +260,7 @@ int main() {
   };
   Pair("4. simulate-plant 100 s under CVODE (whole run, per run)", 1, simulate("fmu", {{"file", fmu_file}}),
        simulate("cstr", cicada::runtime::Json::object()));
+  CvodeRun fmu_run(registry, "fmu", {{"file", fmu_file}}), native_run(registry, "cstr", cicada::runtime::Json::object());
+  CvodePerStep(fmu_run, native_run, 21, 5);
   return sink == 12345.678 ? 1 : 0;
 }

@@ -4,6 +4,8 @@
 #   cstr.fmu                    FMI 2.0, ME and CS: the CSTR of plugins/plants/cstr (CS: RK4 inside)
 #   first_order_dotted.fmu      first_order with u named inlet.u[1] and y named tank.der(h): names
 #                               the runtime must reach whole (tests/runtime/test_fmu_component.cpp)
+#   input_event.fmu             FMI 2.0, ME: an event indicator u - threshold of the input alone, a
+#                               timer reset at each crossing (tests/runtime/test_events.cpp)
 function(cicada_test_fmu fmu_name source model_description)
   set(stage ${CMAKE_CURRENT_BINARY_DIR}/${fmu_name})
   add_library(${fmu_name} SHARED ${source})
@@ -34,3 +36,4 @@ string(REPLACE "name=\"u\"" "name=\"inlet.u[1]\"" _xml "${_xml}")
 string(REPLACE "name=\"y\"" "name=\"tank.der(h)\"" _xml "${_xml}")
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/first_order_dotted.xml "${_xml}")
 cicada_test_fmu(first_order_dotted ${_first_order}/first_order.c ${CMAKE_CURRENT_BINARY_DIR}/first_order_dotted.xml)
+cicada_test_fmu(input_event ${CMAKE_CURRENT_SOURCE_DIR}/input_event/input_event.c ${CMAKE_CURRENT_SOURCE_DIR}/input_event/modelDescription.xml)

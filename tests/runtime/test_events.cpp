@@ -126,3 +126,49 @@ TEST_CASE("events: the Reference FMUs' BouncingBall (FMI 2.0 and 3.0) in model e
     CheckBounces(rk, 9.81, 1e-10);
   }
 }
+
+namespace {
+
+std::string InputEventFmu() { return std::string(CICADA_TEST_PLUGIN_DIR) + "/../fmus/input_event.fmu"; }
+
+// A discrete random source (held 0.5 s, in [0, 1]) drives input_event.fmu, whose one indicator is
+// u - 0.5: a crossing happens only when the source samples, between two integrations.
+Ran InputEvents(const std::string& integrator) {
+  return Simulate(R"({"name": "input_event", "components": {
+      "source": {"type": "random_hold", "params": {"low": 0, "high": 1, "hold": 0.5, "seed": 3}},
+      "plant": {"type": "fmu", "params": {"file": ")" + InputEventFmu() + R"("}}},
+    "connections": ["source.r -> plant.u"],
+    "simulation": {"t_end": 10, "dt": 0.5, "integrator": ")" + integrator + R"(", "rtol": 1e-10, "atol": 1e-12},
+    "task": {"kind": "simulate"}})");
+}
+
+}  // namespace
+
+TEST_CASE("events: an input that flips an indicator at a sample hit is an event there, under CVODE, ARKODE and RK4") {
+  // What the FMU must show if every such crossing is handled at its sample time t_j (FMI: after
+  // new inputs, evaluate the indicators, and enter event mode if one changed sign): the row at
+  // t_k holds crossings = the flips at j < k, and x = t_k - the last of them (the FMU's output at
+  // t_k is read before the event at t_k). Without the check at the restart the integrators only
+  // compare indicators under one held input, never see a flip, and x grows as t.
+  if (!Registry().FindBlock("fmu")) { MESSAGE("skipped: the fmu plugin is not built (no cicada_fmi)"); return; }
+  PrivateCache();
+  for (const std::string integrator : {"cvode", "arkode", "rk4"}) {
+    CAPTURE(integrator);
+    const Ran r = InputEvents(integrator);
+    REQUIRE_MESSAGE(r.outcome.reason == Outcome::Completed, r.outcome.message);
+    const std::vector<double> t = r.ts->Column("t"), u = r.ts->Column("source.r");
+    const std::vector<double> x = r.ts->Column("plant.x"), crossings = r.ts->Column("plant.crossings");
+    // The FMU starts below the threshold (u's start is 0): seed 3's first value is too, so the
+    // first sample is no crossing (cicada's init gives an FMU no inputs, docs/fmi.md).
+    REQUIRE(u[0] < 0.5);
+    int flips = 0;
+    double last = 0.0;
+    for (size_t k = 0; k < t.size(); ++k) {
+      CAPTURE(t[k]);
+      CHECK(crossings[k] == flips);
+      CHECK(x[k] == doctest::Approx(t[k] - last).epsilon(1e-9));
+      if (k > 0 && (u[k] > 0.5) != (u[k - 1] > 0.5)) ++flips, last = t[k];
+    }
+    CHECK(flips >= 4);  // the case is not vacuous: seed 3 crosses often in 10 s
+  }
+}

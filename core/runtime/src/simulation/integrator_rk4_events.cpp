@@ -6,11 +6,16 @@
 // kLocateWidth (far below RK4's own error at any step that resolves the dynamics). The event is
 // handled at the bracket's far end, where the indicator has already changed sign, as FMI asks.
 // The substep then goes on from the event to its end, so the grid of major steps is kept.
+// A restart at new held inputs compares the indicators under them with those at the end of the
+// last Advance (under the old inputs): a sign change there is a state event at the restart time,
+// handled before integrating on (FMI: after setting inputs, evaluate the indicators and enter
+// event mode if one changed sign).
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "cicada/block.h"
+#include "simulation/indicator_crossing.hpp"
 #include "simulation/integrators.hpp"
 #include "simulation/rk4_integrator.hpp"
 
@@ -21,17 +26,25 @@ namespace {
 constexpr double kLocateWidth = 1e-13;  // bisection stops at this width, relative to max(1, |t|)
 constexpr int kMaxBisections = 200;
 
-bool Crossed(double before, double after) { return (before > 0 && after <= 0) || (before < 0 && after >= 0); }
-
 class Rk4EventIntegrator : public Rk4Integrator {
  public:
   Rk4EventIntegrator(int n, RhsFn rhs, void* ctx, const IntegratorOptions& o, double major_step)
       : Rk4Integrator(n, rhs, ctx, o, major_step), ev_(*o.events), z_(ev_.n_indicators), z_new_(ev_.n_indicators),
-        z_try_(ev_.n_indicators), roots_(ev_.n_indicators), x_new_(n), x_try_(n), max_pieces_(o.max_internal_steps) {}
+        z_try_(ev_.n_indicators), z_held_(ev_.n_indicators), roots_(ev_.n_indicators), x_new_(n), x_try_(n), max_pieces_(o.max_internal_steps) {}
 
   void Start(double t0, const double* x0) override {
     Rk4Integrator::Start(t0, x0);
     start_failed_ = ev_.next_time(ev_.ctx, &next_time_) < 0 || Indicators(t0, x_.data(), z_.data()) < 0;
+  }
+
+  // z_ holds the indicators at the end of the last Advance, under the inputs held then.
+  void Restart(double t0, const double* x0) override {
+    std::swap(z_held_, z_);
+    Start(t0, x0);
+    if (start_failed_ || !Crossings(z_held_, z_, roots_)) return;
+    bool changed = false;
+    start_failed_ = ev_.event(ev_.ctx, t0, x_.data(), CICADA_EVENT_STATE, roots_.data(), &changed) < 0 ||
+                    ev_.next_time(ev_.ctx, &next_time_) < 0 || Indicators(t0, x_.data(), z_.data()) < 0;
   }
 
   int Advance(double t1, double* x) override {
@@ -125,6 +138,7 @@ class Rk4EventIntegrator : public Rk4Integrator {
 
   const EventHooks& ev_;
   std::vector<double> z_, z_new_, z_try_;  // the indicators at t_, at a step's end, at a trial
+  std::vector<double> z_held_;  // at a restart: those at the end of the last Advance
   std::vector<int> roots_;
   std::vector<double> x_new_, x_try_;
   long max_pieces_;  // pieces of one substep (max_internal_steps): a guard against endless events

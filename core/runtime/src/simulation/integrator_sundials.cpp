@@ -17,6 +17,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "cicada/block.h"
+#include "simulation/indicator_crossing.hpp"
 #include "simulation/integrators.hpp"
 #include "simulation/sundials_fast_ops.hpp"
 
@@ -73,7 +74,33 @@ class SundialsBase : public Integrator {
   void StartEvents() {
     roots_.assign(rhs_.events->n_indicators, 0);
     event_x_.assign(n_, 0.0);
+    held_known_ = false;
     event_failed_ = rhs_.events->next_time(rhs_.events->ctx, &next_time_) < 0;
+  }
+
+  // A restart at new held inputs (ABI 1.6): the indicators under them against those at the end of
+  // the last Advance, under the old inputs. A sign change is a state event at t0, handled before
+  // integrating on, as FMI asks of an importer that sets inputs (evaluate the indicators, enter
+  // event mode if one changed sign): root finding alone compares points under the same inputs
+  // and never sees it. x: the state, which the event may reinitialise. False: a hook failed.
+  bool InputEvent(double t0, double* x) {
+    const EventHooks& ev = *rhs_.events;
+    if (ev.n_indicators == 0 || !held_known_) return true;
+    z_now_.resize(ev.n_indicators);
+    if (ev.indicators(ev.ctx, t0, x, z_now_.data()) < 0) return false;
+    if (!Crossings(z_held_, z_now_, roots_)) return true;
+    bool changed = false;
+    return ev.event(ev.ctx, t0, x, CICADA_EVENT_STATE, roots_.data(), &changed) >= 0;
+  }
+
+  // Restart through InputEvent, then start(t0, state) as a first start would; a failed hook is
+  // reported by the next Advance.
+  template <class StartFn>
+  void RestartWithEvents(double t0, const double* x0, StartFn start) {
+    restart_x_.assign(x0, x0 + n_);
+    const bool ok = InputEvent(t0, restart_x_.data());
+    start(t0, restart_x_.data());
+    event_failed_ = event_failed_ || !ok;
   }
 
   // Advance with events (ABI 1.6): integrate to the earlier of t1 and the next time event, with
@@ -105,6 +132,13 @@ class SundialsBase : public Integrator {
       if (ev.next_time(ev.ctx, &next_time_) < 0) return -1;
     }
     std::memcpy(x, N_VGetArrayPointer(y_), sizeof(double) * n_);
+    // The reference of a restart's InputEvent: the indicators at t1 under the inputs held so far.
+    held_known_ = false;
+    if (ev.n_indicators > 0) {
+      z_held_.resize(ev.n_indicators);
+      if (ev.indicators(ev.ctx, t1, x, z_held_.data()) < 0) return -1;
+      held_known_ = true;
+    }
     return 0;
   }
 
@@ -125,6 +159,9 @@ class SundialsBase : public Integrator {
   std::vector<double> event_x_;  // the state an event handler may reinitialise
   double next_time_ = HUGE_VAL;  // the graph's next time event
   bool event_failed_ = false;    // next_time failed at Start: the next Advance reports it
+  std::vector<double> z_held_, z_now_;  // indicators at the last Advance's end; at a restart
+  bool held_known_ = false;             // z_held_ is from this run's last Advance
+  std::vector<double> restart_x_;       // the state at a restart, which an input event may change
 };
 
 class CvodeIntegrator : public SundialsBase {
@@ -169,7 +206,8 @@ class CvodeIntegrator : public SundialsBase {
   }
   void Restart(double t0, const double* x0) override {
     carried_ = statistics();  // CVodeReInit zeroes CVODE's counters; the run's go on
-    Start(t0, x0);
+    if (o_.events) RestartWithEvents(t0, x0, [this](double t, const double* x) { Start(t, x); });
+    else Start(t0, x0);
     carried_run_ = true;
   }
   IntegratorStatistics statistics() const override {
@@ -319,6 +357,10 @@ class ArkodeIntegrator : public SundialsBase {
       ERKStepReInit(mem_, SundialsRhs, t0, y_);
     }
     if (o_.events) StartEvents();
+  }
+  void Restart(double t0, const double* x0) override {
+    if (o_.events) RestartWithEvents(t0, x0, [this](double t, const double* x) { Start(t, x); });
+    else Start(t0, x0);
   }
   int Advance(double t1, double* x) override {
     if (rhs_.events) return AdvanceWithEvents(t1, x);
