@@ -39,9 +39,8 @@ Instance::Instance(const Fmu& fmu, Interface i, const std::string& instance_name
 
 Instance::~Instance() = default;
 
-cicada_status Instance::check(int fmi_status, const char* function) {
+cicada_status Instance::failure(int fmi_status, const char* function) {
   const cicada_status s = to_cicada(fmi_status);
-  if (s == CICADA_OK) return s;
   char when[64];
   std::snprintf(when, sizeof when, " at t = %.9g", time_);
   const std::string said = log_->since_mark();

@@ -12,6 +12,14 @@ namespace {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+// n doubles equal bit for bit: an inline loop, not a call to memcmp, for the one or few states of
+// a right-hand side.
+bool same_bits(const double* a, const double* b, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (!same_bits(a[i], b[i])) return false;
+  return true;
+}
+
 std::string number_text(double x) {
   char s[32];
   std::snprintf(s, sizeof s, "%.9g", x);
@@ -61,6 +69,11 @@ void FmuPlant::configure(const nlohmann::json& params) {
   }
   sent_u_.assign(shape_.inputs.size(), 0.0);
   sent_x_.assign(shape_.states, 0.0);
+  all_inputs_.clear(), feedthrough_inputs_.clear();
+  for (std::size_t k = 0; k < shape_.inputs.size(); ++k) {
+    all_inputs_.push_back(k);
+    if (shape_.feedthrough[k]) feedthrough_inputs_.push_back(k);
+  }
 }
 
 void FmuPlant::set_parameter(int32_t slot, double value) {
@@ -98,7 +111,7 @@ cicada_status FmuPlant::start(double t0) {
     broken_ = false;
   }
   t_known_ = x_known_ = false;
-  u_known_.assign(shape_.inputs.size(), false);
+  u_known_.assign(shape_.inputs.size(), 0);
   cicada_status worst = CICADA_OK;
   auto keep = [&](cicada_status s) {  // failures stop the sequence; a warning keeps its text
     if (s == CICADA_OK) return true;
@@ -144,7 +157,7 @@ cicada_status FmuPlant::send_time_and_states(double t, const double* x) {
     if ((s = me_->set_time(t)) < 0) return fail(s);
     sent_t_ = t, t_known_ = true;
   }
-  if (shape_.states && (!x_known_ || std::memcmp(x, sent_x_.data(), shape_.states * sizeof(double)) != 0)) {
+  if (shape_.states && (!x_known_ || !same_bits(x, sent_x_.data(), shape_.states))) {
     x_known_ = false;
     if ((s = me_->set_continuous_states(x)) < 0) return fail(s);
     std::copy(x, x + shape_.states, sent_x_.begin());
@@ -154,22 +167,21 @@ cicada_status FmuPlant::send_time_and_states(double t, const double* x) {
 }
 
 // Inputs the FMU already holds (bit for bit) are not sent again. output() sends only the inputs
-// some output reads directly: the others may hold garbage there (block.h).
-cicada_status FmuPlant::send_inputs(const double* u, bool feedthrough_only) {
-  const cf::ModelDescription& md = fmu_->description();
-  for (std::size_t k = 0; k < shape_.inputs.size(); ++k) {
-    if ((feedthrough_only && !shape_.feedthrough[k]) || (u_known_[k] && same_bits(u[k], sent_u_[k]))) continue;
-    u_known_[k] = false;
-    const cicada_status s = instance_->set_value(md.variables[shape_.inputs[k]], u[k]);
+// some output reads directly (feedthrough_inputs_): the others may hold garbage there (block.h).
+cicada_status FmuPlant::send_inputs(const double* u, const std::vector<std::size_t>& which) {
+  for (std::size_t k : which) {
+    if (u_known_[k] && same_bits(u[k], sent_u_[k])) continue;
+    u_known_[k] = 0;
+    const cicada_status s = instance_->set_value(fmu_->description().variables[shape_.inputs[k]], u[k]);
     if (s < 0) return fail(s);
-    sent_u_[k] = u[k], u_known_[k] = true;
+    sent_u_[k] = u[k], u_known_[k] = 1;
   }
   return CICADA_OK;
 }
 
 cicada_status FmuPlant::output(double t, const double* x, const double* u, double* y) {
   cicada_status s = model_exchange() ? send_time_and_states(t, x) : CICADA_OK;
-  if (s == CICADA_OK) s = send_inputs(u, true);
+  if (s == CICADA_OK) s = send_inputs(u, feedthrough_inputs_);
   if (s != CICADA_OK) return s;
   if (outputs_float64_) {
     s = instance_->get_float64(output_vrs_, y);
@@ -183,7 +195,7 @@ cicada_status FmuPlant::output(double t, const double* x, const double* u, doubl
 
 cicada_status FmuPlant::derivatives(double t, const double* x, const double* u, double* xdot) {
   cicada_status s = send_time_and_states(t, x);
-  if (s == CICADA_OK) s = send_inputs(u, false);
+  if (s == CICADA_OK) s = send_inputs(u, all_inputs_);
   if (s != CICADA_OK) return s;
   s = me_->get_derivatives(xdot);
   return s == CICADA_OK ? s : fail(s);
@@ -199,7 +211,7 @@ cicada_status FmuPlant::update(double t, const double* u) {
              " (co-simulation steps by " + number_text(shape_.step) + " from the initial time)";
     return CICADA_ERROR;
   }
-  cicada_status s = send_inputs(u, false);
+  cicada_status s = send_inputs(u, all_inputs_);
   if (s != CICADA_OK) return s;
   bool stop = false;
   s = cs_->do_step(shape_.step, &stop);
@@ -214,7 +226,7 @@ cicada_status FmuPlant::update(double t, const double* u) {
 
 cicada_status FmuPlant::indicators(double t, const double* x, const double* u, double* z) {
   cicada_status s = send_time_and_states(t, x);
-  if (s == CICADA_OK) s = send_inputs(u, false);
+  if (s == CICADA_OK) s = send_inputs(u, all_inputs_);
   if (s != CICADA_OK) return s;
   s = me_->get_event_indicators(z);
   return s == CICADA_OK ? s : fail(s);
@@ -227,7 +239,7 @@ cicada_status FmuPlant::indicators(double t, const double* x, const double* u, d
 cicada_status FmuPlant::event(double t, double* x, const double* u, bool* states_changed) {
   *states_changed = false;
   cicada_status s = send_time_and_states(t, x);
-  if (s == CICADA_OK) s = send_inputs(u, false);
+  if (s == CICADA_OK) s = send_inputs(u, all_inputs_);
   if (s != CICADA_OK) return s;
   if ((s = me_->enter_event_mode()) < 0) return fail(s);
   cf::EventUpdate update;
@@ -256,7 +268,7 @@ cicada_status FmuPlant::finish_event(const cf::EventUpdate& update, double t, do
 cicada_status FmuPlant::completed_step(double t, const double* x, const double* u, bool* enter_event) {
   *enter_event = false;
   cicada_status s = send_time_and_states(t, x);
-  if (s == CICADA_OK) s = send_inputs(u, false);
+  if (s == CICADA_OK) s = send_inputs(u, all_inputs_);
   if (s != CICADA_OK) return s;
   bool terminate = false;
   if ((s = me_->completed_integrator_step(*enter_event, terminate)) < 0) return fail(s);

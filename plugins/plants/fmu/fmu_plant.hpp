@@ -52,7 +52,7 @@ class FmuPlant {
   cicada_status start(double t0);  // a new evaluation: reset or instantiate, parameters, initialisation
   cicada_status finish_model_exchange_init(double* x0);
   cicada_status finish_event(const cf::EventUpdate& update, double t, double* x, bool* states_changed);
-  cicada_status send_inputs(const double* u, bool feedthrough_only);
+  cicada_status send_inputs(const double* u, const std::vector<std::size_t>& which);
   cicada_status send_time_and_states(double t, const double* x);
   cicada_status fail(cicada_status s);  // keeps the instance's last_error()
   cf::Instance& instance() { return *instance_; }
@@ -67,7 +67,8 @@ class FmuPlant {
   cf::CoSimulation* cs_ = nullptr;   // instance_ as co-simulation, or null
   // What the FMU last received, so that output then derivatives at the same (t, x, u) send it once.
   std::vector<double> sent_u_, sent_x_;
-  std::vector<bool> u_known_;
+  std::vector<unsigned char> u_known_;  // not vector<bool>: a byte test per input on the hot path
+  std::vector<std::size_t> all_inputs_, feedthrough_inputs_;  // indices into shape_.inputs
   double sent_t_ = 0.0;
   bool t_known_ = false, x_known_ = false;
   double next_time_ = HUGE_VAL;  // model exchange: the FMU's next time event (nextEventTime)

@@ -54,8 +54,12 @@ class Instance {
 
  protected:
   Instance(const Fmu& fmu, Interface i, const std::string& instance_name);
-  // Records a failure of `function` unless `status` is OK; returns the cicada status.
-  cicada_status check(int fmi_status, const char* function);
+  // Records a failure of `function` unless `status` is OK; returns the cicada status. Inline:
+  // OK costs one compare on the hot path (a right-hand side makes three or four FMI calls).
+  cicada_status check(int fmi_status, const char* function) {
+    return __builtin_expect(fmi_status == 0, 1) ? CICADA_OK : failure(fmi_status, function);
+  }
+  cicada_status failure(int fmi_status, const char* function);  // not OK: the status, the text
   std::string function_name(const char* suffix) const;  // "fmi2" / "fmi3" + suffix
 
   Fmu fmu_;
