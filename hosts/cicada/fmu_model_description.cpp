@@ -64,7 +64,7 @@ void Parameters(std::ostringstream& x, const FmuExportShape& s) {
   for (size_t i = 0; i < ps.size(); ++i) {
     const auto& p = ps[i];
     const std::string name = p.element < 0 ? p.name : p.name + "[" + std::to_string(p.element + 1) + "]";
-    x << "    <ScalarVariable name=\"" << Xml(name) << "\" valueReference=\"" << s.manifest.parameter_vr(i)
+    x << "    <ScalarVariable name=\"" << Xml(name) << "\" valueReference=\"" << s.manifest.ParameterVr(i)
       << "\" causality=\"parameter\" variability=\"fixed\" initial=\"exact\"" << Attribute("description", s.parameter_docs[i])
       << ">\n      ";
     if (p.type == "boolean") {

@@ -218,12 +218,12 @@ int main(int argc, char** argv) {
        });
 
   // 3. Starting an evaluation, through core/fmi: reset against a new instance.
-  const cf::Fmu opened = cf::Fmu::open(fmu_file);
-  const cf::Variable* F = opened.description().find("F");
+  const cf::Fmu opened = cf::Fmu::Open(fmu_file);
+  const cf::Variable* F = opened.description().Find("F");
   auto initialise = [&](cf::Instance& in) {
-    in.set_value(*F, 20.0);
-    in.enter_initialization_mode({});
-    in.exit_initialization_mode();
+    in.SetValue(*F, 20.0);
+    in.EnterInitializationMode({});
+    in.ExitInitializationMode();
   };
   const int kStarts = 20000;
   for (const cf::Interface which : {cf::Interface::model_exchange, cf::Interface::co_simulation}) {
@@ -232,9 +232,9 @@ int main(int argc, char** argv) {
       return std::make_unique<cf::CoSimulation>(opened, "bench");
     };
     std::unique_ptr<cf::Instance> kept = make();
-    const std::string label = std::string("3. start an evaluation, ") + cf::interface_name(which) + ": reset vs new instance";
+    const std::string label = std::string("3. start an evaluation, ") + cf::InterfaceName(which) + ": reset vs new instance";
     Pair(label.c_str(), kStarts,
-         [&] { for (int i = 0; i < kStarts; ++i) kept->reset(), initialise(*kept); },
+         [&] { for (int i = 0; i < kStarts; ++i) kept->Reset(), initialise(*kept); },
          [&] { for (int i = 0; i < kStarts; ++i) { std::unique_ptr<cf::Instance> in = make(); initialise(*in); } });
   }
   Pair("   the plugin's reset + init (model exchange) vs a 100 s run", 1,

@@ -23,7 +23,7 @@ const std::string minimal_md =
 
 std::string refusal(const fs::path& archive, const cf::UnpackLimits& limits = {}) {
   try {
-    cf::unpack_archive(archive, scratch() / "refused_cache", limits);
+    cf::UnpackArchive(archive, scratch() / "refused_cache", limits);
   } catch (const cf::FmuError& e) {
     return e.what();
   }
@@ -48,14 +48,14 @@ TEST_CASE("sha256 gives the FIPS 180-4 digests") {
 TEST_CASE("an FMU unpacks into a folder named by its hash, reused by the next open") {
   const fs::path a = make_zip("cache_a.fmu", {{"modelDescription.xml", minimal_md}, {"resources/data.txt", "42"}});
   const fs::path root = scratch() / "cache_reuse";
-  const cf::UnpackedArchive first = cf::unpack_archive(a, root);
+  const cf::UnpackedArchive first = cf::UnpackArchive(a, root);
   CHECK(first.folder == root / cicada::digest::sha256_of_file(a));
   CHECK(read_text(first.folder / "resources" / "data.txt") == "42");
   // A copy under another name shares the folder; nothing else is left in the cache root.
   const fs::path b = scratch() / "cache_b.fmu";
   fs::copy_file(a, b, fs::copy_options::overwrite_existing);
   fs::remove(first.folder / "resources" / "data.txt");  // proves the second open does not unpack again
-  const cf::UnpackedArchive second = cf::unpack_archive(b, root);
+  const cf::UnpackedArchive second = cf::UnpackArchive(b, root);
   CHECK(second.folder == first.folder);
   CHECK_FALSE(fs::exists(second.folder / "resources" / "data.txt"));
   CHECK(std::distance(fs::directory_iterator(root), fs::directory_iterator()) == 1);
@@ -113,7 +113,7 @@ TEST_CASE("processes unpacking the same archive at once all get the complete fol
     const pid_t pid = fork();
     if (pid == 0) {
       try {
-        const cf::UnpackedArchive u = cf::unpack_archive(a, root);
+        const cf::UnpackedArchive u = cf::UnpackArchive(a, root);
         _exit(fs::file_size(u.folder / "resources" / "big.bin") == (1u << 20) ? 0 : 1);
       } catch (...) {
         _exit(2);
@@ -175,7 +175,7 @@ TEST_CASE("eviction removes dead extractions and entries unused for 30 days, and
   const fs::path root = scratch() / "evict_policy";
   fs::remove_all(root);
   const fs::path a = make_zip("evict_a.fmu", {{"modelDescription.xml", minimal_md}});
-  const fs::path entry = cf::unpack_archive(a, root).folder;  // the lease ends with the temporary
+  const fs::path entry = cf::UnpackArchive(a, root).folder;  // the lease ends with the temporary
   fs::create_directories(root / ".tmp-0123456789abcdef-dead01");
   fs::create_directories(root / ".tmp-0123456789abcdef-alive1");
   fs::create_directories(root / "mine");
@@ -185,7 +185,7 @@ TEST_CASE("eviction removes dead extractions and entries unused for 30 days, and
   make_old(root / "notes.txt", std::chrono::hours(24 * 365));
   make_old(entry, std::chrono::hours(24 * 31));
 
-  const std::vector<fs::path> gone = cf::evict_stale(root);
+  const std::vector<fs::path> gone = cf::EvictStale(root);
   CHECK(gone.size() == 2);
   CHECK(removed(gone, entry));
   CHECK(removed(gone, root / ".tmp-0123456789abcdef-dead01"));
@@ -202,17 +202,17 @@ TEST_CASE("an FMU in use is never evicted, whatever its age; opening one makes i
   const fs::path root = scratch() / "evict_in_use";
   fs::remove_all(root);
   const fs::path a = make_zip("evict_in_use.fmu", {{"modelDescription.xml", minimal_md}, {"resources/d.txt", "7"}});
-  cf::UnpackedArchive open_one = cf::unpack_archive(a, root);
+  cf::UnpackedArchive open_one = cf::UnpackArchive(a, root);
   REQUIRE(open_one.lease);
   CHECK(open_one.lease->held());
   make_old(open_one.folder, std::chrono::hours(24 * 400));
-  CHECK(cf::evict_stale(root).empty());  // held by this process's lease
+  CHECK(cf::EvictStale(root).empty());  // held by this process's lease
   CHECK(fs::exists(open_one.folder / "resources" / "d.txt"));
 
   open_one.lease.reset();  // closed: now it is an old, unused entry
   make_old(open_one.folder, std::chrono::hours(24 * 400));
-  CHECK(cf::unpack_archive(a, root).folder == open_one.folder);  // a use, closed at once: its time is now
-  CHECK(cf::evict_stale(root).empty());
+  CHECK(cf::UnpackArchive(a, root).folder == open_one.folder);  // a use, closed at once: its time is now
+  CHECK(cf::EvictStale(root).empty());
   CHECK(fs::exists(open_one.folder / "resources" / "d.txt"));
 }
 
@@ -220,10 +220,10 @@ TEST_CASE("an evicted FMU is unpacked again by the next open") {
   const fs::path root = scratch() / "evict_then_open";
   fs::remove_all(root);
   const fs::path a = make_zip("evict_reopen.fmu", {{"modelDescription.xml", minimal_md}, {"resources/d.txt", "9"}});
-  const fs::path entry = cf::unpack_archive(a, root).folder;
+  const fs::path entry = cf::UnpackArchive(a, root).folder;
   make_old(entry, std::chrono::hours(24 * 31));
-  REQUIRE(cf::evict_stale(root).size() == 1);
-  const cf::UnpackedArchive again = cf::unpack_archive(a, root);
+  REQUIRE(cf::EvictStale(root).size() == 1);
+  const cf::UnpackedArchive again = cf::UnpackArchive(a, root);
   CHECK(again.folder == entry);
   CHECK(read_text(entry / "resources" / "d.txt") == "9");
 }

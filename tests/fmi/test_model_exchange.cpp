@@ -12,9 +12,9 @@ using namespace fmi_test;
 namespace {
 
 void derivatives(cf::ModelExchange& me, double t, const std::vector<double>& x, std::vector<double>& dx) {
-  REQUIRE(me.set_time(t) == CICADA_OK);
-  REQUIRE(me.set_continuous_states(x.data()) == CICADA_OK);
-  REQUIRE(me.get_derivatives(dx.data()) == CICADA_OK);
+  REQUIRE(me.SetTime(t) == CICADA_OK);
+  REQUIRE(me.SetContinuousStates(x.data()) == CICADA_OK);
+  REQUIRE(me.GetDerivatives(dx.data()) == CICADA_OK);
 }
 
 std::vector<double> rk4(cf::ModelExchange& me, double t, double h, const std::vector<double>& x) {
@@ -32,22 +32,22 @@ std::vector<double> rk4(cf::ModelExchange& me, double t, double h, const std::ve
 }
 
 double indicator(cf::ModelExchange& me, double t, const std::vector<double>& x) {
-  REQUIRE(me.set_time(t) == CICADA_OK);
-  REQUIRE(me.set_continuous_states(x.data()) == CICADA_OK);
+  REQUIRE(me.SetTime(t) == CICADA_OK);
+  REQUIRE(me.SetContinuousStates(x.data()) == CICADA_OK);
   std::vector<double> z(me.number_of_event_indicators());
-  REQUIRE(me.get_event_indicators(z.data()) == CICADA_OK);
+  REQUIRE(me.GetEventIndicators(z.data()) == CICADA_OK);
   return z.at(0);
 }
 
 // Initialisation as the standard has it: init mode, then the event iteration, then continuous time.
 std::vector<double> start(cf::ModelExchange& me) {
-  REQUIRE(me.enter_initialization_mode({}) == CICADA_OK);
-  REQUIRE(me.exit_initialization_mode() == CICADA_OK);
+  REQUIRE(me.EnterInitializationMode({}) == CICADA_OK);
+  REQUIRE(me.ExitInitializationMode() == CICADA_OK);
   cf::EventUpdate update;
-  REQUIRE(me.update_discrete_states(update) == CICADA_OK);
-  REQUIRE(me.enter_continuous_time_mode() == CICADA_OK);
+  REQUIRE(me.UpdateDiscreteStates(update) == CICADA_OK);
+  REQUIRE(me.EnterContinuousTimeMode() == CICADA_OK);
   std::vector<double> x(me.number_of_states());
-  REQUIRE(me.get_continuous_states(x.data()) == CICADA_OK);
+  REQUIRE(me.GetContinuousStates(x.data()) == CICADA_OK);
   return x;
 }
 
@@ -70,7 +70,7 @@ Crossing first_crossing(cf::ModelExchange& me, std::vector<double> x, double h, 
       return {t + hi, rk4(me, t, hi, x)};
     }
     bool event = false, stop = false;
-    REQUIRE(me.completed_integrator_step(event, stop) == CICADA_OK);
+    REQUIRE(me.CompletedIntegratorStep(event, stop) == CICADA_OK);
     x = next;
     t += h;
   }
@@ -85,8 +85,8 @@ TEST_CASE("model exchange: Dahlquist under RK4 agrees with x0 exp(-k t)") {
     CAPTURE(version);
     const fs::path path = reference_fmu(version, "Dahlquist");
     if (path.empty()) { MESSAGE("skipped: ../shared/fmus is absent"); return; }
-    const cf::Fmu fmu = cf::Fmu::open(path, options());
-    const double k = *cf::numeric_start(*fmu.description().find("k"));
+    const cf::Fmu fmu = cf::Fmu::Open(path, options());
+    const double k = *cf::NumericStart(*fmu.description().Find("k"));
     cf::ModelExchange me(fmu, "dahlquist");
     REQUIRE(me.number_of_states() == 1);
     std::vector<double> x = start(me);
@@ -95,7 +95,7 @@ TEST_CASE("model exchange: Dahlquist under RK4 agrees with x0 exp(-k t)") {
     for (int i = 0; i < 10000; ++i) {
       x = rk4(me, i * h, h, x);
       bool event = false, stop = false;
-      REQUIRE(me.completed_integrator_step(event, stop) == CICADA_OK);
+      REQUIRE(me.CompletedIntegratorStep(event, stop) == CICADA_OK);
     }
     CHECK(x[0] == doctest::Approx(x0 * std::exp(-k * 10.0)).epsilon(1e-9));
     CHECK(x0 == 1.0);
@@ -107,62 +107,62 @@ TEST_CASE("model exchange: BouncingBall's first impact at sqrt(2 h0 / g), the ve
     CAPTURE(version);
     const fs::path path = reference_fmu(version, "BouncingBall");
     if (path.empty()) { MESSAGE("skipped: ../shared/fmus is absent"); return; }
-    const cf::Fmu fmu = cf::Fmu::open(path, options());
+    const cf::Fmu fmu = cf::Fmu::Open(path, options());
     const cf::ModelDescription& md = fmu.description();
-    const double g = std::fabs(*cf::numeric_start(*md.find("g"))), e = *cf::numeric_start(*md.find("e"));
+    const double g = std::fabs(*cf::NumericStart(*md.Find("g"))), e = *cf::NumericStart(*md.Find("e"));
     cf::ModelExchange me(fmu, "ball");
     const std::vector<double> x = start(me);
     const double h0 = x[0];
     const Crossing c = first_crossing(me, x, 1e-3, 3.0);
     CHECK(c.t == doctest::Approx(std::sqrt(2 * h0 / g)).epsilon(1e-10));
-    REQUIRE(me.set_time(c.t) == CICADA_OK);
-    REQUIRE(me.set_continuous_states(c.x.data()) == CICADA_OK);
-    REQUIRE(me.enter_event_mode() == CICADA_OK);
+    REQUIRE(me.SetTime(c.t) == CICADA_OK);
+    REQUIRE(me.SetContinuousStates(c.x.data()) == CICADA_OK);
+    REQUIRE(me.EnterEventMode() == CICADA_OK);
     cf::EventUpdate update;
-    REQUIRE(me.update_discrete_states(update) == CICADA_OK);
+    REQUIRE(me.UpdateDiscreteStates(update) == CICADA_OK);
     CHECK(update.states_changed);
     std::vector<double> after(2);
-    REQUIRE(me.get_continuous_states(after.data()) == CICADA_OK);
+    REQUIRE(me.GetContinuousStates(after.data()) == CICADA_OK);
     CHECK(after[1] == doctest::Approx(-e * c.x[1]).epsilon(1e-12));
-    CHECK(me.enter_continuous_time_mode() == CICADA_OK);
+    CHECK(me.EnterContinuousTimeMode() == CICADA_OK);
   }
 }
 
 TEST_CASE("model exchange: the test FMU's reset event at ln(x0 / x_low) / k restarts x at x0") {
-  const cf::Fmu fmu = cf::Fmu::open(test_fmu("first_order"), options());
+  const cf::Fmu fmu = cf::Fmu::Open(test_fmu("first_order"), options());
   const cf::ModelDescription& md = fmu.description();
   cf::ModelExchange me(fmu, "reset");
-  REQUIRE(me.set_value(*md.find("k"), 1.5) == CICADA_OK);
-  REQUIRE(me.set_value(*md.find("x_low"), 0.5) == CICADA_OK);
+  REQUIRE(me.SetValue(*md.Find("k"), 1.5) == CICADA_OK);
+  REQUIRE(me.SetValue(*md.Find("x_low"), 0.5) == CICADA_OK);
   const std::vector<double> x = start(me);
   const Crossing c = first_crossing(me, x, 1e-2, 5.0);
   CHECK(c.t == doctest::Approx(std::log(2.0) / 1.5).epsilon(1e-9));
-  REQUIRE(me.set_time(c.t) == CICADA_OK);
-  REQUIRE(me.set_continuous_states(c.x.data()) == CICADA_OK);
-  REQUIRE(me.enter_event_mode() == CICADA_OK);
+  REQUIRE(me.SetTime(c.t) == CICADA_OK);
+  REQUIRE(me.SetContinuousStates(c.x.data()) == CICADA_OK);
+  REQUIRE(me.EnterEventMode() == CICADA_OK);
   cf::EventUpdate update;
-  REQUIRE(me.update_discrete_states(update) == CICADA_OK);
+  REQUIRE(me.UpdateDiscreteStates(update) == CICADA_OK);
   CHECK(update.states_changed);
   double after = 0, resets = 0;
-  REQUIRE(me.get_continuous_states(&after) == CICADA_OK);
-  REQUIRE(me.get_value(*md.find("resets"), resets) == CICADA_OK);
+  REQUIRE(me.GetContinuousStates(&after) == CICADA_OK);
+  REQUIRE(me.GetValue(*md.Find("resets"), resets) == CICADA_OK);
   CHECK(after == 1.0);
   CHECK(resets == 1.0);
   double nominal = 0;
-  CHECK(me.get_nominal_states(&nominal) == CICADA_OK);
+  CHECK(me.GetNominalStates(&nominal) == CICADA_OK);
   CHECK(nominal == 1.0);
 }
 
 TEST_CASE("a model-exchange call the FMU fails names the function and the time") {
-  const cf::Fmu fmu = cf::Fmu::open(test_fmu("first_order"), options());
+  const cf::Fmu fmu = cf::Fmu::Open(test_fmu("first_order"), options());
   cf::ModelExchange me(fmu, "failing");
-  REQUIRE(me.set_value(*fmu.description().find("fail_at"), 1.0) == CICADA_OK);
+  REQUIRE(me.SetValue(*fmu.description().Find("fail_at"), 1.0) == CICADA_OK);
   start(me);
-  CHECK(me.set_time(0.5) == CICADA_OK);
-  CHECK(me.set_time(1.25) == CICADA_ERROR);
+  CHECK(me.SetTime(0.5) == CICADA_OK);
+  CHECK(me.SetTime(1.25) == CICADA_ERROR);
   CHECK(me.last_error().find("first_order.fmu: fmi2SetTime at t = 1.25 returned Error: Error [logStatusError]: the test asked me to fail here (t = 1.25)") != std::string::npos);
   // The next failure quotes only what the FMU said since its own call began.
-  CHECK(me.set_time(1.5) == CICADA_ERROR);
+  CHECK(me.SetTime(1.5) == CICADA_ERROR);
   const std::string& e = me.last_error();
   CHECK(e.find("asked me to fail") == e.rfind("asked me to fail"));
   CHECK(e.find("(t = 1.5)") != std::string::npos);

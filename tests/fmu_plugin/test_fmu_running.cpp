@@ -15,7 +15,7 @@ bool close(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0,
 std::size_t reproduce_reference(int version, const std::string& model) {
   const std::string file = reference(version, model);
   if (file.empty()) return 0;
-  const fmi_test::cf::Fmu fmu = fmi_test::cf::Fmu::open(file, fmi_test::options());
+  const fmi_test::cf::Fmu fmu = fmi_test::cf::Fmu::Open(file, fmi_test::options());
   const fmi_test::Table ref =
       fmi_test::read_csv(fmi_test::read_text(fmu.folder() / "extra/org.fmi-standard.fmi-ls-ref" / (model + "_out.csv")));
   const std::vector<double>& time = ref.column("time");

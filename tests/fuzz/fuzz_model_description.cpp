@@ -12,12 +12,12 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view xml(reinterpret_cast<const char*>(data), size);
   try {
-    const cicada::fmi::ModelDescription md = cicada::fmi::parse_model_description(xml, "fuzz.fmu");
+    const cicada::fmi::ModelDescription md = cicada::fmi::ParseModelDescription(xml, "fuzz.fmu");
     for (const cicada::fmi::Variable& v : md.variables) {
-      if (md.find(v.name) == nullptr) __builtin_trap();  // every parsed variable is found by name
-      (void)cicada::fmi::numeric_start(v);
-      (void)cicada::fmi::type_name(v.type);
-      (void)cicada::fmi::causality_name(v.causality);
+      if (md.Find(v.name) == nullptr) __builtin_trap();  // every parsed variable is found by name
+      (void)cicada::fmi::NumericStart(v);
+      (void)cicada::fmi::TypeName(v.type);
+      (void)cicada::fmi::CausalityName(v.causality);
     }
     for (const cicada::fmi::OutputStructure& o : md.outputs) {
       if (o.variable >= md.variables.size()) __builtin_trap();  // indices are checked by the reader

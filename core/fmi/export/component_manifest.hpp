@@ -29,7 +29,7 @@ struct ComponentManifest {
 
   nlohmann::json ToJson() const;
   static ComponentManifest FromJson(const nlohmann::json& j);  // throws nlohmann::json::exception
-  unsigned parameter_vr(std::size_t i) const { return static_cast<unsigned>(nu + ny) + static_cast<unsigned>(i); }
+  unsigned ParameterVr(std::size_t i) const { return static_cast<unsigned>(nu + ny) + static_cast<unsigned>(i); }
 };
 
 inline constexpr const char* kManifestName = "cicada_component.json";

@@ -49,32 +49,32 @@ ExportedComponent* ExportedComponent::Create(fmi2String instance_name, fmi2Strin
   auto* c = new ExportedComponent(callbacks, instance_name ? instance_name : "", logging_on);
   const std::string resources = ResourcePath(resource_location ? resource_location : "");
   if (resources.empty()) {
-    c->log(fmi2Error, "logStatusError", "fmuResourceLocation '" + std::string(resource_location ? resource_location : "") +
+    c->Log(fmi2Error, "logStatusError", "fmuResourceLocation '" + std::string(resource_location ? resource_location : "") +
                                             "' is not a file URI (file:///...)");
-  } else if (c->load(resources)) {
+  } else if (c->Load(resources)) {
     if (guid && c->manifest_.guid == guid) return c;
-    c->log(fmi2Error, "logStatusError", "wrong GUID '" + std::string(guid ? guid : "") + "' (this FMU's is " +
+    c->Log(fmi2Error, "logStatusError", "wrong GUID '" + std::string(guid ? guid : "") + "' (this FMU's is " +
                                             c->manifest_.guid + ")");
   }
   delete c;
   return nullptr;
 }
 
-bool ExportedComponent::load(const std::string& resources) {
+bool ExportedComponent::Load(const std::string& resources) {
   const std::string manifest_path = resources + "/" + kManifestName;
   try {
     std::ifstream in(manifest_path);
-    if (!in) return log(fmi2Error, "logStatusError", "cannot read " + manifest_path), false;
+    if (!in) return Log(fmi2Error, "logStatusError", "cannot read " + manifest_path), false;
     manifest_ = ComponentManifest::FromJson(nlohmann::json::parse(in));
   } catch (const nlohmann::json::exception& e) {
-    return log(fmi2Error, "logStatusError", manifest_path + " is malformed: " + e.what()), false;
+    return Log(fmi2Error, "logStatusError", manifest_path + " is malformed: " + e.what()), false;
   }
   const std::string lib_path = resources + "/" + manifest_.library;
   library_ = dlopen(lib_path.c_str(), RTLD_NOW | RTLD_LOCAL);
-  if (!library_) return log(fmi2Error, "logStatusError", "cannot load " + lib_path + ": " + dlerror()), false;
+  if (!library_) return Log(fmi2Error, "logStatusError", "cannot load " + lib_path + ": " + dlerror()), false;
   std::string why;
   api_ = FindBlock(library_, host_, manifest_.component, &why);
-  if (!api_) return log(fmi2Error, "logStatusError", lib_path + ": " + why), false;
+  if (!api_) return Log(fmi2Error, "logStatusError", lib_path + ": " + why), false;
   u_.assign(static_cast<size_t>(manifest_.nu), 0.0);
   y_.assign(static_cast<size_t>(manifest_.ny), 0.0);
   for (const ExportedParameter& p : manifest_.parameters) values_.push_back(p.start);
@@ -82,42 +82,42 @@ bool ExportedComponent::load(const std::string& resources) {
 }
 
 ExportedComponent::~ExportedComponent() {
-  drop_block();
+  DropBlock();
   if (library_) dlclose(library_);
 }
 
 void ExportedComponent::HostLog(void* ctx, int32_t level, const char* message) {
   auto* c = static_cast<ExportedComponent*>(ctx);
   const fmi2Status s = level >= CICADA_LOG_ERROR ? fmi2Error : level == CICADA_LOG_WARNING ? fmi2Warning : fmi2OK;
-  if (s != fmi2OK || c->logging_on_) c->log(s, "logCicada", message ? message : "");
+  if (s != fmi2OK || c->logging_on_) c->Log(s, "logCicada", message ? message : "");
 }
 
 // Errors and warnings are always logged (an importer needs them to say what failed); the rest
 // only with logging on.
-void ExportedComponent::log(fmi2Status status, const char* category, const std::string& message) {
+void ExportedComponent::Log(fmi2Status status, const char* category, const std::string& message) {
   if (status == fmi2OK && !logging_on_) return;
   callbacks_->logger(callbacks_->componentEnvironment, name_.c_str(), status, category, "%s", message.c_str());
 }
 
-fmi2Status ExportedComponent::refuse(const std::string& why, fmi2Status status) {
-  log(status, "logStatusError", why);
+fmi2Status ExportedComponent::Refuse(const std::string& why, fmi2Status status) {
+  Log(status, "logStatusError", why);
   return status;
 }
 
-fmi2Status ExportedComponent::fail(cicada_status s, const char* call) {
+fmi2Status ExportedComponent::Fail(cicada_status s, const char* call) {
   if (s == CICADA_OK) return fmi2OK;
   const std::string text = std::string(call) + " at t = " + Number(time_) + ": " + (block_ ? api_->last_error(block_) : "");
-  if (s == CICADA_WARNING) return log(fmi2Warning, "logStatusWarning", text), fmi2Warning;
-  if (s == CICADA_DISCARD) return log(fmi2Discard, "logStatusDiscard", text), fmi2Discard;
+  if (s == CICADA_WARNING) return Log(fmi2Warning, "logStatusWarning", text), fmi2Warning;
+  if (s == CICADA_DISCARD) return Log(fmi2Discard, "logStatusDiscard", text), fmi2Discard;
   state_ = State::failed;
-  log(s == CICADA_FATAL ? fmi2Fatal : fmi2Error, "logStatusError", text);
+  Log(s == CICADA_FATAL ? fmi2Fatal : fmi2Error, "logStatusError", text);
   return s == CICADA_FATAL ? fmi2Fatal : fmi2Error;
 }
 
-bool ExportedComponent::in(std::initializer_list<State> states, const char* call) {
+bool ExportedComponent::In(std::initializer_list<State> states, const char* call) {
   for (State s : states)
     if (state_ == s) return true;
-  log(fmi2Error, "logStatusError", std::string(call) + " is not allowed in this state (FMI 2.0 co-simulation call order)");
+  Log(fmi2Error, "logStatusError", std::string(call) + " is not allowed in this state (FMI 2.0 co-simulation call order)");
   return false;
 }
 

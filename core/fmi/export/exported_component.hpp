@@ -26,32 +26,32 @@ class ExportedComponent {
   ExportedComponent(const ExportedComponent&) = delete;
   ExportedComponent& operator=(const ExportedComponent&) = delete;
 
-  void set_logging(bool on) { logging_on_ = on; }
-  fmi2Status setup_experiment(double start_time);
-  fmi2Status enter_initialization();
-  fmi2Status exit_initialization();
-  fmi2Status terminate();
-  fmi2Status reset();
-  fmi2Status get(const fmi2ValueReference vr[], size_t n, double out[], const char* type);
-  fmi2Status set(const fmi2ValueReference vr[], size_t n, const double in[], const char* type);
-  fmi2Status do_step(double t, double h);
+  void SetLogging(bool on) { logging_on_ = on; }
+  fmi2Status SetupExperiment(double start_time);
+  fmi2Status EnterInitialization();
+  fmi2Status ExitInitialization();
+  fmi2Status Terminate();
+  fmi2Status Reset();
+  fmi2Status Get(const fmi2ValueReference vr[], size_t n, double out[], const char* type);
+  fmi2Status Set(const fmi2ValueReference vr[], size_t n, const double in[], const char* type);
+  fmi2Status DoStep(double t, double h);
   double time() const { return time_; }
   bool terminated() const { return state_ == State::terminated; }
   // Logs an error and returns fmi2Error (or the given status): for calls the FMU does not support.
-  fmi2Status refuse(const std::string& why, fmi2Status status = fmi2Error);
+  fmi2Status Refuse(const std::string& why, fmi2Status status = fmi2Error);
 
  private:
   enum class State { instantiated, initialization, stepping, terminated, failed };
   ExportedComponent(const fmi2CallbackFunctions* callbacks, std::string name, bool logging_on);
-  bool load(const std::string& resources);  // the manifest and the plugin library
+  bool Load(const std::string& resources);  // the manifest and the plugin library
   static void HostLog(void* ctx, int32_t level, const char* message);
-  void log(fmi2Status status, const char* category, const std::string& message);
-  fmi2Status fail(cicada_status s, const char* call);  // the block's status as the FMU's, logged
-  fmi2Status start_block();                             // create, configure, init at time_
-  void drop_block();
-  fmi2Status refresh_outputs();
-  std::string configured_params() const;
-  bool in(std::initializer_list<State> states, const char* call);
+  void Log(fmi2Status status, const char* category, const std::string& message);
+  fmi2Status Fail(cicada_status s, const char* call);  // the block's status as the FMU's, logged
+  fmi2Status StartBlock();                             // create, configure, init at time_
+  void DropBlock();
+  fmi2Status RefreshOutputs();
+  std::string ConfiguredParams() const;
+  bool In(std::initializer_list<State> states, const char* call);
 
   const fmi2CallbackFunctions* callbacks_;
   std::string name_;

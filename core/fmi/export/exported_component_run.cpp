@@ -11,7 +11,7 @@ namespace cicada::fmi_export {
 
 
 // Every declared parameter as the export wrote it, with the FMI parameters' current values.
-std::string ExportedComponent::configured_params() const {
+std::string ExportedComponent::ConfiguredParams() const {
   nlohmann::json params = manifest_.params;
   for (size_t i = 0; i < manifest_.parameters.size(); ++i) {
     const ExportedParameter& p = manifest_.parameters[i];
@@ -25,69 +25,69 @@ std::string ExportedComponent::configured_params() const {
   return params.dump();
 }
 
-fmi2Status ExportedComponent::start_block() {
+fmi2Status ExportedComponent::StartBlock() {
   if (block_) return fmi2OK;
   cicada_block b = nullptr;
   if (api_->create(&host_, this, &b) != CICADA_OK || !b) {
     state_ = State::failed;
-    return refuse("create of " + manifest_.component + " failed");
+    return Refuse("create of " + manifest_.component + " failed");
   }
   block_ = b;
-  const std::string params = configured_params();
+  const std::string params = ConfiguredParams();
   cicada_status s = api_->configure(block_, params.c_str());
-  if (s < 0) return fail(s == CICADA_DISCARD ? CICADA_ERROR : s, "configure");
+  if (s < 0) return Fail(s == CICADA_DISCARD ? CICADA_ERROR : s, "configure");
   s = api_->init(block_, start_time_, nullptr, 0);
   y_current_ = false;
-  const fmi2Status status = fail(s, "init");
-  if (s == CICADA_DISCARD) drop_block();  // infeasible parameters: the importer may set others
+  const fmi2Status status = Fail(s, "init");
+  if (s == CICADA_DISCARD) DropBlock();  // infeasible parameters: the importer may set others
   return status;
 }
 
-void ExportedComponent::drop_block() {
+void ExportedComponent::DropBlock() {
   if (block_) api_->destroy(block_);
   block_ = nullptr;
   y_current_ = false;
 }
 
-fmi2Status ExportedComponent::refresh_outputs() {
+fmi2Status ExportedComponent::RefreshOutputs() {
   if (y_current_) return fmi2OK;
   if (!block_) {
-    const fmi2Status s = start_block();
+    const fmi2Status s = StartBlock();
     if (s != fmi2OK && s != fmi2Warning) return s;
   }
   const cicada_status s = api_->output(block_, time_, nullptr, 0, u_.data(), manifest_.nu, y_.data(), manifest_.ny);
   if (s >= 0) y_current_ = true;
-  return fail(s, "output");
+  return Fail(s, "output");
 }
 
-fmi2Status ExportedComponent::setup_experiment(double start_time) {
-  if (!in({State::instantiated}, "fmi2SetupExperiment")) return fmi2Error;
+fmi2Status ExportedComponent::SetupExperiment(double start_time) {
+  if (!In({State::instantiated}, "fmi2SetupExperiment")) return fmi2Error;
   start_time_ = time_ = start_time;
   return fmi2OK;
 }
 
-fmi2Status ExportedComponent::enter_initialization() {
-  if (!in({State::instantiated}, "fmi2EnterInitializationMode")) return fmi2Error;
+fmi2Status ExportedComponent::EnterInitialization() {
+  if (!In({State::instantiated}, "fmi2EnterInitializationMode")) return fmi2Error;
   state_ = State::initialization;
   return fmi2OK;
 }
 
-fmi2Status ExportedComponent::exit_initialization() {
-  if (!in({State::initialization}, "fmi2ExitInitializationMode")) return fmi2Error;
-  const fmi2Status s = start_block();
+fmi2Status ExportedComponent::ExitInitialization() {
+  if (!In({State::initialization}, "fmi2ExitInitializationMode")) return fmi2Error;
+  const fmi2Status s = StartBlock();
   if (s == fmi2OK || s == fmi2Warning) state_ = State::stepping;
   return s;
 }
 
-fmi2Status ExportedComponent::terminate() {
-  if (!in({State::stepping, State::initialization}, "fmi2Terminate")) return fmi2Error;
+fmi2Status ExportedComponent::Terminate() {
+  if (!In({State::stepping, State::initialization}, "fmi2Terminate")) return fmi2Error;
   state_ = State::terminated;
   return fmi2OK;
 }
 
 // Back to just instantiated: the block gone, the parameters and inputs at their starts.
-fmi2Status ExportedComponent::reset() {
-  drop_block();
+fmi2Status ExportedComponent::Reset() {
+  DropBlock();
   for (size_t i = 0; i < values_.size(); ++i) values_[i] = manifest_.parameters[i].start;
   std::fill(u_.begin(), u_.end(), 0.0);
   start_time_ = time_ = 0;
@@ -97,18 +97,18 @@ fmi2Status ExportedComponent::reset() {
 
 // One update per sample hit in [t, t + h): h must be a whole number of sample times, since the
 // component only changes at its hits and its outputs are held between them.
-fmi2Status ExportedComponent::do_step(double t, double h) {
-  if (!in({State::stepping}, "fmi2DoStep")) return fmi2Error;
+fmi2Status ExportedComponent::DoStep(double t, double h) {
+  if (!In({State::stepping}, "fmi2DoStep")) return fmi2Error;
   const double ts = manifest_.sample_time;
   const double hits = std::round(h / ts);
   if (!(hits >= 1) || std::fabs(hits * ts - h) > 1e-9 * h)
-    return refuse("fmi2DoStep: the communication step " + Number(h) + " is not a whole number of the component's sample time " + Number(ts));
+    return Refuse("fmi2DoStep: the communication step " + Number(h) + " is not a whole number of the component's sample time " + Number(ts));
   if (std::fabs(t - time_) > 1e-9 * std::max(1.0, std::fabs(t)))
-    return refuse("fmi2DoStep from t = " + Number(t) + ", but the FMU is at t = " + Number(time_) + " (no rollback)");
+    return Refuse("fmi2DoStep from t = " + Number(t) + ", but the FMU is at t = " + Number(time_) + " (no rollback)");
   for (long k = 0; k < static_cast<long>(hits); ++k) {
     time_ = t + static_cast<double>(k) * ts;
     const cicada_status s = api_->update(block_, time_, u_.data(), manifest_.nu);
-    if (s < 0) return fail(s, "update");
+    if (s < 0) return Fail(s, "update");
   }
   time_ = t + h;
   y_current_ = false;

@@ -16,7 +16,7 @@ ExportedComponent* Of(fmi2Component c) { return static_cast<ExportedComponent*>(
 
 fmi2Status Unsupported(fmi2Component c, const char* function) {
   if (!c) return fmi2Error;
-  return Of(c)->refuse(std::string(function) + " is not supported by a cicada-exported FMU");
+  return Of(c)->Refuse(std::string(function) + " is not supported by a cicada-exported FMU");
 }
 
 // Integer and Boolean values through the component's double-valued access.
@@ -24,7 +24,7 @@ template <typename T>
 fmi2Status GetAs(fmi2Component c, const fmi2ValueReference vr[], size_t n, T value[], const char* type) {
   if (!c) return fmi2Error;
   std::vector<double> v(n);
-  const fmi2Status s = Of(c)->get(vr, n, v.data(), type);
+  const fmi2Status s = Of(c)->Get(vr, n, v.data(), type);
   if (s == fmi2OK || s == fmi2Warning)
     for (size_t i = 0; i < n; ++i) value[i] = static_cast<T>(v[i]);
   return s;
@@ -34,7 +34,7 @@ template <typename T>
 fmi2Status SetAs(fmi2Component c, const fmi2ValueReference vr[], size_t n, const T value[], const char* type) {
   if (!c) return fmi2Error;
   std::vector<double> v(value, value + n);
-  return Of(c)->set(vr, n, v.data(), type);
+  return Of(c)->Set(vr, n, v.data(), type);
 }
 
 }  // namespace
@@ -44,7 +44,7 @@ CICADA_FMI2_EXPORT const char* fmi2GetVersion(void) { return fmi2Version; }
 
 CICADA_FMI2_EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t, const fmi2String[]) {
   if (!c) return fmi2Error;
-  Of(c)->set_logging(on != fmi2False);
+  Of(c)->SetLogging(on != fmi2False);
   return fmi2OK;
 }
 
@@ -63,19 +63,19 @@ CICADA_FMI2_EXPORT void fmi2FreeInstance(fmi2Component c) { delete Of(c); }
 
 CICADA_FMI2_EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean, fmi2Real, fmi2Real start, fmi2Boolean,
                                                   fmi2Real) {
-  return c ? Of(c)->setup_experiment(start) : fmi2Error;
+  return c ? Of(c)->SetupExperiment(start) : fmi2Error;
 }
 CICADA_FMI2_EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
-  return c ? Of(c)->enter_initialization() : fmi2Error;
+  return c ? Of(c)->EnterInitialization() : fmi2Error;
 }
 CICADA_FMI2_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
-  return c ? Of(c)->exit_initialization() : fmi2Error;
+  return c ? Of(c)->ExitInitialization() : fmi2Error;
 }
-CICADA_FMI2_EXPORT fmi2Status fmi2Terminate(fmi2Component c) { return c ? Of(c)->terminate() : fmi2Error; }
-CICADA_FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component c) { return c ? Of(c)->reset() : fmi2Error; }
+CICADA_FMI2_EXPORT fmi2Status fmi2Terminate(fmi2Component c) { return c ? Of(c)->Terminate() : fmi2Error; }
+CICADA_FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component c) { return c ? Of(c)->Reset() : fmi2Error; }
 
 CICADA_FMI2_EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real value[]) {
-  return c ? Of(c)->get(vr, n, value, "Real") : fmi2Error;
+  return c ? Of(c)->Get(vr, n, value, "Real") : fmi2Error;
 }
 CICADA_FMI2_EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                              fmi2Integer value[]) {
@@ -90,7 +90,7 @@ CICADA_FMI2_EXPORT fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueRefe
 }
 CICADA_FMI2_EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                           const fmi2Real value[]) {
-  return c ? Of(c)->set(vr, n, value, "Real") : fmi2Error;
+  return c ? Of(c)->Set(vr, n, value, "Real") : fmi2Error;
 }
 CICADA_FMI2_EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                              const fmi2Integer value[]) {
@@ -131,7 +131,7 @@ CICADA_FMI2_EXPORT fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, cons
   return Unsupported(c, "fmi2GetRealOutputDerivatives");
 }
 CICADA_FMI2_EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean) {
-  return c ? Of(c)->do_step(t, h) : fmi2Error;
+  return c ? Of(c)->DoStep(t, h) : fmi2Error;
 }
 CICADA_FMI2_EXPORT fmi2Status fmi2CancelStep(fmi2Component c) { return Unsupported(c, "fmi2CancelStep (steps are synchronous)"); }
 

@@ -28,7 +28,7 @@ struct ZipDiscard {
 };
 using Zip = std::unique_ptr<zip_t, ZipDiscard>;
 
-Zip open_zip(const fs::path& archive, const std::string& who) {
+Zip OpenZip(const fs::path& archive, const std::string& who) {
   int err = 0;
   zip_t* z = zip_open(archive.c_str(), ZIP_RDONLY, &err);
   if (z) return Zip(z);
@@ -39,7 +39,7 @@ Zip open_zip(const fs::path& archive, const std::string& who) {
 }
 
 // Why an entry name would unpack outside its folder; empty if it would not.
-std::string unsafe_name(const std::string& name) {
+std::string UnsafeName(const std::string& name) {
   if (name.empty()) return "an empty name";
   if (name[0] == '/' || name[0] == '\\') return "an absolute path";
   if (name.size() > 1 && name[1] == ':') return "a drive letter";
@@ -63,7 +63,7 @@ bool is_symlink(zip_t* z, zip_uint64_t i) {
 }
 
 // Checks every entry before anything is written.
-void check_entries(zip_t* z, const std::string& who, const UnpackLimits& limits) {
+void CheckEntries(zip_t* z, const std::string& who, const UnpackLimits& limits) {
   const zip_int64_t n = zip_get_num_entries(z, 0);
   if (n < 0 || static_cast<std::uint64_t>(n) > limits.max_entries)
     throw FmuError(who + ": more than " + std::to_string(limits.max_entries) + " entries");
@@ -71,7 +71,7 @@ void check_entries(zip_t* z, const std::string& who, const UnpackLimits& limits)
   for (zip_int64_t i = 0; i < n; ++i) {
     const char* raw = zip_get_name(z, static_cast<zip_uint64_t>(i), 0);
     const std::string name = raw ? raw : "";
-    const std::string why = unsafe_name(name);
+    const std::string why = UnsafeName(name);
     if (!why.empty())
       throw FmuError(who + ": entry '" + name + "' would unpack outside its folder (" + why + ")");
     if (is_symlink(z, static_cast<zip_uint64_t>(i)))
@@ -96,7 +96,7 @@ struct ZipFileClose {
 };
 
 // Streams one entry to `target`, adding its bytes to `total` and stopping past the limit.
-void extract_entry(zip_t* z, zip_uint64_t i, const std::string& name, const fs::path& target,
+void ExtractEntry(zip_t* z, zip_uint64_t i, const std::string& name, const fs::path& target,
                    const std::string& who, const UnpackLimits& limits, std::uint64_t& total) {
   std::unique_ptr<zip_file_t, ZipFileClose> in(zip_fopen_index(z, i, 0));
   if (!in) throw FmuError(who + ": entry '" + name + "' cannot be read (damaged or encrypted)");
@@ -118,7 +118,7 @@ void extract_entry(zip_t* z, zip_uint64_t i, const std::string& name, const fs::
     throw FmuError(who + ": cannot write " + target.string() + " in the FMU cache");
 }
 
-void extract_all(zip_t* z, const fs::path& into, const std::string& who, const UnpackLimits& limits) {
+void ExtractAll(zip_t* z, const fs::path& into, const std::string& who, const UnpackLimits& limits) {
   const zip_int64_t n = zip_get_num_entries(z, 0);
   std::uint64_t total = 0;
   for (zip_int64_t i = 0; i < n; ++i) {
@@ -129,20 +129,20 @@ void extract_all(zip_t* z, const fs::path& into, const std::string& who, const U
       fs::create_directories(target, ec);
     } else {
       fs::create_directories(target.parent_path(), ec);
-      if (!ec) extract_entry(z, static_cast<zip_uint64_t>(i), name, target, who, limits, total);
+      if (!ec) ExtractEntry(z, static_cast<zip_uint64_t>(i), name, target, who, limits, total);
     }
     if (ec) throw FmuError(who + ": cannot create " + target.parent_path().string() + " in the FMU cache");
   }
 }
 
-fs::path make_temporary_folder(const fs::path& root, const std::string& hash, const std::string& who) {
+fs::path MakeTemporaryFolder(const fs::path& root, const std::string& hash, const std::string& who) {
   std::string pattern = (root / (".tmp-" + hash.substr(0, 16) + "-XXXXXX")).string();
   if (!mkdtemp(pattern.data())) throw FmuError(who + ": cannot create a folder in the FMU cache " + root.string());
   return pattern;
 }
 
 // The cache key: the archive's SHA-256 (core/digest), a failure as the FMU library's own error.
-std::string content_key(const fs::path& archive) {
+std::string ContentKey(const fs::path& archive) {
   try {
     return digest::sha256_of_file(archive);
   } catch (const digest::DigestError& e) {
@@ -152,7 +152,7 @@ std::string content_key(const fs::path& archive) {
 
 }  // namespace
 
-fs::path default_cache_root() {
+fs::path DefaultCacheRoot() {
   if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return fs::path(xdg) / "cicada" / "fmu";
   if (const char* home = std::getenv("HOME"); home && *home) return fs::path(home) / ".cache" / "cicada" / "fmu";
   std::error_code ec;
@@ -162,15 +162,15 @@ fs::path default_cache_root() {
 namespace {
 
 // The entry, unpacked if it is not complete yet (first rename wins), not yet leased.
-void ensure_unpacked(zip_t* z, const fs::path& cache_root, const UnpackedArchive& out, const std::string& who,
+void EnsureUnpacked(zip_t* z, const fs::path& cache_root, const UnpackedArchive& out, const std::string& who,
                      const UnpackLimits& limits) {
   std::error_code ec;
   if (fs::exists(out.folder / "modelDescription.xml", ec)) return;  // complete: renamed in whole
   fs::create_directories(cache_root, ec);
   if (ec) throw FmuError(who + ": cannot create the FMU cache " + cache_root.string());
-  const fs::path tmp = make_temporary_folder(cache_root, out.sha256, who);
+  const fs::path tmp = MakeTemporaryFolder(cache_root, out.sha256, who);
   try {
-    extract_all(z, tmp, who, limits);
+    ExtractAll(z, tmp, who, limits);
   } catch (...) {
     fs::remove_all(tmp, ec);
     throw;
@@ -184,32 +184,32 @@ void ensure_unpacked(zip_t* z, const fs::path& cache_root, const UnpackedArchive
 }
 
 // Once per cache root in a process: what is stale there goes (an FMU in use stays).
-void evict_once(const fs::path& cache_root) {
+void EvictOnce(const fs::path& cache_root) {
   static std::mutex mutex;
   static std::set<fs::path> done;
   std::lock_guard<std::mutex> lock(mutex);
-  if (done.insert(cache_root).second) evict_stale(cache_root);
+  if (done.insert(cache_root).second) EvictStale(cache_root);
 }
 
 }  // namespace
 
-UnpackedArchive unpack_archive(const fs::path& archive, const fs::path& cache_root,
+UnpackedArchive UnpackArchive(const fs::path& archive, const fs::path& cache_root,
                                const UnpackLimits& limits) {
   const std::string who = archive.string();
-  Zip z = open_zip(archive, who);
-  check_entries(z.get(), who, limits);
-  UnpackedArchive out{cache_root / content_key(archive), "", nullptr};
+  Zip z = OpenZip(archive, who);
+  CheckEntries(z.get(), who, limits);
+  UnpackedArchive out{cache_root / ContentKey(archive), "", nullptr};
   out.sha256 = out.folder.filename().string();
   // Another process may evict the entry between its unpacking and our lease: then unpack again.
   // A lease that cannot be taken on an entry that is there (a read-only cache) is done without.
   for (int attempt = 0; attempt < 3 && !out.lease; ++attempt) {
-    ensure_unpacked(z.get(), cache_root, out, who, limits);
-    auto lease = std::make_shared<CacheLease>(lease_entry(out.folder));
+    EnsureUnpacked(z.get(), cache_root, out, who, limits);
+    auto lease = std::make_shared<CacheLease>(LeaseEntry(out.folder));
     std::error_code ec;
     if (lease->held() || fs::exists(out.folder / "modelDescription.xml", ec)) out.lease = std::move(lease);
   }
   if (!out.lease) throw FmuError(who + ": the FMU cache entry " + out.folder.string() + " keeps disappearing");
-  evict_once(cache_root);
+  EvictOnce(cache_root);
   return out;
 }
 

@@ -19,25 +19,25 @@ namespace {
 constexpr const char* kInUse = ".in-use";
 
 // An entry's folder name: 64 lower-case hex digits (a SHA-256). Anything else is not ours.
-bool is_entry_name(const std::string& name) {
+bool IsEntryName(const std::string& name) {
   if (name.size() != 64) return false;
   for (char c : name)
     if (!std::isxdigit(static_cast<unsigned char>(c)) || std::isupper(static_cast<unsigned char>(c))) return false;
   return true;
 }
 
-bool is_temporary_name(const std::string& name) {
+bool IsTemporaryName(const std::string& name) {
   return name.rfind(".tmp-", 0) == 0 || name.rfind(".evict-", 0) == 0;
 }
 
-bool older_than(const fs::path& p, std::chrono::seconds age) {
+bool OlderThan(const fs::path& p, std::chrono::seconds age) {
   std::error_code ec;
   const fs::file_time_type t = fs::last_write_time(p, ec);
   return !ec && fs::file_time_type::clock::now() - t > age;
 }
 
 // Locks an old entry exclusively if no process holds it, and moves it aside; true if moved.
-bool take_entry(const fs::path& entry, const fs::path& aside) {
+bool TakeEntry(const fs::path& entry, const fs::path& aside) {
   const int fd = ::open((entry / kInUse).c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) return false;
   bool moved = false;
@@ -65,7 +65,7 @@ CacheLease::~CacheLease() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-CacheLease lease_entry(const fs::path& entry) {
+CacheLease LeaseEntry(const fs::path& entry) {
   const int fd = ::open((entry / kInUse).c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) return CacheLease();
   CacheLease lease(fd);
@@ -77,21 +77,21 @@ CacheLease lease_entry(const fs::path& entry) {
   return lease;
 }
 
-std::vector<fs::path> evict_stale(const fs::path& root, const CachePolicy& policy) {
+std::vector<fs::path> EvictStale(const fs::path& root, const CachePolicy& policy) {
   std::vector<fs::path> removed;
   std::error_code ec;
   for (fs::directory_iterator it(root, ec), end; !ec && it != end; it.increment(ec)) {
     const fs::path p = it->path();
     const std::string name = p.filename().string();
     if (!it->is_directory(ec) || it->is_symlink(ec)) continue;
-    if (is_temporary_name(name) && older_than(p, policy.stale_temporary)) {
+    if (IsTemporaryName(name) && OlderThan(p, policy.stale_temporary)) {
       std::error_code rm;
       if (fs::remove_all(p, rm) != static_cast<std::uintmax_t>(-1) && !rm) removed.push_back(p);
       continue;
     }
-    if (!is_entry_name(name) || !older_than(p, policy.unused_entry)) continue;
+    if (!IsEntryName(name) || !OlderThan(p, policy.unused_entry)) continue;
     const fs::path aside = root / (".evict-" + name.substr(0, 16) + "-" + std::to_string(::getpid()));
-    if (!take_entry(p, aside)) continue;
+    if (!TakeEntry(p, aside)) continue;
     std::error_code rm;
     fs::remove_all(aside, rm);  // a failure leaves an .evict- folder, removed on a later pass
     removed.push_back(p);

@@ -11,21 +11,21 @@
 namespace cicada::fmi {
 namespace {
 
-extern "C" void fmi2_log_message(fmi2ComponentEnvironment env, fmi2String, fmi2Status status,
+extern "C" void Fmi2LogMessage(fmi2ComponentEnvironment env, fmi2String, fmi2Status status,
                                  fmi2String category, fmi2String message, ...) {
   char text[2048];
   va_list args;
   va_start(args, message);
   std::vsnprintf(text, sizeof text, message ? message : "", args);
   va_end(args);
-  static_cast<InstanceLog*>(env)->add(static_cast<int>(status), category, text);
+  static_cast<InstanceLog*>(env)->Add(static_cast<int>(status), category, text);
 }
 
-extern "C" void* fmi2_allocate(size_t n, size_t size) { return std::calloc(n, size); }
-extern "C" void fmi2_free(void* p) { std::free(p); }
+extern "C" void* Fmi2Allocate(size_t n, size_t size) { return std::calloc(n, size); }
+extern "C" void Fmi2Free(void* p) { std::free(p); }
 
 #define CICADA_FMI2_FIELD(name) name##TYPE* name = nullptr;
-#define CICADA_FMI2_RESOLVE(name) f.name = reinterpret_cast<name##TYPE*>(lib.function(#name));
+#define CICADA_FMI2_RESOLVE(name) f.name = reinterpret_cast<name##TYPE*>(lib.Function(#name));
 
 struct Fmi2Table {
   CICADA_FMI2_FIELD(fmi2Instantiate) CICADA_FMI2_FIELD(fmi2FreeInstance)
@@ -43,7 +43,7 @@ struct Fmi2Table {
 };
 
 // The common functions, and those of the interface in use; a missing one is named.
-Fmi2Table resolve(const FmuLibrary& lib, Interface i) {
+Fmi2Table Resolve(const FmuLibrary& lib, Interface i) {
   Fmi2Table f;
   CICADA_FMI2_RESOLVE(fmi2Instantiate) CICADA_FMI2_RESOLVE(fmi2FreeInstance)
   CICADA_FMI2_RESOLVE(fmi2SetupExperiment) CICADA_FMI2_RESOLVE(fmi2EnterInitializationMode)
@@ -69,27 +69,27 @@ Fmi2Table resolve(const FmuLibrary& lib, Interface i) {
 class Fmi2Backend final : public Backend {
  public:
   Fmi2Backend(const Fmu& fmu, Interface i, const std::string& name, InstanceLog* log)
-      : lib_(fmu.library(i)), f_(resolve(*lib_, i)) {
-    callbacks_ = {fmi2_log_message, fmi2_allocate, fmi2_free, nullptr, log};
-    const std::string uri = file_uri(resources_path(fmu));
+      : lib_(fmu.Library(i)), f_(Resolve(*lib_, i)) {
+    callbacks_ = {Fmi2LogMessage, Fmi2Allocate, Fmi2Free, nullptr, log};
+    const std::string uri = FileUri(ResourcesPath(fmu));
     c_ = f_.fmi2Instantiate(name.c_str(), i == Interface::co_simulation ? fmi2CoSimulation : fmi2ModelExchange,
                             fmu.description().token.c_str(), uri.c_str(), &callbacks_, fmi2False, fmi2True);
     if (!c_) {
-      const std::string said = log->since_mark();
+      const std::string said = log->SinceMark();
       throw FmuError(fmu.name() + ": fmi2Instantiate returned no instance (" +
                      (said.empty() ? "the FMU logged nothing; a GUID mismatch?" : "the FMU said: " + said) + ")");
     }
   }
   ~Fmi2Backend() override { f_.fmi2FreeInstance(c_); }
 
-  Call set_value(const Variable& v, double x) override {
+  Call SetValue(const Variable& v, double x) override {
     const fmi2ValueReference vr = v.value_reference;
     if (v.type == VariableType::float64) { const fmi2Real r = x; return CICADA_FMI2_CALL(fmi2SetReal, &vr, 1, &r); }
     if (v.type == VariableType::boolean) { const fmi2Boolean b = x != 0.0; return CICADA_FMI2_CALL(fmi2SetBoolean, &vr, 1, &b); }
-    const fmi2Integer k = from_double<fmi2Integer>(x);
+    const fmi2Integer k = FromDouble<fmi2Integer>(x);
     return CICADA_FMI2_CALL(fmi2SetInteger, &vr, 1, &k);
   }
-  Call get_value(const Variable& v, double& x) override {
+  Call GetValue(const Variable& v, double& x) override {
     const fmi2ValueReference vr = v.value_reference;
     if (v.type == VariableType::float64) return CICADA_FMI2_CALL(fmi2GetReal, &vr, 1, &x);
     if (v.type == VariableType::boolean) {
@@ -103,46 +103,46 @@ class Fmi2Backend final : public Backend {
     x = k;
     return c;
   }
-  Call set_string(const Variable& v, const char* s) override {
+  Call SetString(const Variable& v, const char* s) override {
     const fmi2ValueReference vr = v.value_reference;
     return CICADA_FMI2_CALL(fmi2SetString, &vr, 1, &s);
   }
-  Call get_string(const Variable& v, std::string& s) override {
+  Call GetString(const Variable& v, std::string& s) override {
     const fmi2ValueReference vr = v.value_reference;
     fmi2String out = nullptr;
     const Call c = CICADA_FMI2_CALL(fmi2GetString, &vr, 1, &out);
     s = out ? out : "";
     return c;
   }
-  Call set_float64(const std::uint32_t* vrs, std::size_t n, const double* x) override {
+  Call SetFloat64(const std::uint32_t* vrs, std::size_t n, const double* x) override {
     return CICADA_FMI2_CALL(fmi2SetReal, vrs, n, x);
   }
-  Call get_float64(const std::uint32_t* vrs, std::size_t n, double* x) override {
+  Call GetFloat64(const std::uint32_t* vrs, std::size_t n, double* x) override {
     return CICADA_FMI2_CALL(fmi2GetReal, vrs, n, x);
   }
-  Call enter_initialization_mode(const Experiment& e) override {
+  Call EnterInitializationMode(const Experiment& e) override {
     const Call setup = CICADA_FMI2_CALL(fmi2SetupExperiment, e.tolerance.has_value(), e.tolerance.value_or(0.0),
                                         e.start_time, e.stop_time.has_value(), e.stop_time.value_or(0.0));
     if (setup.status > fmi2Warning) return setup;
     return CICADA_FMI2_CALL0(fmi2EnterInitializationMode);
   }
-  Call exit_initialization_mode() override { return CICADA_FMI2_CALL0(fmi2ExitInitializationMode); }
-  Call terminate() override { return CICADA_FMI2_CALL0(fmi2Terminate); }
-  Call reset() override { return CICADA_FMI2_CALL0(fmi2Reset); }
-  Call do_step(double t, double h, bool& terminate_requested) override {
+  Call ExitInitializationMode() override { return CICADA_FMI2_CALL0(fmi2ExitInitializationMode); }
+  Call Terminate() override { return CICADA_FMI2_CALL0(fmi2Terminate); }
+  Call Reset() override { return CICADA_FMI2_CALL0(fmi2Reset); }
+  Call DoStep(double t, double h, bool& terminate_requested) override {
     terminate_requested = false;
     return CICADA_FMI2_CALL(fmi2DoStep, t, h, fmi2True);
   }
-  Call set_time(double t) override { return CICADA_FMI2_CALL(fmi2SetTime, t); }
-  Call set_continuous_states(const double* x, std::size_t n) override { return CICADA_FMI2_CALL(fmi2SetContinuousStates, x, n); }
-  Call get_continuous_states(double* x, std::size_t n) override { return CICADA_FMI2_CALL(fmi2GetContinuousStates, x, n); }
-  Call get_derivatives(double* dx, std::size_t n) override { return CICADA_FMI2_CALL(fmi2GetDerivatives, dx, n); }
-  Call get_event_indicators(double* z, std::size_t n) override { return CICADA_FMI2_CALL(fmi2GetEventIndicators, z, n); }
-  Call get_nominal_states(double* x, std::size_t n) override {
+  Call SetTime(double t) override { return CICADA_FMI2_CALL(fmi2SetTime, t); }
+  Call SetContinuousStates(const double* x, std::size_t n) override { return CICADA_FMI2_CALL(fmi2SetContinuousStates, x, n); }
+  Call GetContinuousStates(double* x, std::size_t n) override { return CICADA_FMI2_CALL(fmi2GetContinuousStates, x, n); }
+  Call GetDerivatives(double* dx, std::size_t n) override { return CICADA_FMI2_CALL(fmi2GetDerivatives, dx, n); }
+  Call GetEventIndicators(double* z, std::size_t n) override { return CICADA_FMI2_CALL(fmi2GetEventIndicators, z, n); }
+  Call GetNominalStates(double* x, std::size_t n) override {
     return CICADA_FMI2_CALL(fmi2GetNominalsOfContinuousStates, x, n);
   }
-  Call enter_event_mode() override { return CICADA_FMI2_CALL0(fmi2EnterEventMode); }
-  Call update_discrete_states(EventUpdate& u, bool& more) override {
+  Call EnterEventMode() override { return CICADA_FMI2_CALL0(fmi2EnterEventMode); }
+  Call UpdateDiscreteStates(EventUpdate& u, bool& more) override {
     fmi2EventInfo info{};
     const Call c = CICADA_FMI2_CALL(fmi2NewDiscreteStates, &info);
     more = info.newDiscreteStatesNeeded != fmi2False;
@@ -153,11 +153,11 @@ class Fmi2Backend final : public Backend {
     else u.next_event_time.reset();
     return c;
   }
-  Call enter_continuous_time_mode() override { return CICADA_FMI2_CALL0(fmi2EnterContinuousTimeMode); }
-  Call completed_integrator_step(bool& enter_event_mode, bool& terminate_requested) override {
+  Call EnterContinuousTimeMode() override { return CICADA_FMI2_CALL0(fmi2EnterContinuousTimeMode); }
+  Call CompletedIntegratorStep(bool& EnterEventMode, bool& terminate_requested) override {
     fmi2Boolean event = fmi2False, stop = fmi2False;
     const Call c = CICADA_FMI2_CALL(fmi2CompletedIntegratorStep, fmi2True, &event, &stop);
-    enter_event_mode = event != fmi2False;
+    EnterEventMode = event != fmi2False;
     terminate_requested = stop != fmi2False;
     return c;
   }
@@ -171,7 +171,7 @@ class Fmi2Backend final : public Backend {
 
 }  // namespace
 
-std::unique_ptr<Backend> make_fmi2_backend(const Fmu& fmu, Interface i, const std::string& name,
+std::unique_ptr<Backend> MakeFmi2Backend(const Fmu& fmu, Interface i, const std::string& name,
                                            InstanceLog* log) {
   return std::make_unique<Fmi2Backend>(fmu, i, name, log);
 }

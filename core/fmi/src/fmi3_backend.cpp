@@ -8,13 +8,13 @@
 namespace cicada::fmi {
 namespace {
 
-extern "C" void fmi3_log_message(fmi3InstanceEnvironment env, fmi3Status status,
+extern "C" void Fmi3LogMessage(fmi3InstanceEnvironment env, fmi3Status status,
                                  fmi3String category, fmi3String message) {
-  static_cast<InstanceLog*>(env)->add(static_cast<int>(status), category, message);
+  static_cast<InstanceLog*>(env)->Add(static_cast<int>(status), category, message);
 }
 
 #define CICADA_FMI3_FIELD(name) name##TYPE* name = nullptr;
-#define CICADA_FMI3_RESOLVE(name) f.name = reinterpret_cast<name##TYPE*>(lib.function(#name));
+#define CICADA_FMI3_RESOLVE(name) f.name = reinterpret_cast<name##TYPE*>(lib.Function(#name));
 #define CICADA_FMI3_TYPES(X) \
   X(Float32) X(Float64) X(Int8) X(UInt8) X(Int16) X(UInt16) X(Int32) X(UInt32) X(Int64) X(UInt64) X(Boolean) X(String)
 #define CICADA_FMI3_ACCESSOR_FIELDS(T) CICADA_FMI3_FIELD(fmi3Get##T) CICADA_FMI3_FIELD(fmi3Set##T)
@@ -33,7 +33,7 @@ struct Fmi3Table {
   CICADA_FMI3_FIELD(fmi3DoStep)
 };
 
-Fmi3Table resolve(const FmuLibrary& lib, Interface i) {
+Fmi3Table Resolve(const FmuLibrary& lib, Interface i) {
   Fmi3Table f;
   CICADA_FMI3_RESOLVE(fmi3FreeInstance) CICADA_FMI3_RESOLVE(fmi3EnterInitializationMode)
   CICADA_FMI3_RESOLVE(fmi3ExitInitializationMode) CICADA_FMI3_RESOLVE(fmi3Terminate)
@@ -55,12 +55,12 @@ Fmi3Table resolve(const FmuLibrary& lib, Interface i) {
 #define CICADA_FMI3_CALL0(name) Call{static_cast<int>(f_.name(c_)), #name}
 
 template <typename T, typename F>
-Call set_as(F* f, const char* name, fmi3Instance c, fmi3ValueReference vr, double x) {
-  const T v = from_double<T>(x);
+Call SetAs(F* f, const char* name, fmi3Instance c, fmi3ValueReference vr, double x) {
+  const T v = FromDouble<T>(x);
   return Call{static_cast<int>(f(c, &vr, 1, &v, 1)), name};
 }
 template <typename T, typename F>
-Call get_as(F* f, const char* name, fmi3Instance c, fmi3ValueReference vr, double& x) {
+Call GetAs(F* f, const char* name, fmi3Instance c, fmi3ValueReference vr, double& x) {
   T v{};
   const Call call{static_cast<int>(f(c, &vr, 1, &v, 1)), name};
   x = static_cast<double>(v);
@@ -70,17 +70,17 @@ Call get_as(F* f, const char* name, fmi3Instance c, fmi3ValueReference vr, doubl
 class Fmi3Backend final : public Backend {
  public:
   Fmi3Backend(const Fmu& fmu, Interface i, const std::string& name, InstanceLog* log)
-      : lib_(fmu.library(i)), f_(resolve(*lib_, i)) {
-    const std::string resources = resources_path(fmu);
+      : lib_(fmu.Library(i)), f_(Resolve(*lib_, i)) {
+    const std::string resources = ResourcesPath(fmu);
     const char* token = fmu.description().token.c_str();
     const char* function = i == Interface::co_simulation ? "fmi3InstantiateCoSimulation" : "fmi3InstantiateModelExchange";
     c_ = i == Interface::co_simulation
              ? f_.fmi3InstantiateCoSimulation(name.c_str(), token, resources.c_str(), false, true, false, false,
-                                              nullptr, 0, log, fmi3_log_message, nullptr)
+                                              nullptr, 0, log, Fmi3LogMessage, nullptr)
              : f_.fmi3InstantiateModelExchange(name.c_str(), token, resources.c_str(), false, true, log,
-                                               fmi3_log_message);
+                                               Fmi3LogMessage);
     if (!c_) {
-      const std::string said = log->since_mark();
+      const std::string said = log->SinceMark();
       throw FmuError(fmu.name() + ": " + function + " returned no instance (" +
                      (said.empty() ? "the FMU logged nothing; an instantiation token mismatch?" : "the FMU said: " + said) + ")");
     }
@@ -88,9 +88,9 @@ class Fmi3Backend final : public Backend {
   ~Fmi3Backend() override { f_.fmi3FreeInstance(c_); }
 
 #define CICADA_FMI3_SET_CASE(kind, T, Name) \
-  case VariableType::kind: return set_as<T>(f_.fmi3Set##Name, "fmi3Set" #Name, c_, v.value_reference, x);
+  case VariableType::kind: return SetAs<T>(f_.fmi3Set##Name, "fmi3Set" #Name, c_, v.value_reference, x);
 #define CICADA_FMI3_GET_CASE(kind, T, Name) \
-  case VariableType::kind: return get_as<T>(f_.fmi3Get##Name, "fmi3Get" #Name, c_, v.value_reference, x);
+  case VariableType::kind: return GetAs<T>(f_.fmi3Get##Name, "fmi3Get" #Name, c_, v.value_reference, x);
 #define CICADA_FMI3_NUMERIC_CASES(CASE)                                                     \
   CASE(float64, fmi3Float64, Float64) CASE(float32, fmi3Float32, Float32)                   \
   CASE(int8, fmi3Int8, Int8) CASE(uint8, fmi3UInt8, UInt8) CASE(int16, fmi3Int16, Int16)    \
@@ -99,61 +99,61 @@ class Fmi3Backend final : public Backend {
   CASE(uint64, fmi3UInt64, UInt64) CASE(enumeration, fmi3Int64, Int64)                      \
   CASE(boolean, fmi3Boolean, Boolean)
 
-  Call set_value(const Variable& v, double x) override {
+  Call SetValue(const Variable& v, double x) override {
     switch (v.type) {
       CICADA_FMI3_NUMERIC_CASES(CICADA_FMI3_SET_CASE)
       default: return Call{3, "fmi3Set (not a numeric variable)"};
     }
   }
-  Call get_value(const Variable& v, double& x) override {
+  Call GetValue(const Variable& v, double& x) override {
     switch (v.type) {
       CICADA_FMI3_NUMERIC_CASES(CICADA_FMI3_GET_CASE)
       default: return Call{3, "fmi3Get (not a numeric variable)"};
     }
   }
-  Call set_string(const Variable& v, const char* s) override {
+  Call SetString(const Variable& v, const char* s) override {
     const fmi3ValueReference vr = v.value_reference;
     return CICADA_FMI3_CALL(fmi3SetString, &vr, 1, &s, 1);
   }
-  Call get_string(const Variable& v, std::string& s) override {
+  Call GetString(const Variable& v, std::string& s) override {
     const fmi3ValueReference vr = v.value_reference;
     fmi3String out = nullptr;
     const Call c = CICADA_FMI3_CALL(fmi3GetString, &vr, 1, &out, 1);
     s = out ? out : "";
     return c;
   }
-  Call set_float64(const std::uint32_t* vrs, std::size_t n, const double* x) override {
+  Call SetFloat64(const std::uint32_t* vrs, std::size_t n, const double* x) override {
     return CICADA_FMI3_CALL(fmi3SetFloat64, vrs, n, x, n);
   }
-  Call get_float64(const std::uint32_t* vrs, std::size_t n, double* x) override {
+  Call GetFloat64(const std::uint32_t* vrs, std::size_t n, double* x) override {
     return CICADA_FMI3_CALL(fmi3GetFloat64, vrs, n, x, n);
   }
-  Call enter_initialization_mode(const Experiment& e) override {
+  Call EnterInitializationMode(const Experiment& e) override {
     return CICADA_FMI3_CALL(fmi3EnterInitializationMode, e.tolerance.has_value(), e.tolerance.value_or(0.0),
                             e.start_time, e.stop_time.has_value(), e.stop_time.value_or(0.0));
   }
-  Call exit_initialization_mode() override { return CICADA_FMI3_CALL0(fmi3ExitInitializationMode); }
-  Call terminate() override { return CICADA_FMI3_CALL0(fmi3Terminate); }
-  Call reset() override { return CICADA_FMI3_CALL0(fmi3Reset); }
-  Call do_step(double t, double h, bool& terminate_requested) override {
+  Call ExitInitializationMode() override { return CICADA_FMI3_CALL0(fmi3ExitInitializationMode); }
+  Call Terminate() override { return CICADA_FMI3_CALL0(fmi3Terminate); }
+  Call Reset() override { return CICADA_FMI3_CALL0(fmi3Reset); }
+  Call DoStep(double t, double h, bool& terminate_requested) override {
     fmi3Boolean event = false, stop = false, early = false;
     fmi3Float64 last = t;
     const Call c = CICADA_FMI3_CALL(fmi3DoStep, t, h, true, &event, &stop, &early, &last);
     terminate_requested = stop;
     return c;
   }
-  Call set_time(double t) override { return CICADA_FMI3_CALL(fmi3SetTime, t); }
-  Call set_continuous_states(const double* x, std::size_t n) override { return CICADA_FMI3_CALL(fmi3SetContinuousStates, x, n); }
-  Call get_continuous_states(double* x, std::size_t n) override { return CICADA_FMI3_CALL(fmi3GetContinuousStates, x, n); }
-  Call get_derivatives(double* dx, std::size_t n) override {
+  Call SetTime(double t) override { return CICADA_FMI3_CALL(fmi3SetTime, t); }
+  Call SetContinuousStates(const double* x, std::size_t n) override { return CICADA_FMI3_CALL(fmi3SetContinuousStates, x, n); }
+  Call GetContinuousStates(double* x, std::size_t n) override { return CICADA_FMI3_CALL(fmi3GetContinuousStates, x, n); }
+  Call GetDerivatives(double* dx, std::size_t n) override {
     return CICADA_FMI3_CALL(fmi3GetContinuousStateDerivatives, dx, n);
   }
-  Call get_event_indicators(double* z, std::size_t n) override { return CICADA_FMI3_CALL(fmi3GetEventIndicators, z, n); }
-  Call get_nominal_states(double* x, std::size_t n) override {
+  Call GetEventIndicators(double* z, std::size_t n) override { return CICADA_FMI3_CALL(fmi3GetEventIndicators, z, n); }
+  Call GetNominalStates(double* x, std::size_t n) override {
     return CICADA_FMI3_CALL(fmi3GetNominalsOfContinuousStates, x, n);
   }
-  Call enter_event_mode() override { return CICADA_FMI3_CALL0(fmi3EnterEventMode); }
-  Call update_discrete_states(EventUpdate& u, bool& more) override {
+  Call EnterEventMode() override { return CICADA_FMI3_CALL0(fmi3EnterEventMode); }
+  Call UpdateDiscreteStates(EventUpdate& u, bool& more) override {
     fmi3Boolean need = false, stop = false, nominals = false, values = false, defined = false;
     fmi3Float64 next = 0.0;
     const Call c = CICADA_FMI3_CALL(fmi3UpdateDiscreteStates, &need, &stop, &nominals, &values, &defined, &next);
@@ -165,11 +165,11 @@ class Fmi3Backend final : public Backend {
     else u.next_event_time.reset();
     return c;
   }
-  Call enter_continuous_time_mode() override { return CICADA_FMI3_CALL0(fmi3EnterContinuousTimeMode); }
-  Call completed_integrator_step(bool& enter_event_mode, bool& terminate_requested) override {
+  Call EnterContinuousTimeMode() override { return CICADA_FMI3_CALL0(fmi3EnterContinuousTimeMode); }
+  Call CompletedIntegratorStep(bool& EnterEventMode, bool& terminate_requested) override {
     fmi3Boolean event = false, stop = false;
     const Call c = CICADA_FMI3_CALL(fmi3CompletedIntegratorStep, true, &event, &stop);
-    enter_event_mode = event;
+    EnterEventMode = event;
     terminate_requested = stop;
     return c;
   }
@@ -182,7 +182,7 @@ class Fmi3Backend final : public Backend {
 
 }  // namespace
 
-std::unique_ptr<Backend> make_fmi3_backend(const Fmu& fmu, Interface i, const std::string& name,
+std::unique_ptr<Backend> MakeFmi3Backend(const Fmu& fmu, Interface i, const std::string& name,
                                            InstanceLog* log) {
   return std::make_unique<Fmi3Backend>(fmu, i, name, log);
 }

@@ -19,9 +19,9 @@ struct Fmu::State {
   mutable std::shared_ptr<FmuLibrary> libraries[2];
 };
 
-Fmu Fmu::open(const fs::path& archive, const OpenOptions& options) {
-  const fs::path root = options.cache_root.empty() ? default_cache_root() : options.cache_root;
-  const UnpackedArchive unpacked = unpack_archive(archive, root, options.limits);
+Fmu Fmu::Open(const fs::path& archive, const OpenOptions& options) {
+  const fs::path root = options.cache_root.empty() ? DefaultCacheRoot() : options.cache_root;
+  const UnpackedArchive unpacked = UnpackArchive(archive, root, options.limits);
   const fs::path md_file = unpacked.folder / "modelDescription.xml";
   std::ifstream in(md_file, std::ios::binary);
   std::ostringstream text;
@@ -31,7 +31,7 @@ Fmu Fmu::open(const fs::path& archive, const OpenOptions& options) {
   state->name = archive.filename().string();
   state->folder = unpacked.folder;
   state->lease = unpacked.lease;
-  state->description = parse_model_description(text.str(), archive.string() + ": modelDescription.xml");
+  state->description = ParseModelDescription(text.str(), archive.string() + ": modelDescription.xml");
   Fmu fmu;
   fmu.state_ = std::move(state);
   return fmu;
@@ -41,26 +41,26 @@ const ModelDescription& Fmu::description() const { return state_->description; }
 const fs::path& Fmu::folder() const { return state_->folder; }
 const std::string& Fmu::name() const { return state_->name; }
 
-bool Fmu::has(Interface i) const {
+bool Fmu::Has(Interface i) const {
   const ModelDescription& md = state_->description;
   return i == Interface::model_exchange ? md.model_exchange.has_value() : md.co_simulation.has_value();
 }
 
-const InterfaceInfo& Fmu::info(Interface i) const {
-  if (!has(i)) throw FmuError(state_->name + ": has no " + interface_name(i) + " interface");
+const InterfaceInfo& Fmu::Info(Interface i) const {
+  if (!Has(i)) throw FmuError(state_->name + ": has no " + InterfaceName(i) + " interface");
   const ModelDescription& md = state_->description;
   return i == Interface::model_exchange ? *md.model_exchange : *md.co_simulation;
 }
 
-std::shared_ptr<FmuLibrary> Fmu::library(Interface i) const {
-  const InterfaceInfo& inf = info(i);
+std::shared_ptr<FmuLibrary> Fmu::Library(Interface i) const {
+  const InterfaceInfo& inf = Info(i);
   std::lock_guard<std::mutex> lock(state_->mutex);
   auto& lib = state_->libraries[static_cast<int>(i)];
-  if (!lib) lib = FmuLibrary::open(state_->folder, state_->description.version, inf.model_identifier, state_->name);
+  if (!lib) lib = FmuLibrary::Open(state_->folder, state_->description.version, inf.model_identifier, state_->name);
   return lib;
 }
 
-const char* interface_name(Interface i) {
+const char* InterfaceName(Interface i) {
   return i == Interface::model_exchange ? "model exchange" : "co-simulation";
 }
 

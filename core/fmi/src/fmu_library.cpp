@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 namespace cicada::fmi {
 namespace {
 
-std::string platforms_in(const fs::path& binaries) {
+std::string PlatformsIn(const fs::path& binaries) {
   std::vector<std::string> names;
   std::error_code ec;
   for (fs::directory_iterator it(binaries, ec), end; !ec && it != end; it.increment(ec))
@@ -28,19 +28,19 @@ std::string platforms_in(const fs::path& binaries) {
 
 }  // namespace
 
-const char* platform_folder(FmiVersion version) {
+const char* PlatformFolder(FmiVersion version) {
   return version == FmiVersion::fmi2 ? "linux64" : "x86_64-linux";
 }
 
-std::shared_ptr<FmuLibrary> FmuLibrary::open(const fs::path& folder, FmiVersion version,
+std::shared_ptr<FmuLibrary> FmuLibrary::Open(const fs::path& folder, FmiVersion version,
                                              const std::string& model_identifier,
                                              const std::string& fmu_name) {
-  const fs::path so = folder / "binaries" / platform_folder(version) / (model_identifier + ".so");
+  const fs::path so = folder / "binaries" / PlatformFolder(version) / (model_identifier + ".so");
   std::error_code ec;
   if (!fs::is_regular_file(so, ec))
-    throw FmuError(fmu_name + ": no binary for this platform (binaries/" + platform_folder(version) +
+    throw FmuError(fmu_name + ": no binary for this platform (binaries/" + PlatformFolder(version) +
                    "/" + model_identifier + ".so); the archive has binaries for: " +
-                   platforms_in(folder / "binaries"));
+                   PlatformsIn(folder / "binaries"));
   void* handle = dlopen(so.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     const char* why = dlerror();
@@ -55,7 +55,7 @@ FmuLibrary::FmuLibrary(void* handle, fs::path path, std::string fmu_name)
 
 FmuLibrary::~FmuLibrary() { dlclose(handle_); }
 
-void* FmuLibrary::function(const char* name) const {
+void* FmuLibrary::Function(const char* name) const {
   void* f = dlsym(handle_, name);
   if (!f)
     throw FmuError(fmu_name_ + ": its binary " + path_.filename().string() +

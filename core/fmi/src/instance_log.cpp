@@ -2,7 +2,7 @@
 
 namespace cicada::fmi {
 
-void InstanceLog::add(int status, const char* category, const char* message) {
+void InstanceLog::Add(int status, const char* category, const char* message) {
   static const char* names[] = {"OK", "Warning", "Discard", "Error", "Fatal", "Pending"};
   std::string line = status >= 0 && status <= 5 ? names[status] : "?";
   if (category && *category) line += std::string(" [") + category + "]";
@@ -12,7 +12,7 @@ void InstanceLog::add(int status, const char* category, const char* message) {
   ++total_;
 }
 
-std::string InstanceLog::since_mark() const {
+std::string InstanceLog::SinceMark() const {
   const std::size_t fresh = total_ - first_since_mark_;
   const std::size_t n = fresh < messages_.size() ? fresh : messages_.size();
   std::string out;

@@ -26,7 +26,7 @@ struct Context {
   FmiVersion version;
 };
 
-std::string position(std::string_view xml, std::ptrdiff_t offset) {
+std::string Position(std::string_view xml, std::ptrdiff_t offset) {
   std::size_t line = 1, col = 1;
   for (std::ptrdiff_t i = 0; i < offset && static_cast<std::size_t>(i) < xml.size(); ++i) {
     if (xml[static_cast<std::size_t>(i)] == '\n') { ++line; col = 1; } else { ++col; }
@@ -34,7 +34,7 @@ std::string position(std::string_view xml, std::ptrdiff_t offset) {
   return std::to_string(line) + ":" + std::to_string(col);
 }
 
-std::optional<double> number(const pugi::xml_node& n, const char* attr, const std::string& what,
+std::optional<double> Number(const pugi::xml_node& n, const char* attr, const std::string& what,
                              const Context& c) {
   const pugi::xml_attribute a = n.attribute(attr);
   if (!a) return std::nullopt;
@@ -47,9 +47,9 @@ std::optional<double> number(const pugi::xml_node& n, const char* attr, const st
   return v;
 }
 
-bool flag(const pugi::xml_node& n, const char* attr) { return n.attribute(attr).as_bool(false); }
+bool Flag(const pugi::xml_node& n, const char* attr) { return n.attribute(attr).as_bool(false); }
 
-std::optional<InterfaceInfo> read_interface(const pugi::xml_node& root, const char* element,
+std::optional<InterfaceInfo> ReadInterface(const pugi::xml_node& root, const char* element,
                                             const Context& c) {
   const pugi::xml_node n = root.child(element);
   if (!n) return std::nullopt;
@@ -57,41 +57,41 @@ std::optional<InterfaceInfo> read_interface(const pugi::xml_node& root, const ch
   info.model_identifier = n.attribute("modelIdentifier").value();
   if (info.model_identifier.empty())
     throw FmuError(c.where + ": <" + element + "> has no modelIdentifier");
-  info.can_be_instantiated_only_once_per_process = flag(n, "canBeInstantiatedOnlyOncePerProcess");
-  info.can_handle_variable_step_size = flag(n, "canHandleVariableCommunicationStepSize");
-  info.needs_execution_tool = flag(n, "needsExecutionTool");
+  info.can_be_instantiated_only_once_per_process = Flag(n, "canBeInstantiatedOnlyOncePerProcess");
+  info.can_handle_variable_step_size = Flag(n, "canHandleVariableCommunicationStepSize");
+  info.needs_execution_tool = Flag(n, "needsExecutionTool");
   // FMI 2 says who does not need it (default: needed), FMI 3 who does (default: not needed).
   info.needs_completed_integrator_step = c.version == FmiVersion::fmi2
-                                             ? !flag(n, "completedIntegratorStepNotNeeded")
-                                             : flag(n, "needsCompletedIntegratorStep");
+                                             ? !Flag(n, "completedIntegratorStepNotNeeded")
+                                             : Flag(n, "needsCompletedIntegratorStep");
   return info;
 }
 
-DefaultExperiment read_experiment(const pugi::xml_node& root, const Context& c) {
+DefaultExperiment ReadExperiment(const pugi::xml_node& root, const Context& c) {
   const pugi::xml_node n = root.child("DefaultExperiment");
   DefaultExperiment e;
   const std::string what = "<DefaultExperiment>";
-  e.start_time = number(n, "startTime", what, c);
-  e.stop_time = number(n, "stopTime", what, c);
-  e.tolerance = number(n, "tolerance", what, c);
-  e.step_size = number(n, "stepSize", what, c);
+  e.start_time = Number(n, "startTime", what, c);
+  e.stop_time = Number(n, "stopTime", what, c);
+  e.tolerance = Number(n, "tolerance", what, c);
+  e.step_size = Number(n, "stepSize", what, c);
   return e;
 }
 
 // FMI 2: <SimpleType name><Real unit min max/></SimpleType>; FMI 3: <Float64Type name unit .../>.
-TypeTable read_types(const pugi::xml_node& root, const Context& c) {
+TypeTable ReadTypes(const pugi::xml_node& root, const Context& c) {
   TypeTable table;
   for (const pugi::xml_node& t : root.child("TypeDefinitions").children()) {
     const pugi::xml_node attrs = c.version == FmiVersion::fmi2 ? t.first_child() : t;
     const std::string name = t.attribute("name").value();
     const std::string what = "type '" + name + "'";
-    table[name] = TypeDefaults{attrs.attribute("unit").value(), number(attrs, "min", what, c),
-                               number(attrs, "max", what, c)};
+    table[name] = TypeDefaults{attrs.attribute("unit").value(), Number(attrs, "min", what, c),
+                               Number(attrs, "max", what, c)};
   }
   return table;
 }
 
-std::optional<VariableType> type_of(std::string_view element, FmiVersion version) {
+std::optional<VariableType> TypeOf(std::string_view element, FmiVersion version) {
   static const std::map<std::string_view, VariableType> fmi2 = {
       {"Real", VariableType::float64}, {"Integer", VariableType::int32},
       {"Boolean", VariableType::boolean}, {"String", VariableType::string},
@@ -111,7 +111,7 @@ std::optional<VariableType> type_of(std::string_view element, FmiVersion version
   return it->second;
 }
 
-Causality causality_of(const std::string& text, const std::string& what, const Context& c) {
+Causality CausalityOf(const std::string& text, const std::string& what, const Context& c) {
   static const std::map<std::string, Causality> table = {
       {"parameter", Causality::parameter}, {"calculatedParameter", Causality::calculated_parameter},
       {"structuralParameter", Causality::structural_parameter}, {"input", Causality::input},
@@ -123,7 +123,7 @@ Causality causality_of(const std::string& text, const std::string& what, const C
   return it->second;
 }
 
-Variability variability_of(const std::string& text, VariableType type, const std::string& what,
+Variability VariabilityOf(const std::string& text, VariableType type, const std::string& what,
                            const Context& c) {
   static const std::map<std::string, Variability> table = {
       {"constant", Variability::constant}, {"fixed", Variability::fixed},
@@ -148,7 +148,7 @@ std::uint32_t value_reference(const pugi::xml_node& n, const std::string& what, 
 }
 
 // `outer` holds name, causality, ...; `typed` holds start, min, max, unit (the same node in FMI 3).
-Variable read_variable(const pugi::xml_node& outer, const pugi::xml_node& typed, VariableType type,
+Variable ReadVariable(const pugi::xml_node& outer, const pugi::xml_node& typed, VariableType type,
                        const TypeTable& types, const Context& c) {
   Variable v;
   v.name = outer.attribute("name").value();
@@ -156,8 +156,8 @@ Variable read_variable(const pugi::xml_node& outer, const pugi::xml_node& typed,
   const std::string what = "variable '" + v.name + "'";
   v.value_reference = value_reference(outer, what, c);
   v.type = type;
-  v.causality = causality_of(outer.attribute("causality").value(), what, c);
-  v.variability = variability_of(outer.attribute("variability").value(), type, what, c);
+  v.causality = CausalityOf(outer.attribute("causality").value(), what, c);
+  v.variability = VariabilityOf(outer.attribute("variability").value(), type, what, c);
   v.description = outer.attribute("description").value();
   v.declared_type = typed.attribute("declaredType").value();
   if (const pugi::xml_attribute s = typed.attribute("start")) v.start = s.value();
@@ -170,34 +170,34 @@ Variable read_variable(const pugi::xml_node& outer, const pugi::xml_node& typed,
     v.max = declared->second.max;
   }
   if (const char* u = typed.attribute("unit").value(); *u) v.unit = u;
-  if (auto m = number(typed, "min", what, c)) v.min = m;
-  if (auto m = number(typed, "max", what, c)) v.max = m;
+  if (auto m = Number(typed, "min", what, c)) v.min = m;
+  if (auto m = Number(typed, "max", what, c)) v.max = m;
   return v;
 }
 
-std::vector<Variable> read_variables(const pugi::xml_node& root, const TypeTable& types,
+std::vector<Variable> ReadVariables(const pugi::xml_node& root, const TypeTable& types,
                                      const Context& c) {
   std::vector<Variable> out;
   for (const pugi::xml_node& n : root.child("ModelVariables").children()) {
     if (n.type() != pugi::node_element) continue;
     const pugi::xml_node typed = c.version == FmiVersion::fmi2 ? n.first_child() : n;
-    const auto type = type_of(typed.name(), c.version);
+    const auto type = TypeOf(typed.name(), c.version);
     if (!type)
       throw FmuError(c.where + ": variable '" + n.attribute("name").value() + "': unknown type <" +
                      typed.name() + ">");
-    out.push_back(read_variable(n, typed, *type, types, c));
+    out.push_back(ReadVariable(n, typed, *type, types, c));
   }
   return out;
 }
 
-std::size_t count_children(const pugi::xml_node& n, const char* name) {
+std::size_t CountChildren(const pugi::xml_node& n, const char* name) {
   std::size_t k = 0;
   for (const pugi::xml_node& x : n.children(name)) { (void)x; ++k; }
   return k;
 }
 
 // FMI 2 names variables by their 1-based position in <ModelVariables>, FMI 3 by value reference.
-std::size_t variable_at(const std::string& text, const std::vector<Variable>& vars, const std::string& what,
+std::size_t VariableAt(const std::string& text, const std::vector<Variable>& vars, const std::string& what,
                         const Context& c) {
   char* end = nullptr;
   errno = 0;
@@ -212,7 +212,7 @@ std::size_t variable_at(const std::string& text, const std::vector<Variable>& va
                                                 : " (FMI 3: a value reference)"));
 }
 
-std::vector<OutputStructure> read_outputs(const pugi::xml_node& structure, const std::vector<Variable>& vars,
+std::vector<OutputStructure> ReadOutputs(const pugi::xml_node& structure, const std::vector<Variable>& vars,
                                           const Context& c) {
   const bool v2 = c.version == FmiVersion::fmi2;
   const pugi::xml_node list = v2 ? structure.child("Outputs") : structure;
@@ -221,19 +221,19 @@ std::vector<OutputStructure> read_outputs(const pugi::xml_node& structure, const
   std::vector<OutputStructure> out;
   for (const pugi::xml_node& n : list.children(element)) {
     OutputStructure o;
-    o.variable = variable_at(n.attribute(key).value(), vars, std::string("output ") + key, c);
+    o.variable = VariableAt(n.attribute(key).value(), vars, std::string("output ") + key, c);
     if (const pugi::xml_attribute d = n.attribute("dependencies")) {
       o.dependencies.emplace();
       std::istringstream words(d.value());
       for (std::string w; words >> w;)
-        o.dependencies->push_back(variable_at(w, vars, "dependency of '" + vars[o.variable].name + "'", c));
+        o.dependencies->push_back(VariableAt(w, vars, "dependency of '" + vars[o.variable].name + "'", c));
     }
     out.push_back(std::move(o));
   }
   return out;
 }
 
-FmiVersion version_of(const std::string& text, const std::string& where) {
+FmiVersion VersionOf(const std::string& text, const std::string& where) {
   if (text == "2.0") return FmiVersion::fmi2;
   if (text.size() >= 2 && text.compare(0, 2, "3.") == 0) return FmiVersion::fmi3;
   throw FmuError(where + ": fmiVersion \"" + text + "\" is not supported (cicada imports FMI 2.0 and 3.x)");
@@ -241,15 +241,15 @@ FmiVersion version_of(const std::string& text, const std::string& where) {
 
 }  // namespace
 
-ModelDescription parse_model_description(std::string_view xml, const std::string& where) {
+ModelDescription ParseModelDescription(std::string_view xml, const std::string& where) {
   pugi::xml_document doc;
   const pugi::xml_parse_result r = doc.load_buffer(xml.data(), xml.size());
-  if (!r) throw FmuError(where + ":" + position(xml, r.offset) + ": malformed XML (" + r.description() + ")");
+  if (!r) throw FmuError(where + ":" + Position(xml, r.offset) + ": malformed XML (" + r.description() + ")");
   const pugi::xml_node root = doc.child("fmiModelDescription");
   if (!root) throw FmuError(where + ": no <fmiModelDescription> element");
   ModelDescription md;
   md.fmi_version = root.attribute("fmiVersion").value();
-  md.version = version_of(md.fmi_version, where);
+  md.version = VersionOf(md.fmi_version, where);
   const Context c{where, md.version};
   md.model_name = root.attribute("modelName").value();
   md.token = root.attribute(md.version == FmiVersion::fmi2 ? "guid" : "instantiationToken").value();
@@ -257,33 +257,33 @@ ModelDescription parse_model_description(std::string_view xml, const std::string
     throw FmuError(where + ": no " + (md.version == FmiVersion::fmi2 ? "guid" : "instantiationToken"));
   md.description = root.attribute("description").value();
   md.generation_tool = root.attribute("generationTool").value();
-  md.model_exchange = read_interface(root, "ModelExchange", c);
-  md.co_simulation = read_interface(root, "CoSimulation", c);
+  md.model_exchange = ReadInterface(root, "ModelExchange", c);
+  md.co_simulation = ReadInterface(root, "CoSimulation", c);
   if (!md.model_exchange && !md.co_simulation)
     throw FmuError(where + ": declares neither <ModelExchange> nor <CoSimulation> (the interfaces cicada imports)");
-  md.default_experiment = read_experiment(root, c);
-  md.variables = read_variables(root, read_types(root, c), c);
+  md.default_experiment = ReadExperiment(root, c);
+  md.variables = ReadVariables(root, ReadTypes(root, c), c);
   for (const pugi::xml_node& u : root.child("UnitDefinitions").children("Unit"))
     md.unit_names.emplace_back(u.attribute("name").value());
   const pugi::xml_node structure = root.child("ModelStructure");
   if (md.version == FmiVersion::fmi2) {
-    md.number_of_continuous_states = count_children(structure.child("Derivatives"), "Unknown");
+    md.number_of_continuous_states = CountChildren(structure.child("Derivatives"), "Unknown");
     md.number_of_event_indicators = root.attribute("numberOfEventIndicators").as_ullong(0);
   } else {
-    md.number_of_continuous_states = count_children(structure, "ContinuousStateDerivative");
-    md.number_of_event_indicators = count_children(structure, "EventIndicator");
+    md.number_of_continuous_states = CountChildren(structure, "ContinuousStateDerivative");
+    md.number_of_event_indicators = CountChildren(structure, "EventIndicator");
   }
-  md.outputs = read_outputs(structure, md.variables, c);
+  md.outputs = ReadOutputs(structure, md.variables, c);
   return md;
 }
 
-const Variable* ModelDescription::find(std::string_view name) const {
+const Variable* ModelDescription::Find(std::string_view name) const {
   for (const Variable& v : variables)
     if (v.name == name) return &v;
   return nullptr;
 }
 
-std::optional<double> numeric_start(const Variable& v) {
+std::optional<double> NumericStart(const Variable& v) {
   if (!v.start || v.type == VariableType::string || v.type == VariableType::binary) return std::nullopt;
   if (*v.start == "true") return 1.0;
   if (*v.start == "false") return 0.0;
@@ -293,14 +293,14 @@ std::optional<double> numeric_start(const Variable& v) {
   return x;
 }
 
-const char* type_name(VariableType t) {
+const char* TypeName(VariableType t) {
   static const char* names[] = {"Float64", "Float32", "Int8",   "UInt8",   "Int16",
                                 "UInt16",  "Int32",   "UInt32", "Int64",   "UInt64",
                                 "Boolean", "String",  "Enumeration", "Binary", "Clock"};
   return names[static_cast<int>(t)];
 }
 
-const char* causality_name(Causality c) {
+const char* CausalityName(Causality c) {
   static const char* names[] = {"parameter", "calculatedParameter", "structuralParameter",
                                 "input", "output", "local", "independent"};
   return names[static_cast<int>(c)];

@@ -5,13 +5,13 @@
 
 namespace cicada::fmi {
 
-std::string resources_path(const Fmu& fmu) {
+std::string ResourcesPath(const Fmu& fmu) {
   std::string p = (fmu.folder() / "resources").string();
   return p + "/";
 }
 
 // RFC 3986: keep unreserved characters and '/', percent-encode the rest.
-std::string file_uri(const std::string& path) {
+std::string FileUri(const std::string& path) {
   std::string out = "file://";
   for (unsigned char c : path) {
     if (std::isalnum(c) || c == '/' || c == '-' || c == '.' || c == '_' || c == '~') {

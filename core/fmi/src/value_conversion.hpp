@@ -8,7 +8,7 @@
 namespace cicada::fmi {
 
 template <typename T>
-T from_double(double x) {
+T FromDouble(double x) {
   if constexpr (std::is_floating_point_v<T>) {
     return static_cast<T>(x);
   } else if constexpr (std::is_same_v<T, bool>) {

@@ -43,11 +43,11 @@ double value_of(const cf::Variable& v, const nlohmann::json& j) {
 void FmuPlant::configure(const nlohmann::json& params) {
   if (!params.is_object()) throw std::invalid_argument("the parameters must be a JSON object");
   FmuSettings settings = read_settings(params);
-  cf::Fmu fmu = cf::Fmu::open(settings.file);
+  cf::Fmu fmu = cf::Fmu::Open(settings.file);
   FmuShape shape = shape_of(fmu, settings);
   const cf::ModelDescription& md = fmu.description();
   std::vector<double> values;
-  for (std::size_t i : shape.parameters) values.push_back(*cf::numeric_start(md.variables[i]));
+  for (std::size_t i : shape.parameters) values.push_back(*cf::NumericStart(md.variables[i]));
   const auto& statics = static_parameter_names();
   for (auto it = params.begin(); it != params.end(); ++it) {
     if (std::find(statics.begin(), statics.end(), it.key()) != statics.end()) continue;
@@ -100,7 +100,7 @@ cicada_status FmuPlant::fail(cicada_status s) {
 // only be freed, so a broken instance is instantiated anew.
 cicada_status FmuPlant::start(double t0) {
   if (instance_ && !broken_) {
-    const cicada_status s = instance_->reset();
+    const cicada_status s = instance_->Reset();
     if (s < 0) return fail(s);
   } else {
     instance_.reset(), me_ = nullptr, cs_ = nullptr;
@@ -120,16 +120,16 @@ cicada_status FmuPlant::start(double t0) {
   };
   const cf::ModelDescription& md = fmu_->description();
   for (std::size_t k = 0; k < values_.size(); ++k)
-    if (!keep(instance_->set_value(md.variables[shape_.parameters[k]], values_[k]))) return worst;
+    if (!keep(instance_->SetValue(md.variables[shape_.parameters[k]], values_[k]))) return worst;
   cf::Experiment e;
   e.start_time = t0;
-  if (keep(instance_->enter_initialization_mode(e))) keep(instance_->exit_initialization_mode());
+  if (keep(instance_->EnterInitializationMode(e))) keep(instance_->ExitInitializationMode());
   return worst;
 }
 
 cicada_status FmuPlant::finish_model_exchange_init(double* x0) {
   cf::EventUpdate event;
-  cicada_status s = me_->update_discrete_states(event);
+  cicada_status s = me_->UpdateDiscreteStates(event);
   if (s < 0) return fail(s);
   if (event.terminate_requested) {
     broken_ = true;
@@ -138,8 +138,8 @@ cicada_status FmuPlant::finish_model_exchange_init(double* x0) {
     return CICADA_ERROR;
   }
   next_time_ = event.next_event_time ? *event.next_event_time : HUGE_VAL;
-  if ((s = me_->enter_continuous_time_mode()) < 0) return fail(s);
-  if ((s = me_->get_continuous_states(x0)) < 0) return fail(s);
+  if ((s = me_->EnterContinuousTimeMode()) < 0) return fail(s);
+  if ((s = me_->GetContinuousStates(x0)) < 0) return fail(s);
   return CICADA_OK;
 }
 
@@ -154,12 +154,12 @@ cicada_status FmuPlant::send_time_and_states(double t, const double* x) {
   cicada_status s = CICADA_OK;
   if (!t_known_ || !same_bits(t, sent_t_)) {
     t_known_ = false;
-    if ((s = me_->set_time(t)) < 0) return fail(s);
+    if ((s = me_->SetTime(t)) < 0) return fail(s);
     sent_t_ = t, t_known_ = true;
   }
   if (shape_.states && (!x_known_ || !same_bits(x, sent_x_.data(), shape_.states))) {
     x_known_ = false;
-    if ((s = me_->set_continuous_states(x)) < 0) return fail(s);
+    if ((s = me_->SetContinuousStates(x)) < 0) return fail(s);
     std::copy(x, x + shape_.states, sent_x_.begin());
     x_known_ = true;
   }
@@ -172,7 +172,7 @@ cicada_status FmuPlant::send_inputs(const double* u, const std::vector<std::size
   for (std::size_t k : which) {
     if (u_known_[k] && same_bits(u[k], sent_u_[k])) continue;
     u_known_[k] = 0;
-    const cicada_status s = instance_->set_value(fmu_->description().variables[shape_.inputs[k]], u[k]);
+    const cicada_status s = instance_->SetValue(fmu_->description().variables[shape_.inputs[k]], u[k]);
     if (s < 0) return fail(s);
     sent_u_[k] = u[k], u_known_[k] = 1;
   }
@@ -184,12 +184,12 @@ cicada_status FmuPlant::output(double t, const double* x, const double* u, doubl
   if (s == CICADA_OK) s = send_inputs(u, feedthrough_inputs_);
   if (s != CICADA_OK) return s;
   if (outputs_float64_) {
-    s = instance_->get_float64(output_vrs_, y);
+    s = instance_->GetFloat64(output_vrs_, y);
     return s == CICADA_OK ? s : fail(s);
   }
   const cf::ModelDescription& md = fmu_->description();
   for (std::size_t k = 0; k < shape_.outputs.size(); ++k)
-    if ((s = instance_->get_value(md.variables[shape_.outputs[k]], y[k])) < 0) return fail(s);
+    if ((s = instance_->GetValue(md.variables[shape_.outputs[k]], y[k])) < 0) return fail(s);
   return CICADA_OK;
 }
 
@@ -197,7 +197,7 @@ cicada_status FmuPlant::derivatives(double t, const double* x, const double* u, 
   cicada_status s = send_time_and_states(t, x);
   if (s == CICADA_OK) s = send_inputs(u, all_inputs_);
   if (s != CICADA_OK) return s;
-  s = me_->get_derivatives(xdot);
+  s = me_->GetDerivatives(xdot);
   return s == CICADA_OK ? s : fail(s);
 }
 
@@ -214,7 +214,7 @@ cicada_status FmuPlant::update(double t, const double* u) {
   cicada_status s = send_inputs(u, all_inputs_);
   if (s != CICADA_OK) return s;
   bool stop = false;
-  s = cs_->do_step(shape_.step, &stop);
+  s = cs_->DoStep(shape_.step, &stop);
   if (s < 0 || s == CICADA_WARNING) return fail(s);
   if (stop) {
     broken_ = true;
@@ -228,7 +228,7 @@ cicada_status FmuPlant::indicators(double t, const double* x, const double* u, d
   cicada_status s = send_time_and_states(t, x);
   if (s == CICADA_OK) s = send_inputs(u, all_inputs_);
   if (s != CICADA_OK) return s;
-  s = me_->get_event_indicators(z);
+  s = me_->GetEventIndicators(z);
   return s == CICADA_OK ? s : fail(s);
 }
 
@@ -241,9 +241,9 @@ cicada_status FmuPlant::event(double t, double* x, const double* u, bool* states
   cicada_status s = send_time_and_states(t, x);
   if (s == CICADA_OK) s = send_inputs(u, all_inputs_);
   if (s != CICADA_OK) return s;
-  if ((s = me_->enter_event_mode()) < 0) return fail(s);
+  if ((s = me_->EnterEventMode()) < 0) return fail(s);
   cf::EventUpdate update;
-  if ((s = me_->update_discrete_states(update)) < 0) return fail(s);
+  if ((s = me_->UpdateDiscreteStates(update)) < 0) return fail(s);
   return finish_event(update, t, x, states_changed);
 }
 
@@ -254,10 +254,10 @@ cicada_status FmuPlant::finish_event(const cf::EventUpdate& update, double t, do
     return CICADA_ERROR;
   }
   next_time_ = update.next_event_time ? *update.next_event_time : HUGE_VAL;
-  cicada_status s = me_->enter_continuous_time_mode();
+  cicada_status s = me_->EnterContinuousTimeMode();
   if (s < 0) return fail(s);
   if (update.states_changed && shape_.states) {
-    if ((s = me_->get_continuous_states(x)) < 0) return fail(s);
+    if ((s = me_->GetContinuousStates(x)) < 0) return fail(s);
     std::copy(x, x + shape_.states, sent_x_.begin());  // the FMU holds them
     x_known_ = true;
     *states_changed = true;
@@ -271,7 +271,7 @@ cicada_status FmuPlant::completed_step(double t, const double* x, const double* 
   if (s == CICADA_OK) s = send_inputs(u, all_inputs_);
   if (s != CICADA_OK) return s;
   bool terminate = false;
-  if ((s = me_->completed_integrator_step(*enter_event, terminate)) < 0) return fail(s);
+  if ((s = me_->CompletedIntegratorStep(*enter_event, terminate)) < 0) return fail(s);
   if (terminate) {
     broken_ = true;
     error_ = fmu_->name() + " asked to terminate the simulation at t = " + number_text(t) +

@@ -73,7 +73,7 @@ class FmuPlant {
   bool t_known_ = false, x_known_ = false;
   double next_time_ = HUGE_VAL;  // model exchange: the FMU's next time event (nextEventTime)
   bool broken_ = false;  // the last evaluation ended in Error or Fatal: instantiate anew
-  std::vector<std::uint32_t> output_vrs_;  // every output a float64: one get_float64 call
+  std::vector<std::uint32_t> output_vrs_;  // every output a float64: one GetFloat64 call
   bool outputs_float64_ = false;
   std::string error_;
 };

@@ -16,16 +16,16 @@ bool is_tunable(const cf::Variable& v) { return v.type != cf::VariableType::bool
 namespace {
 
 // auto: model exchange when the FMU has it (events included, ABI 1.6).
-bool auto_picks_model_exchange(const cf::Fmu& fmu) { return fmu.has(cf::Interface::model_exchange); }
+bool auto_picks_model_exchange(const cf::Fmu& fmu) { return fmu.Has(cf::Interface::model_exchange); }
 
 cf::Interface choose_interface(const cf::Fmu& fmu, const std::string& wanted) {
   if (wanted == "model_exchange" || (wanted == "auto" && auto_picks_model_exchange(fmu))) {
-    if (!fmu.has(cf::Interface::model_exchange))
+    if (!fmu.Has(cf::Interface::model_exchange))
       throw std::invalid_argument(fmu.name() + " has no model exchange interface (it has co-simulation): use "
                                   "\"interface\": \"co_simulation\"");
     return cf::Interface::model_exchange;
   }
-  if (!fmu.has(cf::Interface::co_simulation))
+  if (!fmu.Has(cf::Interface::co_simulation))
     throw std::invalid_argument(fmu.name() + " has no co-simulation interface (it has model exchange): use "
                                 "\"interface\": \"model_exchange\"");
   return cf::Interface::co_simulation;
@@ -78,10 +78,10 @@ FmuShape shape_of(const cf::Fmu& fmu, const FmuSettings& settings) {
   if (s.interface == cf::Interface::model_exchange) {
     s.states = md.number_of_continuous_states;
     s.event_indicators = md.number_of_event_indicators;
-    s.needs_completed_step = fmu.info(s.interface).needs_completed_integrator_step;
+    s.needs_completed_step = fmu.Info(s.interface).needs_completed_integrator_step;
   }
   else s.step = step_of(fmu, settings);
-  s.once_per_process = fmu.info(s.interface).can_be_instantiated_only_once_per_process;
+  s.once_per_process = fmu.Info(s.interface).can_be_instantiated_only_once_per_process;
   const auto& statics = static_parameter_names();
   for (std::size_t i = 0; i < md.variables.size(); ++i) {
     const cf::Variable& v = md.variables[i];
@@ -94,7 +94,7 @@ FmuShape shape_of(const cf::Fmu& fmu, const FmuSettings& settings) {
       s.inputs.push_back(i);
     } else if (v.causality == cf::Causality::output) {
       s.outputs.push_back(i);
-    } else if (v.causality == cf::Causality::parameter && is_numeric(v.type) && cf::numeric_start(v) &&
+    } else if (v.causality == cf::Causality::parameter && is_numeric(v.type) && cf::NumericStart(v) &&
                (v.variability == cf::Variability::fixed || v.variability == cf::Variability::tunable)) {
       if (std::find(statics.begin(), statics.end(), v.name) != statics.end())
         throw std::invalid_argument(fmu.name() + " has a parameter named '" + v.name +
@@ -118,7 +118,7 @@ const char* parameter_type(cf::VariableType t) {
 json bound(const std::optional<double>& b) { return b && std::isfinite(*b) ? json(*b) : json(nullptr); }
 
 json parameter_json(const cf::Variable& v, const FmuSettings& settings) {
-  const double start = *cf::numeric_start(v);
+  const double start = *cf::NumericStart(v);
   const std::string type = parameter_type(v.type);
   json def = type == "real" ? json(start) : type == "boolean" ? json(start != 0.0) : json(std::llround(start));
   json p = {{"name", v.name}, {"type", type}, {"default", def}, {"unit", v.unit},
@@ -148,7 +148,7 @@ json descriptor_of(const cf::Fmu& fmu, const FmuShape& shape, const FmuSettings&
   for (std::size_t i : shape.parameters) ps.push_back(parameter_json(md.variables[i], settings));
   json d = {{"kind", "plant"}, {"name", "fmu"}, {"version", "1.0.0"},
             {"summary", md.model_name + " from " + fmu.name() + " (FMI " + md.fmi_version + ", " +
-                            cf::interface_name(shape.interface) + ")"},
+                            cf::InterfaceName(shape.interface) + ")"},
             {"inputs", ins}, {"outputs", outs}, {"parameters", ps},
             {"states", me ? static_cast<int>(shape.states) : 0}, {"sample_time", me ? 0.0 : shape.step},
             {"sequential_only", false}, {"max_batch", 0},
@@ -156,8 +156,8 @@ json descriptor_of(const cf::Fmu& fmu, const FmuShape& shape, const FmuSettings&
             {"unavailable_ports", json(shape.unavailable)},
             {"fmu", {{"file", fmu.name()}, {"fmi_version", md.fmi_version}, {"model_name", md.model_name},
                      {"interface", me ? "model_exchange" : "co_simulation"},
-                     {"model_exchange", fmu.has(cf::Interface::model_exchange)},
-                     {"co_simulation", fmu.has(cf::Interface::co_simulation)}}}};
+                     {"model_exchange", fmu.Has(cf::Interface::model_exchange)},
+                     {"co_simulation", fmu.Has(cf::Interface::co_simulation)}}}};
   return d;
 }
 

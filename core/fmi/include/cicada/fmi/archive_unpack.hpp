@@ -23,12 +23,12 @@ struct UnpackedArchive {
 };
 
 // $XDG_CACHE_HOME/cicada/fmu, else $HOME/.cache/cicada/fmu, else <temp>/cicada-fmu-<uid>.
-std::filesystem::path default_cache_root();
+std::filesystem::path DefaultCacheRoot();
 
 // The first unpack into a root in a process also evicts what is stale there (cache_eviction.hpp).
 // Throws FmuError naming the archive: not a zip, an entry that would land outside the folder
 // (`..`, an absolute path, a symbolic link), more than the limits allow, no modelDescription.xml.
-UnpackedArchive unpack_archive(const std::filesystem::path& archive,
+UnpackedArchive UnpackArchive(const std::filesystem::path& archive,
                                const std::filesystem::path& cache_root,
                                const UnpackLimits& limits = {});
 

@@ -28,7 +28,7 @@ class CacheLease {
 
 // Takes the shared lock on `entry` and marks it used now (its folder's time is its last use).
 // Returns a lease that is not held if the entry vanished (evicted meanwhile): unpack it again.
-CacheLease lease_entry(const std::filesystem::path& entry);
+CacheLease LeaseEntry(const std::filesystem::path& entry);
 
 struct CachePolicy {
   std::chrono::seconds stale_temporary{3600};             // an extraction takes seconds, not an hour
@@ -37,6 +37,6 @@ struct CachePolicy {
 
 // Removes from `root` what the policy says is stale and no process holds; returns what it removed.
 // Errors are skipped (it is a cache: what cannot be removed now is tried the next time).
-std::vector<std::filesystem::path> evict_stale(const std::filesystem::path& root, const CachePolicy& policy = {});
+std::vector<std::filesystem::path> EvictStale(const std::filesystem::path& root, const CachePolicy& policy = {});
 
 }  // namespace cicada::fmi

@@ -14,28 +14,28 @@ namespace cicada::fmi {
 enum class Interface { model_exchange, co_simulation };
 
 struct OpenOptions {
-  std::filesystem::path cache_root;  // empty: default_cache_root()
+  std::filesystem::path cache_root;  // empty: DefaultCacheRoot()
   UnpackLimits limits;
 };
 
 class Fmu {
  public:
-  // Throws FmuError naming the archive (see unpack_archive and parse_model_description).
-  static Fmu open(const std::filesystem::path& archive, const OpenOptions& options = {});
+  // Throws FmuError naming the archive (see UnpackArchive and ParseModelDescription).
+  static Fmu Open(const std::filesystem::path& archive, const OpenOptions& options = {});
 
   const ModelDescription& description() const;
   const std::filesystem::path& folder() const;  // the unpacked archive
   const std::string& name() const;              // the archive's file name, for messages
-  bool has(Interface i) const;
-  const InterfaceInfo& info(Interface i) const;  // throws FmuError if the FMU lacks it
+  bool Has(Interface i) const;
+  const InterfaceInfo& Info(Interface i) const;  // throws FmuError if the FMU lacks it
   // The binary of an interface, opened once and shared by all instances (thread-safe).
-  std::shared_ptr<FmuLibrary> library(Interface i) const;
+  std::shared_ptr<FmuLibrary> Library(Interface i) const;
 
  private:
   struct State;
   std::shared_ptr<State> state_;
 };
 
-const char* interface_name(Interface i);
+const char* InterfaceName(Interface i);
 
 }  // namespace cicada::fmi

@@ -10,13 +10,13 @@ namespace cicada::fmi {
 
 // The platform folder of binaries/ for a version on this machine: "linux64" (FMI 2) or
 // "x86_64-linux" (FMI 3).
-const char* platform_folder(FmiVersion version);
+const char* PlatformFolder(FmiVersion version);
 
 class FmuLibrary {
  public:
   // Opens <folder>/binaries/<platform>/<model_identifier>.so. Throws FmuError naming `fmu_name`:
   // no binary for this platform (with the platforms the archive has), or dlopen failing.
-  static std::shared_ptr<FmuLibrary> open(const std::filesystem::path& folder, FmiVersion version,
+  static std::shared_ptr<FmuLibrary> Open(const std::filesystem::path& folder, FmiVersion version,
                                           const std::string& model_identifier,
                                           const std::string& fmu_name);
   ~FmuLibrary();
@@ -24,7 +24,7 @@ class FmuLibrary {
   FmuLibrary& operator=(const FmuLibrary&) = delete;
 
   // The address of a function the binary exports; throws FmuError naming it if it is missing.
-  void* function(const char* name) const;
+  void* Function(const char* name) const;
   const std::filesystem::path& path() const { return path_; }
 
  private:

@@ -33,19 +33,19 @@ class Instance {
 
   // Any numeric variable (float, integer, boolean, enumeration), converted to and from double;
   // set before initialisation for parameters and start values, afterwards for inputs.
-  cicada_status set_value(const Variable& v, double value);
-  cicada_status get_value(const Variable& v, double& value);
-  cicada_status set_string(const Variable& v, const std::string& value);
-  cicada_status get_string(const Variable& v, std::string& value);
+  cicada_status SetValue(const Variable& v, double value);
+  cicada_status GetValue(const Variable& v, double& value);
+  cicada_status SetString(const Variable& v, const std::string& value);
+  cicada_status GetString(const Variable& v, std::string& value);
   // The fast path for many float64 (FMI 2 Real) variables at once.
-  cicada_status set_float64(const std::vector<std::uint32_t>& vrs, const double* values);
-  cicada_status get_float64(const std::vector<std::uint32_t>& vrs, double* values);
+  cicada_status SetFloat64(const std::vector<std::uint32_t>& vrs, const double* values);
+  cicada_status GetFloat64(const std::vector<std::uint32_t>& vrs, double* values);
 
-  cicada_status enter_initialization_mode(const Experiment& e);
-  cicada_status exit_initialization_mode();
-  cicada_status terminate();
+  cicada_status EnterInitializationMode(const Experiment& e);
+  cicada_status ExitInitializationMode();
+  cicada_status Terminate();
   // Back to the instantiated state, start values as declared: set them again, then initialise.
-  cicada_status reset();
+  cicada_status Reset();
 
   const std::string& last_error() const { return error_; }
   const InstanceLog& log() const { return *log_; }
@@ -56,11 +56,11 @@ class Instance {
   Instance(const Fmu& fmu, Interface i, const std::string& instance_name);
   // Records a failure of `function` unless `status` is OK; returns the cicada status. Inline:
   // OK costs one compare on the hot path (a right-hand side makes three or four FMI calls).
-  cicada_status check(int fmi_status, const char* function) {
-    return __builtin_expect(fmi_status == 0, 1) ? CICADA_OK : failure(fmi_status, function);
+  cicada_status Check(int fmi_status, const char* function) {
+    return __builtin_expect(fmi_status == 0, 1) ? CICADA_OK : Failure(fmi_status, function);
   }
-  cicada_status failure(int fmi_status, const char* function);  // not OK: the status, the text
-  std::string function_name(const char* suffix) const;  // "fmi2" / "fmi3" + suffix
+  cicada_status Failure(int fmi_status, const char* function);  // not OK: the status, the text
+  std::string FunctionName(const char* suffix) const;  // "fmi2" / "fmi3" + suffix
 
   Fmu fmu_;
   std::unique_ptr<InstanceLog> log_;  // its address is the FMU's instance environment
@@ -74,14 +74,14 @@ class CoSimulation : public Instance {
   CoSimulation(const Fmu& fmu, const std::string& instance_name);
   // One communication step from time() to time() + h; time() advances on OK or WARNING.
   // terminate_requested: the FMU asked to stop the simulation.
-  cicada_status do_step(double h, bool* terminate_requested = nullptr);
+  cicada_status DoStep(double h, bool* terminate_requested = nullptr);
 };
 
 // What an event iteration ended with.
 struct EventUpdate {
   bool terminate_requested = false;
   bool nominals_changed = false;
-  bool states_changed = false;        // the integrator must restart from get_continuous_states
+  bool states_changed = false;        // the integrator must restart from GetContinuousStates
   std::optional<double> next_event_time;
 };
 
@@ -91,19 +91,19 @@ class ModelExchange : public Instance {
   std::size_t number_of_states() const { return n_states_; }
   std::size_t number_of_event_indicators() const { return n_indicators_; }
 
-  cicada_status set_time(double t);
-  cicada_status set_continuous_states(const double* x);  // number_of_states() values
-  cicada_status get_continuous_states(double* x);
-  cicada_status get_derivatives(double* dx);
-  cicada_status get_event_indicators(double* z);
-  cicada_status get_nominal_states(double* nominal);
+  cicada_status SetTime(double t);
+  cicada_status SetContinuousStates(const double* x);  // number_of_states() values
+  cicada_status GetContinuousStates(double* x);
+  cicada_status GetDerivatives(double* dx);
+  cicada_status GetEventIndicators(double* z);
+  cicada_status GetNominalStates(double* nominal);
 
-  cicada_status enter_event_mode();
+  cicada_status EnterEventMode();
   // Calls new/update discrete states until the FMU needs no more (at most max_iterations);
   // the flags of all rounds are or-ed.
-  cicada_status update_discrete_states(EventUpdate& update, int max_iterations = 1000);
-  cicada_status enter_continuous_time_mode();
-  cicada_status completed_integrator_step(bool& enter_event_mode, bool& terminate_requested);
+  cicada_status UpdateDiscreteStates(EventUpdate& update, int max_iterations = 1000);
+  cicada_status EnterContinuousTimeMode();
+  cicada_status CompletedIntegratorStep(bool& EnterEventMode, bool& terminate_requested);
 
  private:
   std::size_t n_states_, n_indicators_;

@@ -11,10 +11,10 @@ class InstanceLog {
  public:
   static constexpr std::size_t kept = 16;
   // status: the FMI status number (0 OK .. 4 Fatal) the FMU logged with.
-  void add(int status, const char* category, const char* message);
+  void Add(int status, const char* category, const char* message);
   // Messages logged since the last mark(), joined by "; " (empty if none).
-  std::string since_mark() const;
-  void mark() { first_since_mark_ = total_; }
+  std::string SinceMark() const;
+  void Mark() { first_since_mark_ = total_; }
   const std::deque<std::string>& messages() const { return messages_; }
 
  private:

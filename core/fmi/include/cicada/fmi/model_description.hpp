@@ -41,7 +41,7 @@ struct InterfaceInfo {
   bool can_be_instantiated_only_once_per_process = false;
   bool can_handle_variable_step_size = false;  // co-simulation only
   bool needs_execution_tool = false;
-  bool needs_completed_integrator_step = false;  // model exchange: call completed_integrator_step
+  bool needs_completed_integrator_step = false;  // model exchange: call CompletedIntegratorStep
 };
 
 // One output of <ModelStructure> (FMI 2 <Outputs><Unknown index dependencies>, FMI 3 <Output
@@ -72,19 +72,19 @@ struct ModelDescription {
   std::vector<OutputStructure> outputs;  // <ModelStructure>'s outputs, in its order
   std::vector<std::string> unit_names;   // <UnitDefinitions>
 
-  const Variable* find(std::string_view name) const;
+  const Variable* Find(std::string_view name) const;
 };
 
 // `where` names the file in messages, e.g. "tank.fmu: modelDescription.xml". Throws FmuError:
 // malformed XML (with line:col), an fmiVersion other than 2.0 or 3.x, no interface, a variable
 // without name, value reference or type, a <ModelStructure> output or dependency that names no
 // variable.
-ModelDescription parse_model_description(std::string_view xml, const std::string& where);
+ModelDescription ParseModelDescription(std::string_view xml, const std::string& where);
 
 // The numeric value of a start text (true/false as 1/0); nullopt for none or a string.
-std::optional<double> numeric_start(const Variable& v);
+std::optional<double> NumericStart(const Variable& v);
 
-const char* type_name(VariableType t);
-const char* causality_name(Causality c);
+const char* TypeName(VariableType t);
+const char* CausalityName(Causality c);
 
 }  // namespace cicada::fmi
