@@ -10,15 +10,6 @@ namespace cicada::fmu_plant {
 
 namespace {
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-// n doubles equal bit for bit: an inline loop, not a call to memcmp, for the one or few states of
-// a right-hand side.
-bool same_bits(const double* a, const double* b, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i)
-    if (!same_bits(a[i], b[i])) return false;
-  return true;
-}
 
 std::string number_text(double x) {
   char s[32];
@@ -150,7 +141,7 @@ cicada_status FmuPlant::init(double t0, double* x0) {
   return e != CICADA_OK ? e : s;
 }
 
-cicada_status FmuPlant::send_time_and_states(double t, const double* x) {
+cicada_status FmuPlant::send_changed_time_and_states(double t, const double* x) {
   cicada_status s = CICADA_OK;
   if (!t_known_ || !same_bits(t, sent_t_)) {
     t_known_ = false;
@@ -168,7 +159,7 @@ cicada_status FmuPlant::send_time_and_states(double t, const double* x) {
 
 // Inputs the FMU already holds (bit for bit) are not sent again. output() sends only the inputs
 // some output reads directly (feedthrough_inputs_): the others may hold garbage there (block.h).
-cicada_status FmuPlant::send_inputs(const double* u, const std::vector<std::size_t>& which) {
+cicada_status FmuPlant::send_changed_inputs(const double* u, const std::vector<std::size_t>& which) {
   for (std::size_t k : which) {
     if (u_known_[k] && same_bits(u[k], sent_u_[k])) continue;
     u_known_[k] = 0;

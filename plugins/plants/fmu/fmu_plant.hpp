@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <string>
@@ -52,8 +53,26 @@ class FmuPlant {
   cicada_status start(double t0);  // a new evaluation: reset or instantiate, parameters, initialisation
   cicada_status finish_model_exchange_init(double* x0);
   cicada_status finish_event(const cf::EventUpdate& update, double t, double* x, bool* states_changed);
-  cicada_status send_inputs(const double* u, const std::vector<std::size_t>& which);
-  cicada_status send_time_and_states(double t, const double* x);
+  // What the FMU must hold before a call at (t, x, u): compared here, inline (in a right-hand side
+  // derivatives follows output at the same point, and sends nothing), sent out of line.
+  cicada_status send_inputs(const double* u, const std::vector<std::size_t>& which) {
+    for (std::size_t k : which)
+      if (!u_known_[k] || !same_bits(u[k], sent_u_[k])) return send_changed_inputs(u, which);
+    return CICADA_OK;
+  }
+  cicada_status send_time_and_states(double t, const double* x) {
+    if (t_known_ && x_known_ && same_bits(t, sent_t_) && same_bits(x, sent_x_.data(), shape_.states)) return CICADA_OK;
+    return send_changed_time_and_states(t, x);
+  }
+  cicada_status send_changed_inputs(const double* u, const std::vector<std::size_t>& which);
+  cicada_status send_changed_time_and_states(double t, const double* x);
+  static bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+  // n doubles equal bit for bit: a loop, not a call to memcmp, for the few states of a plant.
+  static bool same_bits(const double* a, const double* b, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (!same_bits(a[i], b[i])) return false;
+    return true;
+  }
   cicada_status fail(cicada_status s);  // keeps the instance's last_error()
   cf::Instance& instance() { return *instance_; }
 
