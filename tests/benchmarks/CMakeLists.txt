@@ -74,7 +74,7 @@ target_compile_definitions(bench_model_service PRIVATE CICADA_PLUGIN_DIR="${CICA
 add_dependencies(bench_model_service cicada_plugin_rbf_model)
 
 # An FMU against the native plugin with the same equations (docs/fmi.md, the measurements).
-if(TARGET cicada_plugin_fmu)
+if(TARGET cicada_plugin_fmu AND TARGET cstr_fmu)  # cstr_fmu is built by tests/fmus: none without the tests
   add_executable(bench_fmu bench_fmu.cpp)
   target_link_libraries(bench_fmu PRIVATE cicada::fmi cicada::runtime ${CMAKE_DL_LIBS})
   target_compile_definitions(bench_fmu PRIVATE CICADA_PLUGIN_DIR="${CICADA_PLUGIN_OUTPUT_DIR}"
