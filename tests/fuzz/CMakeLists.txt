@@ -5,7 +5,7 @@
 set(rt ${PROJECT_SOURCE_DIR}/core/runtime)
 set(nu ${PROJECT_SOURCE_DIR}/core/numerics)
 add_library(cicada_fuzz_readers STATIC
-  ${rt}/src/config/diagnostics.cpp ${rt}/src/config/json_document.cpp ${rt}/src/results/csv.cpp ${nu}/src/table.cpp ${nu}/src/rbf_network.cpp)
+  ${rt}/src/config/diagnostics.cpp ${rt}/src/config/json_document.cpp ${rt}/src/results/csv.cpp ${nu}/src/io/table.cpp ${nu}/src/learning/rbf_network.cpp)
 target_include_directories(cicada_fuzz_readers PUBLIC ${rt}/include ${nu}/include)
 target_link_libraries(cicada_fuzz_readers PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen)
 foreach(target config csv rbf_model)
