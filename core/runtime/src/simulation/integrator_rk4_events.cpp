@@ -81,9 +81,7 @@ class Rk4EventIntegrator : public Rk4Integrator {
     }
     t_ = reached;
     std::copy(x_new_.begin(), x_new_.end(), x_.begin());
-    std::fill(roots_.begin(), roots_.end(), 0);
-    for (int i = 0; i < ev_.n_indicators; ++i)
-      if (Crossed(z_[i], z_new_[i])) roots_[i] = z_new_[i] > z_[i] ? 1 : -1;
+    Crossings(z_, z_new_, roots_);  // the step's roots and their directions
     bool enter = false;
     if (ev_.step_hooks && ev_.completed_step(ev_.ctx, t_, x_.data(), &enter) < 0) return -1;
     if (enter) kind |= CICADA_EVENT_STEP;
